@@ -1,0 +1,2 @@
+"""GIFT: Glove-Inferred Force Transfer."""
+__version__ = "0.1.0"

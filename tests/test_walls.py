@@ -1,0 +1,21 @@
+"The walls of the design: cheap imports, no hardware at import time, an analysis free of torch and LeRobot."
+import json, subprocess, sys
+
+HEAVY = ("torch", "lerobot", "serial", "scservo_sdk", "aero_open_sdk", "cv2", "torchvision")
+
+def imported_after(stmt):
+    code = f"import sys; {stmt}; print(__import__('json').dumps(sorted({{m.split('.')[0] for m in sys.modules}})))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    return set(json.loads(out))
+
+def test_import_gift_is_cheap():
+    mods = imported_after("import gift")
+    assert not mods & set(HEAVY + ("numpy", "pandas", "scipy", "matplotlib")), mods
+
+def test_cli_help_imports_no_stage():
+    mods = imported_after("import gift.cli")
+    assert not mods & set(HEAVY + ("pandas", "scipy", "matplotlib")), mods
+
+def test_analysis_runs_without_torch_lerobot_or_devices():
+    mods = imported_after("import gift.stats, gift.figures, gift.protocol, gift.rollout_log")
+    assert not mods & set(HEAVY), mods & set(HEAVY)
