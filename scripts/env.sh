@@ -12,8 +12,9 @@ export UV_COMPILE_BYTECODE=1              # this machine sets PYTHONDONTWRITEBYT
 find_python() {
     for cand in python3.12 "$(pyenv prefix 3.12 2>/dev/null)/bin/python3.12" /usr/bin/python3.12 python3; do
         [ -n "$cand" ] || continue
+        # print the real interpreter, not a pyenv shim: uv would otherwise see a new Python and rebuild .venv
         if command -v "$cand" >/dev/null 2>&1 && "$cand" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 12))' 2>/dev/null; then
-            command -v "$cand"; return 0
+            "$cand" -c 'import sys; print(sys.executable)'; return 0
         fi
     done
     echo "gift: no Python 3.12 found. Install it (pyenv install 3.12, apt install python3.12 or uv python install 3.12) and rerun." >&2
@@ -25,7 +26,7 @@ find_uv() {
     if [ -x "$ROOT/.tools/bin/uv" ]; then echo "$ROOT/.tools/bin/uv"; return 0; fi
     local py; py="$(find_python)"
     echo "gift: installing uv into .tools/ (once)" >&2
-    "$py" -m pip install --quiet --target "$ROOT/.tools" "uv>=0.9,<1" >&2
+    "$py" -m pip install --quiet --root-user-action=ignore --target "$ROOT/.tools" "uv>=0.9,<1" >&2
     echo "$ROOT/.tools/bin/uv"
 }
 
