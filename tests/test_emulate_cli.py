@@ -16,3 +16,25 @@ def test_emulate_glove_serves_a_real_port():
         assert "stopped" in p.stdout.read()
     finally:
         if p.poll() is None: p.kill()
+
+def test_emulate_lab_serves_every_device():
+    from gift.hand import HandDriver
+    from gift.arm import ArmDriver
+    p = subprocess.Popen([sys.executable, "-m", "gift.cli", "emulate", "lab", "--seed", "1"], stdout=subprocess.PIPE, text=True)
+    try:
+        lines = dict(p.stdout.readline().strip().split("=", 1) for _ in range(4))
+        assert set(lines) == {"glove", "hand", "arm", "camera"}
+        with HandDriver(lines["hand"]) as h:
+            h.command([50, 50, 100, 144, 144, 144, 144]); time.sleep(1.0)
+            assert abs(h.read().position_deg[3] - 144) < 2
+        with ArmDriver(lines["arm"]) as a:
+            assert a.pose().shape == (5,)
+        with GloveDriver(lines["glove"]) as g:
+            assert g.identity["glove_id"]
+        deadline = time.time() + 5
+        while not os.path.exists(lines["camera"]) and time.time() < deadline: time.sleep(0.1)
+        assert os.path.getsize(lines["camera"]) > 0
+        p.send_signal(signal.SIGINT)
+        assert p.wait(timeout=10) == 0
+    finally:
+        if p.poll() is None: p.kill()
