@@ -1,0 +1,32 @@
+"The built dataset is plain LeRobot: it loads with LeRobotDataset and trains with LeRobot's own trainer."
+import os
+from pathlib import Path
+import pytest
+from conftest import run_gift
+
+@pytest.fixture(scope="module")
+def dataset(tmp_path_factory):
+    from gift.capture import capture_emulated
+    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
+    from gift.glove import GloveDriver
+    from gift.glove_calibration import calibrate_emulated
+    d = tmp_path_factory.mktemp("ds")
+    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
+    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    sessions = [capture_emulated(d / f"s{k}", seed=k, seconds=2.5, calibration_path=cal) for k in range(2)]
+    r = run_gift("dataset", "build", *sessions, "--out", d / "dataset")
+    assert "2 episodes" in r.stdout
+    return d / "dataset"
+
+def test_lerobot_trainer_trains_on_it(dataset, tmp_path):
+    os.environ["HF_HUB_OFFLINE"] = "1"
+    from lerobot.configs.default import DatasetConfig
+    from lerobot.configs.train import TrainPipelineConfig
+    from lerobot.policies.act.configuration_act import ACTConfig
+    from lerobot.scripts.lerobot_train import train
+    pol = ACTConfig(device="cpu", push_to_hub=False, pretrained_backbone_weights=None, chunk_size=10, n_action_steps=10,
+                    dim_model=64, n_heads=4, dim_feedforward=128, n_encoder_layers=1, n_decoder_layers=1, n_vae_encoder_layers=1, latent_dim=8)
+    cfg = TrainPipelineConfig(dataset=DatasetConfig(repo_id="local/gift_cup", root=str(dataset), video_backend="pyav"), policy=pol,
+                              output_dir=tmp_path / "train", steps=3, batch_size=4, num_workers=0, log_freq=1, save_freq=3, seed=0)
+    train(cfg)
+    assert (tmp_path / "train" / "checkpoints" / "000003" / "pretrained_model" / "model.safetensors").exists()
