@@ -1,0 +1,45 @@
+"""Dataset build throughput: `build_dataset` (read sessions, decode video, calibrate, resample, write through LeRobot)
+against LeRobot's own create/add_frame/save_episode on the same frames (target ratio >= 0.9, frames/s ours / reference).
+
+Default: 6 emulated sessions of 10 s; --paper: 73 sessions, 38,150 frames (the paper's corpus; long); --quick: 2 x 4 s.
+Run: .venv/bin/python benchmarks/bench_dataset_build.py [--quick|--paper] [--json OUT]
+"""
+import argparse, json, os, shutil, tempfile, time
+from pathlib import Path
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--paper", action="store_true"); ap.add_argument("--json")
+    a = ap.parse_args(argv)
+    n, secs = (2, 4.0) if a.quick else (73, 38150 / 73 / 30 + 0.05) if a.paper else (6, 10.0)
+    from gift.capture import capture_emulated, load_session, session_images
+    from gift.dataset import build_dataset, episode_arrays, session_calibration, dataset_features, IMAGE_KEY, TASK
+    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
+    from gift.glove import GloveDriver
+    from gift.glove_calibration import calibrate_emulated
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+    from lerobot.configs.video import RGBEncoderConfig
+    d = Path(tempfile.mkdtemp(prefix="gift-bench-ds-"))
+    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
+    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    sessions = [capture_emulated(d / f"s{k:03d}", seed=k, seconds=secs, calibration_path=cal) for k in range(n)]
+    t = time.perf_counter(); rep = build_dataset(sessions, d / "ours", progress=False); t_ours = time.perf_counter() - t
+    eps = []
+    for s_dir in sessions:
+        s = load_session(s_dir); imgs = session_images(s); eps.append(episode_arrays(s, imgs, session_calibration(s)))
+    t = time.perf_counter()
+    ds = LeRobotDataset.create("local/ref", 30, dataset_features(eps[0]["images"].shape[1:]), root=d / "ref", use_videos=True, video_backend="pyav",
+                               image_writer_threads=2, rgb_encoder=RGBEncoderConfig(vcodec="h264", crf=23, g=2))
+    for ep in eps:
+        for st, ac, im in zip(ep["state"], ep["action"], ep["images"]): ds.add_frame({IMAGE_KEY: im, "observation.state": st, "action": ac, "task": TASK})
+        ds.save_episode()
+    ds.finalize(); t_ref = time.perf_counter() - t
+    frames = rep["frames"]
+    row = dict(figure="dataset build, frames/s", ours=frames / t_ours, reference=frames / t_ref, reference_name="LeRobot add_frame/save_episode on the same frames",
+               ratio=t_ref / t_ours, frames=frames, sessions=n, target="ratio >= 0.9", met=t_ref / t_ours >= 0.9)
+    print(f"{n} sessions, {frames} frames: ours {frames / t_ours:.0f} frames/s, LeRobot alone {frames / t_ref:.0f} frames/s, ratio {row['ratio']:.2f} (target 0.9: {'met' if row['met'] else 'NOT met'})")
+    shutil.rmtree(d, ignore_errors=True)
+    if a.json: open(a.json, "w").write(json.dumps(row, indent=1))
+    return row
+
+if __name__ == "__main__": main()
