@@ -487,6 +487,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                'gift.retarget.anchor': ('retarget_fit.html#anchor', 'gift/retarget.py'),
                                'gift.retarget.default_anchors': ('retarget_fit.html#default_anchors', 'gift/retarget.py'),
                                'gift.retarget.load_retarget': ('retarget_fit.html#load_retarget', 'gift/retarget.py'),
+                               'gift.retarget.median_hold_command': ('retarget_fit.html#median_hold_command', 'gift/retarget.py'),
                                'gift.retarget.pin_hold': ('retarget_fit.html#pin_hold', 'gift/retarget.py'),
                                'gift.retarget.save_retarget': ('retarget_fit.html#save_retarget', 'gift/retarget.py'),
                                'gift.retarget.thumb_joints': ('retarget_fit.html#thumb_joints', 'gift/retarget.py'),
