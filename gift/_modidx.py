@@ -106,6 +106,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                               'gift.capture.qa_table': ('capture.html#qa_table', 'gift/capture.py'),
                               'gift.capture.read_segment': ('capture.html#read_segment', 'gift/capture.py'),
                               'gift.capture.recover_session': ('capture.html#recover_session', 'gift/capture.py'),
+                              'gift.capture.refit_host_times': ('capture.html#refit_host_times', 'gift/capture.py'),
                               'gift.capture.session_images': ('capture.html#session_images', 'gift/capture.py'),
                               'gift.capture.session_qa': ('capture.html#session_qa', 'gift/capture.py'),
                               'gift.capture.video_cue_times': ('capture.html#video_cue_times', 'gift/capture.py')},
