@@ -490,6 +490,8 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                'gift.protocol.protocol_dict': ('protocol.html#protocol_dict', 'gift/protocol.py'),
                                'gift.protocol.protocol_hash': ('protocol.html#protocol_hash', 'gift/protocol.py'),
                                'gift.protocol.save_protocol': ('protocol.html#save_protocol', 'gift/protocol.py')},
+            'gift.ptylink': { 'gift.ptylink.close_pty_link': ('ptylink.html#close_pty_link', 'gift/ptylink.py'),
+                              'gift.ptylink.open_pty_link': ('ptylink.html#open_pty_link', 'gift/ptylink.py')},
             'gift.retarget': { 'gift.retarget.Anchor': ('retarget_fit.html#anchor', 'gift/retarget.py'),
                                'gift.retarget.RetargetError': ('retarget_fit.html#retargeterror', 'gift/retarget.py'),
                                'gift.retarget.RetargetPanel': ('retarget_fit.html#retargetpanel', 'gift/retarget.py'),
