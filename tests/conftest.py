@@ -15,3 +15,31 @@ def run_gift(*args, cwd=None, check=True, python=sys.executable):
 @pytest.fixture
 def gift():
     return run_gift
+
+@pytest.fixture(scope="session")
+def tiny_kit(tmp_path_factory):
+    "Every artefact a rollout session needs, made on the emulators in seconds: tiny policies (two training steps), retargeting, force calibrations."
+    from gift.capture import capture_emulated
+    from gift.dataset import build_dataset
+    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
+    from gift.glove import GloveDriver
+    from gift.glove_calibration import calibrate_emulated
+    from gift.policy import TrainConfig, train
+    from gift.retarget import Retargeter, default_anchors, save_retarget
+    from gift.force import calibrate_force_emulated
+    d = tmp_path_factory.mktemp("kit")
+    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
+    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, camera_size=(48, 64))], d / "ds", progress=False)
+    base = TrainConfig.small(dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10)
+    ck = {v: train(base.with_variant(v), d / v, progress=False)["checkpoint"] for v in ("with_force", "without_force", "vision_only")}
+    rt = save_retarget(Retargeter(default_anchors()), d / "retarget.json")
+    dep, rep = calibrate_force_emulated(d, rt, seed=1)
+    return dict(dir=d, checkpoints=ck, retarget=rt, deployment=dep, reporting=rep)
+
+def register_args(kit, out, *sets):
+    args = ["rollout", "register", "--out", out, "--retarget", kit["retarget"], "--deployment-calibration", kit["deployment"],
+            "--reporting-calibration", kit["reporting"]]
+    for k, v in kit["checkpoints"].items(): args += ["--checkpoint", f"{k}={v}"]
+    for s in sets: args += ["--set", s]
+    return args

@@ -19,3 +19,9 @@ def test_cli_help_imports_no_stage():
 def test_analysis_runs_without_torch_lerobot_or_devices():
     mods = imported_after("import gift.stats, gift.figures, gift.protocol, gift.rollout_log")
     assert not mods & set(HEAVY), mods & set(HEAVY)
+
+def test_deployment_path_imports_no_emulator():
+    code = ("import sys, gift.rollouts, gift.runner, gift.force, gift.retarget, gift.hand, gift.arm, gift.camera; "
+            "print(__import__('json').dumps(sorted(m for m in sys.modules if m.startswith('gift'))))")
+    mods = set(json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout))
+    assert not mods & {"gift.world", "gift.lab", "gift.hand_emulator", "gift.glove_emulator"}, mods
