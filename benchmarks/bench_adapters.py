@@ -34,6 +34,8 @@ def main(argv=None):
     row = dict(figure="retargeting + estimator per step (us)", ours_p50=float(np.percentile(ours, 50)), ours_p99=float(np.percentile(ours, 99)),
                reference="one PchipInterpolator call (us)", reference_p50=float(np.percentile(ref, 50)), reference_p99=float(np.percentile(ref, 99)),
                ratio_p99=float(np.percentile(ours, 99) / np.percentile(ref, 99)), target="p99 < 50 us", met=bool(np.percentile(ours, 99) < 50))
+    row["table"] = dict(figure="retargeting + force estimate per step", ours=f"p50 {row['ours_p50']:.0f} us, p99 {row['ours_p99']:.0f} us",
+                        reference=f"one PchipInterpolator call: p99 {row['reference_p99']:.0f} us", ratio=row["ratio_p99"], target="p99 < 50 us", met=row["met"])
     print(f"adapters per step: p50 {row['ours_p50']:.1f} us, p99 {row['ours_p99']:.1f} us; one PCHIP call p50 {row['reference_p50']:.1f} us, "
           f"p99 {row['reference_p99']:.1f} us; target p99 < 50 us: {'met' if row['met'] else 'NOT met'}")
     if a.json: open(a.json, "w").write(json.dumps(row, indent=1))

@@ -1,0 +1,30 @@
+"`gift demo --quick` end to end: every artefact exists and agrees with the others."
+import json, os
+from pathlib import Path
+from conftest import run_gift
+
+def test_demo_quick_end_to_end(tmp_path):
+    out = tmp_path / "demo"
+    r = run_gift("demo", "--quick", "--out", out, "--seed", "2")
+    assert "report:" in r.stdout and "stage 9/9 analysis: done" in r.stdout, r.stdout
+    for rel in ("glove_calibration.json", "dataset/meta/info.json", "retarget.json", "force_deployment.json", "force_reporting.json",
+                "evaluation/protocol.json", "report.json", "report.md", "figures/ablation.png", "figures/ablation_table.md", "demo.log"):
+        assert (out / rel).exists(), rel
+    rep = json.loads((out / "report.json").read_text())
+    logs = sorted((out / "evaluation" / "logs").glob("rollout-*.jsonl*"))
+    assert len(rep["rollouts"]) == len(logs) >= 7 and rep["protocol_mismatch"] == [] and rep["schedule_deviations"] == []
+    assert rep["force_source"].startswith("reporting calibration")
+    md = (out / "report.md").read_text()
+    assert "SMOKE RUN" in md and "## What the run found" in md
+    for link in ("retarget.json", "evaluation/protocol.json", "report.json"): assert f"]({link})" in md, link
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+    ds = LeRobotDataset("local/gift_cup", root=out / "dataset", video_backend="pyav")
+    assert ds.num_episodes == 3 and ds[0]["observation.state"].shape == (13,)
+    from gift.policy import load_policy
+    for v in ("with_force", "without_force", "vision_only"):
+        assert load_policy(out / "policies" / v / "checkpoints" / "last")[3]["config"]["variant"] == v
+    again = run_gift("demo", "--quick", "--out", out, "--seed", "2")                 # everything kept; the same report
+    assert "stage 8/9 rollouts ..." in again.stdout and json.loads((out / "report.json").read_text())["rollouts"] == rep["rollouts"]
+    assert "already done, kept" in again.stdout
+    other = run_gift("demo", "--quick", "--out", out, "--seed", "3", check=False)
+    assert other.returncode == 2 and "other settings" in other.stderr
