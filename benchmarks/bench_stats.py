@@ -3,9 +3,15 @@ analysis takes at most twice as long as pandas just reading the JSON lines).
 
 Run: .venv/bin/python benchmarks/bench_stats.py [--quick] [--n N] [--json OUT]
 """
-import argparse, json, tempfile, time
+import argparse, json, os, tempfile, time
 from pathlib import Path
 import numpy as np
+
+def _write(args):
+    from gift.stats import write_synthetic_log
+    d, k = args; pol = ("with_force", "without_force")[k % 2]
+    hold = float(np.random.default_rng(k).normal(1.2 if pol == "with_force" else 2.5, 0.3))
+    write_synthetic_log(d, k, "S1", pol, hold_n=hold, seconds=(0.5, 1.0, 0.5, 1.0), seed=k)
 
 def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--n", type=int); ap.add_argument("--json")
@@ -14,10 +20,9 @@ def main(argv=None):
     import pandas as pd
     from gift.stats import analyse_input, write_synthetic_log
     d = Path(tempfile.mkdtemp(prefix="gift-bench-stats-"))
-    rng = np.random.default_rng(0)
-    for k in range(1, n + 1):
-        pol = ("with_force", "without_force")[k % 2]
-        write_synthetic_log(d, k, "S1", pol, hold_n=float(rng.normal(1.2 if pol == "with_force" else 2.5, 0.3)), seconds=(0.5, 1.0, 0.5, 1.0), seed=k)
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(os.cpu_count() or 1) as pool:                        # writing the corpus is not what is measured
+        list(pool.map(_write, [(d, k) for k in range(1, n + 1)], chunksize=200))
     files = sorted(d.glob("rollout-*.jsonl"))
     t = time.perf_counter(); rep = analyse_input(d); ours = time.perf_counter() - t
     t = time.perf_counter()
