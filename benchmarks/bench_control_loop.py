@@ -8,13 +8,7 @@ Run: .venv/bin/python benchmarks/bench_control_loop.py [--quick] [--json OUT]
 import argparse, json, os, tempfile, time
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 import numpy as np
-
-def synthetic_estimator():
-    from gift.force import Baseline, NewtonCal, ForceEstimator
-    bins = [list(np.linspace(0, 250, 16))] * 7
-    bl = Baseline(["directional"] * 7, [[100.0, 3.0]] * 7, bins, [list(100 + 3 * np.array(b) + 60) for b in bins],
-                  [list(100 + 3 * np.array(b) - 60) for b in bins], {})
-    return ForceEstimator(bl, NewtonCal([1 / 250] * 5, [0.0] * 5, [60.0] * 5, [1.0] * 5, [[0, 5]] * 5, 5.0), [2000.0] * 7)
+from bench_adapters import synthetic_estimator                                # the same synthetic calibration (a script beside this one)
 
 def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--json"); a = ap.parse_args(argv)

@@ -154,10 +154,6 @@ def _kill_when(p, cond, timeout=240):
 
 def test_sigkill_during_training_resumes_exactly(tiny_kit, tmp_path):
     ds = tiny_kit["dir"] / "ds"
-    args = ["train", "run", "--dataset", ds, "--variant", "with_force", "--small", "--steps", "12", "--out"]
-    full = tmp_path / "full"; run_gift(*args, full)
-    code = "import sys; from gift.cli import main; sys.exit(main(sys.argv[1:]))"
-    cfg_patch = "--steps"
     out = tmp_path / "killed"
     p = subprocess.Popen([sys.executable, "-c", "import sys; from gift.policy import TrainConfig, train; "
                           f"train(TrainConfig.small(dataset_root={str(ds)!r}, variant='with_force', steps=12, save_every=3), {str(out)!r}, progress=False)"],
@@ -214,11 +210,10 @@ def test_bad_files_name_the_file_field_and_fix(tiny_kit, tmp_path):
         field = next(k for k in raw if k not in ("schema", "version", "sha256"))
         for kind, bad in _bad_variants(raw, field).items():
             q = tmp_path / f"bad-{name.replace(' ', '_')}-{kind.replace(' ', '_')}.json"
-            q.write_text(Path(path).read_text()[: len(Path(path).read_text()) // 2] if bad is None else json.dumps(bad).replace("NaN", "NaN"))
+            q.write_text(Path(path).read_text()[: len(Path(path).read_text()) // 2] if bad is None else json.dumps(bad))
             with pytest.raises(FileProblem) as e: loader(q)
             assert str(q) in str(e.value) and "Fix:" in str(e.value), (name, kind, str(e.value))
             n += 1
-    from gift.glove_calibration import GloveCalibration
     with pytest.raises(FileProblem, match="glove"): load_glove_calibration(tiny_kit["dir"] / "glove.json", glove_id="GIFT-OTHER-0042")
     n += 1
     (tmp_path / "s.csv").write_text("rollout,session,policy,outcome,hold_median_n\n1,S1,with_force,held,NaN\n")
@@ -241,7 +236,6 @@ def test_tampered_and_out_of_order_logs_are_reported(tmp_path):
     save_protocol(Protocol(rollouts_per_policy=2, vision_only_rollouts=0), tmp_path / "p.json")
     p = load_protocol(tmp_path / "p.json"); h = protocol_hash(p)
     logs = tmp_path / "logs"
-    from gift.rollout_log import RolloutLogWriter
     order = [(1, 1, "with_force"), (2, 3, "with_force"), (3, 2, "without_force")]          # slot 3 run before slot 2
     for k, slot, pol in order:
         path = write_synthetic_log(logs, k, "S1", pol, hold_n=1.5, protocol_sha256=h, seed=k)
@@ -252,7 +246,6 @@ def test_tampered_and_out_of_order_logs_are_reported(tmp_path):
     path = write_synthetic_log(tmp_path / "logs2", 1, "S1", "without_force", hold_n=1.5, protocol_sha256=h)
     rep2 = analyse_input(tmp_path / "logs2", tmp_path / "p.json")
     assert rep2["schedule_deviations"] == []                                          # no slot recorded: nothing to check
-    txt = path.read_text().replace('"hold', '"hold')
     lines = path.read_text().splitlines(); rec = json.loads(lines[40]); rec["force"][0] = 0.5; lines[40] = json.dumps(rec, separators=(",", ":"))
     path.write_text("\n".join(lines) + "\n")
     rep3 = analyse_input(tmp_path / "logs2", tmp_path / "p.json")
@@ -269,7 +262,6 @@ def test_out_of_order_slot_is_a_schedule_deviation():
     rows = pd.DataFrame([dict(rollout=1, slot=1, policy="with_force", excluded=None), dict(rollout=2, slot=3, policy="with_force", excluded=None),
                          dict(rollout=3, slot=2, policy="with_force", excluded=None), dict(rollout=4, slot=1, policy="with_force", excluded=None)])
     dev = schedule_deviations(rows.astype(object), Protocol(rollouts_per_policy=2, vision_only_rollouts=0))
-    kinds = sorted(d["problem"].split(" (")[0].split(" ")[-1] for d in dev)
     assert len(dev) == 3 and any("out of order" in d["problem"] for d in dev) and any("not the schedule's" in d["problem"] for d in dev), dev
     record("protocol integrity", "out-of-order rollout, wrong policy for a slot, an extension", 3, 3, 0, "listed in schedule_deviations")
 
