@@ -6,6 +6,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                           'gift.arm.ArmDriver.__exit__': ('arm.html#armdriver.__exit__', 'gift/arm.py'),
                           'gift.arm.ArmDriver.__init__': ('arm.html#armdriver.__init__', 'gift/arm.py'),
                           'gift.arm.ArmDriver._bus_error': ('arm.html#armdriver._bus_error', 'gift/arm.py'),
+                          'gift.arm.ArmDriver._drop_stale': ('arm.html#armdriver._drop_stale', 'gift/arm.py'),
                           'gift.arm.ArmDriver.close': ('arm.html#armdriver.close', 'gift/arm.py'),
                           'gift.arm.ArmDriver.connect': ('arm.html#armdriver.connect', 'gift/arm.py'),
                           'gift.arm.ArmDriver.move': ('arm.html#armdriver.move', 'gift/arm.py'),
