@@ -22,8 +22,8 @@ def test_emulate_lab_serves_every_device():
     from gift.arm import ArmDriver
     p = subprocess.Popen([sys.executable, "-m", "gift.cli", "emulate", "lab", "--seed", "1"], stdout=subprocess.PIPE, text=True)
     try:
-        lines = dict(p.stdout.readline().strip().split("=", 1) for _ in range(4))
-        assert set(lines) == {"glove", "hand", "arm", "camera"}
+        lines = dict(p.stdout.readline().strip().split("=", 1) for _ in range(5))
+        assert set(lines) == {"glove", "hand", "arm", "camera", "camera_stream"}
         with HandDriver(lines["hand"]) as h:
             h.command([50, 50, 100, 144, 144, 144, 144]); time.sleep(1.0)
             assert abs(h.read().position_deg[3] - 144) < 2
@@ -34,6 +34,10 @@ def test_emulate_lab_serves_every_device():
         deadline = time.time() + 5
         while not os.path.exists(lines["camera"]) and time.time() < deadline: time.sleep(0.1)
         assert os.path.getsize(lines["camera"]) > 0
+        from lerobot.cameras.zmq import ZMQCamera, ZMQCameraConfig
+        host, port = lines["camera_stream"].removeprefix("tcp://").split(":")
+        cam = ZMQCamera(ZMQCameraConfig(server_address=host, port=int(port), camera_name="head", width=128, height=96, fps=30))
+        cam.connect(); assert cam.read_latest().shape == (96, 128, 3); cam.disconnect()
         p.send_signal(signal.SIGINT)
         assert p.wait(timeout=10) == 0
     finally:
