@@ -14,14 +14,11 @@ def main(argv=None):
     n, secs = (2, 4.0) if a.quick else (73, 38150 / 73 / 30 + 0.05) if a.paper else (6, 10.0)
     from gift.capture import capture_emulated, load_session, session_images
     from gift.dataset import build_dataset, episode_arrays, session_calibration, dataset_features, IMAGE_KEY, TASK
-    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
-    from gift.glove import GloveDriver
-    from gift.glove_calibration import calibrate_emulated
+    from gift.glove_calibration import calibrate_glove_emulated
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
     from lerobot.configs.video import RGBEncoderConfig
     d = Path(tempfile.mkdtemp(prefix="gift-bench-ds-"))
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
-    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     sessions = [capture_emulated(d / f"s{k:03d}", seed=k, seconds=secs, calibration_path=cal) for k in range(n)]
     t = time.perf_counter(); rep = build_dataset(sessions, d / "ours", progress=False); t_ours = time.perf_counter() - t
     eps = []

@@ -14,12 +14,9 @@ def paper_checkpoint(d: Path):
     "A paper-size ACT checkpoint (untrained weights: the cost is the same) in the kit's format, on a 1-episode dataset."
     from gift.capture import capture_emulated
     from gift.dataset import build_dataset
-    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
-    from gift.glove import GloveDriver
-    from gift.glove_calibration import calibrate_emulated
+    from gift.glove_calibration import calibrate_glove_emulated
     from gift.policy import TrainConfig, train
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
-    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=4.0, calibration_path=cal)], d / "ds", progress=False)
     return train(TrainConfig(dataset_root=str(d / "ds"), steps=1, save_every=1, batch_size=2), d / "ckpt", progress=False)["checkpoint"]
 

@@ -12,16 +12,13 @@ def main(argv=None):
     n = 5 if a.quick else 20
     from gift.capture import capture_emulated
     from gift.dataset import build_dataset
-    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
-    from gift.glove import GloveDriver
-    from gift.glove_calibration import calibrate_emulated
+    from gift.glove_calibration import calibrate_glove_emulated
     from gift.policy import TrainConfig, train, act_config, TrainingSet
     from lerobot.configs.default import DatasetConfig
     from lerobot.configs.train import TrainPipelineConfig
     from lerobot.scripts.lerobot_train import train as lr_train
     d = Path(tempfile.mkdtemp(prefix="gift-bench-train-"))
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
-    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     build_dataset([capture_emulated(d / f"s{k}", seed=k, seconds=4.0, calibration_path=cal) for k in range(2)], d / "ds", progress=False)
     base = TrainConfig.small(dataset_root=str(d / "ds"), image_augmentation=False, save_every=10**9)
     def ours(steps):

@@ -21,15 +21,12 @@ def tiny_kit(tmp_path_factory):
     "Every artefact a rollout session needs, made on the emulators in seconds: tiny policies (two training steps), retargeting, force calibrations."
     from gift.capture import capture_emulated
     from gift.dataset import build_dataset
-    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
-    from gift.glove import GloveDriver
-    from gift.glove_calibration import calibrate_emulated
+    from gift.glove_calibration import calibrate_glove_emulated
     from gift.policy import TrainConfig, train
     from gift.retarget import Retargeter, default_anchors, save_retarget
     from gift.force import calibrate_force_emulated
     d = tmp_path_factory.mktemp("kit")
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
-    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, camera_size=(48, 64))], d / "ds", progress=False)
     base = TrainConfig.small(dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10)
     ck = {v: train(base.with_variant(v), d / v, progress=False)["checkpoint"] for v in ("with_force", "without_force", "vision_only")}

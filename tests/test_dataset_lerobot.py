@@ -7,12 +7,9 @@ from conftest import run_gift
 @pytest.fixture(scope="module")
 def dataset(tmp_path_factory):
     from gift.capture import capture_emulated
-    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
-    from gift.glove import GloveDriver
-    from gift.glove_calibration import calibrate_emulated
+    from gift.glove_calibration import calibrate_glove_emulated
     d = tmp_path_factory.mktemp("ds")
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=0, realtime=False).start(); g = GloveDriver(e.port).connect()
-    cal = calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(d / "glove.json"); g.close(); e.close()
+    cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     sessions = [capture_emulated(d / f"s{k}", seed=k, seconds=2.5, calibration_path=cal) for k in range(2)]
     r = run_gift("dataset", "build", *sessions, "--out", d / "dataset")
     assert "2 episodes" in r.stdout
