@@ -59,6 +59,7 @@ def step(self: PolicyRunner, image, force_n=None) -> np.ndarray:
     if not self.synchronous and self.pending is None and left <= self.margin: self.pending = self.pool.submit(self._predict, obs, self.t)
     if left <= 0:
         t = time.perf_counter(); self.pending.result(); self.missed += 1; self.waits_ms.append((time.perf_counter() - t) * 1000); self._swap()
+        if self.k >= len(self.chunk): _, self.chunk = self._predict(obs, self.t); self.k = 0   # it came too late to serve any step: predict now
     a = self.chunk[self.k]; self.k += 1; self.t += 1
     self.last_flex = a.astype(np.float32)
     return a
