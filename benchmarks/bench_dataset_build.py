@@ -13,10 +13,9 @@ def main(argv=None):
     a = ap.parse_args(argv)
     n, secs = (2, 4.0) if a.quick else (73, 38150 / 73 / 30 + 0.05) if a.paper else (6, 10.0)
     from gift.capture import capture_emulated, load_session, session_images
-    from gift.dataset import build_dataset, episode_arrays, session_calibration, dataset_features, IMAGE_KEY, TASK
+    from gift.dataset import build_dataset, episode_arrays, session_calibration, dataset_features, video_encoder, IMAGE_KEY, TASK
     from gift.glove_calibration import calibrate_glove_emulated
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
-    from lerobot.configs.video import RGBEncoderConfig
     d = Path(tempfile.mkdtemp(prefix="gift-bench-ds-"))
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     sessions = [capture_emulated(d / f"s{k:03d}", seed=k, seconds=secs, calibration_path=cal) for k in range(n)]
@@ -26,7 +25,7 @@ def main(argv=None):
         s = load_session(s_dir); imgs = session_images(s); eps.append(episode_arrays(s, imgs, session_calibration(s)))
     t = time.perf_counter()
     ds = LeRobotDataset.create("local/ref", 30, dataset_features(eps[0]["images"].shape[1:]), root=d / "ref", use_videos=True, video_backend="pyav",
-                               image_writer_threads=2, rgb_encoder=RGBEncoderConfig(vcodec="h264", crf=23, g=2))
+                               image_writer_threads=2, rgb_encoder=video_encoder())
     for ep in eps:
         for st, ac, im in zip(ep["state"], ep["action"], ep["images"]): ds.add_frame({IMAGE_KEY: im, "observation.state": st, "action": ac, "task": TASK})
         ds.save_episode()

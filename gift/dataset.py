@@ -12,7 +12,7 @@ from .capture import Session, load_session, session_images, session_qa, glove_cu
 
 # %% auto #0
 __all__ = ['FINGERS', 'STATE_NAMES', 'ACTION_NAMES', 'FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'IMAGE_KEY', 'TASK',
-           'dataset_features', 'session_calibration', 'episode_arrays', 'build_dataset']
+           'dataset_features', 'session_calibration', 'episode_arrays', 'video_encoder', 'build_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
 FINGERS = ("thumb", "index", "middle", "ring", "pinky")
@@ -57,12 +57,17 @@ def episode_arrays(s: Session, images: np.ndarray, cal) -> dict:
     state[:, 12] = (state[:, 12] + 180) % 360 - 180
     return dict(state=state[:-1].astype(np.float32), action=state[1:, FLEX_DIMS].astype(np.float32), images=images[keep[:-1]], t=tt[:-1])
 
+# %% ../nbs/01a_dataset.ipynb #cb2bc218
+def video_encoder():
+    "LeRobot's encoder settings for the head camera: H.264, CRF 23, a keyframe every 2 frames, repeatable (x264's mbtree off)."
+    from lerobot.configs.video import RGBEncoderConfig
+    return RGBEncoderConfig(vcodec="h264", crf=23, g=2, extra_options={"x264-params": "mbtree=0"})
+
 # %% ../nbs/01a_dataset.ipynb #acd7cb3f
 def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibration=None, include_flagged: bool = False,
                   fps: int = 30, task: str = TASK, progress: bool = True) -> dict:
     "Write the LeRobot dataset; returns a report (episodes, frames, excluded sessions with reasons)."
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
-    from lerobot.configs.video import RGBEncoderConfig
     final = Path(out)
     if final.exists():
         if (final / "meta" / "info.json").exists(): raise FileExistsError(f"{final}: a dataset already exists here; choose a new --out")
@@ -92,7 +97,7 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
             report["excluded"].append(dict(session=str(d), reason="; ".join(qa["flags"]))); continue
         if ds is None:
             ds = LeRobotDataset.create(repo_id, fps, dataset_features(ep["images"].shape[1:]), root=out, use_videos=True, video_backend="pyav",
-                                       image_writer_threads=2, rgb_encoder=RGBEncoderConfig(vcodec="h264", crf=23, g=2))
+                                       image_writer_threads=2, rgb_encoder=video_encoder())
         for st, ac, im in zip(ep["state"], ep["action"], ep["images"]):
             ds.add_frame({IMAGE_KEY: im, "observation.state": st, "action": ac, "task": task})
         ds.save_episode()
