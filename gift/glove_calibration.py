@@ -227,13 +227,19 @@ def calibrate_samples(cal: GloveCalibration, samples):
 
 # %% ../nbs/00_glove_calibration.ipynb #79af8621
 def collect(driver, seconds: float, advance=None, rate_hz: float = 500, timeout: float = 10.0):
-    "Samples over a hold of `seconds` (wall time, or simulated time through `advance`)."
+    "Samples over a hold of `seconds`: wall time, or simulated time through `advance` (then exactly the samples it emitted)."
     from gift.glove import GloveSamples
     if advance is None: return driver.read_for(seconds)
-    driver.read()
+    before = driver.read()
+    last = int(before.seq[-1]) if len(before) else driver.decoder.last_seq      # the newest sample before this hold
     n, parts, deadline = advance(seconds), [], time.monotonic() + timeout
-    while sum(map(len, parts)) < n * 0.98 and time.monotonic() < deadline:
-        time.sleep(0.005); parts.append(driver.read())
+    def complete():
+        if not parts: return n == 0
+        if last is None: return sum(map(len, parts)) >= n
+        return (int(parts[-1].seq[-1]) - last) & 0xFFFFFFFF >= n                  # the hold's last sample is in (lost ones in between do not stall it)
+    while not complete() and time.monotonic() < deadline:
+        time.sleep(0.002)
+        if len(got := driver.read()): parts.append(got)
     s = GloveSamples.concat(parts)
     if len(s) < n * 0.9: raise TimeoutError(f"only {len(s)} of {n} samples arrived within {timeout} s: is the glove streaming? (check driver.faults)")
     return s
