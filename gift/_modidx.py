@@ -763,6 +763,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
             'gift.runner': { 'gift.runner.PolicyRunner': ('policy_runner.html#policyrunner', 'gift/runner.py'),
                              'gift.runner.PolicyRunner.__init__': ('policy_runner.html#policyrunner.__init__', 'gift/runner.py'),
                              'gift.runner.PolicyRunner._predict': ('policy_runner.html#policyrunner._predict', 'gift/runner.py'),
+                             'gift.runner.PolicyRunner._predict_now': ('policy_runner.html#policyrunner._predict_now', 'gift/runner.py'),
                              'gift.runner.PolicyRunner._swap': ('policy_runner.html#policyrunner._swap', 'gift/runner.py'),
                              'gift.runner.PolicyRunner.close': ('policy_runner.html#policyrunner.close', 'gift/runner.py'),
                              'gift.runner.PolicyRunner.observation': ('policy_runner.html#policyrunner.observation', 'gift/runner.py'),

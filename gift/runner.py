@@ -50,19 +50,23 @@ from fastcore.basics import patch
 def step(self: PolicyRunner, image, force_n=None) -> np.ndarray:
     obs = self.observation(image, force_n)
     if self.chunk is None:                                              # the first chunk of a rollout: computed before the loop's clock starts
-        _, self.chunk = self._predict(obs, self.t); self.k = 0
+        self._predict_now(obs)
         if self.margin is None: self.margin = int(math.ceil(2 * self.infer_ms[-1] / 1000 * self.rate)) + 2
-    if self.synchronous and self.k >= len(self.chunk):                  # lockstep: the next chunk from this step's observation
-        _, self.chunk = self._predict(obs, self.t); self.k = 0
+    if self.synchronous and self.k >= len(self.chunk): self._predict_now(obs)   # lockstep: the next chunk from this step's observation
     if self.pending is not None and self.pending.done(): self._swap()
     left = len(self.chunk) - self.k
     if not self.synchronous and self.pending is None and left <= self.margin: self.pending = self.pool.submit(self._predict, obs, self.t)
     if left <= 0:
         t = time.perf_counter(); self.pending.result(); self.missed += 1; self.waits_ms.append((time.perf_counter() - t) * 1000); self._swap()
-        if self.k >= len(self.chunk): _, self.chunk = self._predict(obs, self.t); self.k = 0   # it came too late to serve any step: predict now
+        if self.k >= len(self.chunk): self._predict_now(obs)           # it came too late to serve any step: predict now
     a = self.chunk[self.k]; self.k += 1; self.t += 1
     self.last_flex = a.astype(np.float32)
     return a
+
+@patch
+def _predict_now(self: PolicyRunner, obs):
+    "A new chunk from this step's observation, served from its first action (the caller waits for it)."
+    _, self.chunk = self._predict(obs, self.t); self.k = 0
 
 @patch
 def _swap(self: PolicyRunner):
