@@ -10,15 +10,14 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, read_json
 from .ptylink import close_pty_link, open_pty_link
+from .spec import ARM_MOTORS
 
 # %% auto #0
-__all__ = ['ARM_MOTORS', 'TRAJ_SCHEMA', 'INST_PING', 'INST_READ', 'INST_WRITE', 'INST_REG_WRITE', 'INST_ACTION', 'INST_SYNC_READ',
+__all__ = ['TRAJ_SCHEMA', 'INST_PING', 'INST_READ', 'INST_WRITE', 'INST_REG_WRITE', 'INST_ACTION', 'INST_SYNC_READ',
            'INST_SYNC_WRITE', 'TICKS_PER_DEG', 'default_calibration', 'make_bus', 'Segment', 'Trajectory',
            'load_trajectory', 'TrajectoryPlayer', 'status_packet', 'Servo', 'ArmEmulator', 'ArmError', 'ArmDriver']
 
 # %% ../nbs/16_arm.ipynb #e65c68ae
-ARM_MOTORS = {"shoulder_pan": 1, "shoulder_lift": 2, "elbow_flex": 3, "wrist_flex": 4, "wrist_roll": 5}
-
 def default_calibration() -> dict:
     "Full-range calibration (offset 0, 0..4095) of each body motor: the emulated arm's, and a starting point for a real one."
     from lerobot.motors import MotorCalibration

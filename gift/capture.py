@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
-from .glove_protocol import ADC_CHANNELS, FLAG_CUE
+from .spec import ADC_CHANNELS
+from .glove_protocol import FLAG_CUE
 
 # %% auto #0
 __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'VideoSegments', 'read_segment', 'SessionWriter',

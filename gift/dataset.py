@@ -9,15 +9,13 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, sha256_file
 from .capture import Session, load_session, session_images, session_qa, glove_cue_times
+from .spec import ACTION_NAMES, FINGERS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['FINGERS', 'STATE_NAMES', 'ACTION_NAMES', 'FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'IMAGE_KEY', 'TASK',
-           'dataset_features', 'session_calibration', 'episode_arrays', 'video_encoder', 'build_dataset']
+__all__ = ['FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'IMAGE_KEY', 'TASK', 'dataset_features', 'session_calibration',
+           'episode_arrays', 'video_encoder', 'build_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
-FINGERS = ("thumb", "index", "middle", "ring", "pinky")
-STATE_NAMES = [f"flex_{f}" for f in FINGERS] + [f"force_{f}_n" for f in FINGERS] + ["imu_roll_deg", "imu_pitch_deg", "imu_yaw_deg"]
-ACTION_NAMES = [f"target_flex_{f}" for f in FINGERS]
 FORCE_DIMS, FLEX_DIMS, IMU_DIMS = slice(5, 10), slice(0, 5), slice(10, 13)
 IMAGE_KEY, TASK = "observation.images.head", "grasp and hold the cup"
 
@@ -53,7 +51,7 @@ def episode_arrays(s: Session, images: np.ndarray, cal) -> dict:
     keep = keep[(t_frames[keep] >= g["t_host"][0]) & (t_frames[keep] <= g["t_host"][-1])]
     if len(keep) < 3: raise ValueError(f"{s.folder}: fewer than 3 frames after the cue overlap the glove stream")
     tt = t_frames[keep]
-    state = np.stack([np.interp(tt, g["t_host"], sig[:, j]) for j in range(13)], 1)
+    state = np.stack([np.interp(tt, g["t_host"], sig[:, j]) for j in range(len(STATE_NAMES))], 1)
     state[:, 12] = (state[:, 12] + 180) % 360 - 180
     return dict(state=state[:-1].astype(np.float32), action=state[1:, FLEX_DIMS].astype(np.float32), images=images[keep[:-1]], t=tt[:-1])
 

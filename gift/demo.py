@@ -99,7 +99,8 @@ def stage_dataset(out: Path, cfg: DemoConfig, sessions: list) -> dict:
 def operator_anchors(dataset_root, params=None) -> list:
     "Retargeting anchors posed on the emulated robot hand at the cup (see above)."
     from gift.retarget import anchor, contact_onset_flex, default_anchors, median_hold_command
-    from gift.world import ACT_HI, ACT_LO, WorldParams
+    from gift.spec import ACT_HI, ACT_LO
+    from gift.world import WorldParams
     p = params or WorldParams()
     hold, onset = np.array(median_hold_command(dataset_root)), contact_onset_flex(dataset_root)
     base = {a.name: a for a in default_anchors()}

@@ -9,19 +9,12 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
+from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, TENDON_OF_FINGER
 
 # %% auto #0
-__all__ = ['ACTUATORS', 'FINGERS', 'TENDON_OF_FINGER', 'ACT_LO', 'ACT_HI', 'SCHEMA', 'free_space_sweep', 'motion_direction',
-           'Baseline', 'fit_baseline', 'ResidualFilter', 'contact_log', 'NewtonCal', 'fit_newtons', 'FSRRange',
-           'ForceEstimator', 'estimate_batch', 'instrument_figure', 'save_force_calibration', 'load_force_calibration',
-           'fsr_range_from_dataset', 'calibrate_force_emulated']
-
-# %% ../nbs/03_free_space_baseline.ipynb #4db5334a
-ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon", "pinky_tendon")
-FINGERS = ("thumb", "index", "middle", "ring", "pinky")
-TENDON_OF_FINGER = (2, 3, 4, 5, 6)          # the actuator whose tension is each fingertip's force
-ACT_LO = np.array([0.0, 0.0, -15.2789, 0.0, 0.0, 0.0, 0.0])
-ACT_HI = np.array([100.0, 104.125, 247.15, 288.1603, 288.1603, 288.1603, 288.1603])
+__all__ = ['SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline', 'ResidualFilter', 'contact_log',
+           'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch', 'instrument_figure',
+           'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset', 'calibrate_force_emulated']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
 def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None, flex_max: float = 1.0) -> dict:
@@ -297,7 +290,7 @@ def load_force_calibration(path, rate_hz: float = 30.0) -> ForceEstimator:
 def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:
     "Per finger, the training set's glove-force range (N)."
     st = dataset_columns(dataset_root, ["observation.state"])["observation.state"]
-    return FSRRange([float(x) for x in np.percentile(st[:, 5:10], q, axis=0)])
+    return FSRRange([float(x) for x in np.percentile(st[:, FORCE_DIMS], q, axis=0)])
 
 # %% ../nbs/03_free_space_baseline.ipynb #7454a792
 def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None, period_s: float = 4.0,

@@ -11,9 +11,10 @@ from lerobot.robots.robot import Robot
 from lerobot.cameras.utils import make_cameras_from_configs
 from lerobot.utils.errors import DeviceAlreadyConnectedError, DeviceNotConnectedError
 from .config_gift_aero_so101 import GiftAeroSO101Config
-from .hand import ACTUATORS, HandDriver, SafetyLimits
-from .arm import ARM_MOTORS
-from .dataset import ACTION_NAMES, FINGERS
+from .spec import ACTUATORS
+from .hand import HandDriver, SafetyLimits
+from .spec import ARM_MOTORS
+from .spec import ACTION_NAMES, FINGERS
 
 log = logging.getLogger(__name__)
 

@@ -10,16 +10,16 @@ import numpy as np
 from lerobot.teleoperators.teleoperator import Teleoperator
 from lerobot.utils.errors import DeviceAlreadyConnectedError, DeviceNotConnectedError
 from .config_gift_glove import GiftGloveConfig
-from .dataset import ACTION_NAMES, FINGERS, STATE_NAMES
+from .spec import ACTION_NAMES, FINGERS, FORCE_NAMES, IMU_NAMES, STATE_NAMES
 from .glove import GloveDriver, GloveError
 from .glove_calibration import GloveCalibration, calibrated_arrays, load_glove_calibration, run_calibration
 from .gift_aero_so101 import seal
 
 log = logging.getLogger(__name__)
-FORCE_NAMES, IMU_NAMES = STATE_NAMES[5:10], STATE_NAMES[10:]
+
 
 # %% auto #0
-__all__ = ['log', 'FORCE_NAMES', 'IMU_NAMES', 'TERMINAL_LEVELS_N', 'calibrate_glove_at_terminal', 'GiftGlove']
+__all__ = ['log', 'TERMINAL_LEVELS_N', 'calibrate_glove_at_terminal', 'GiftGlove']
 
 # %% ../nbs/19c_lerobot_glove.ipynb #cd982a9b
 TERMINAL_LEVELS_N = (0.5, 1.0, 2.0, 4.0, 8.0)

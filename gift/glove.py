@@ -8,8 +8,8 @@ import queue, threading, time
 from collections import Counter, deque
 from dataclasses import dataclass, field
 import numpy as np
-from .glove_protocol import (ADC_CHANNELS, C_CUE, C_IDENTIFY, C_RATE, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, IMU_AXES, IMU_LSB_DEG,
-                                 SAMPLE_DTYPE, T_ACK, T_IDENT, FrameDecoder, decode_ack, decode_ident, encode_command)
+from .spec import ADC_CHANNELS, IMU_AXES, IMU_LSB_DEG
+from .glove_protocol import C_CUE, C_IDENTIFY, C_RATE, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, SAMPLE_DTYPE, T_ACK, T_IDENT, FrameDecoder, decode_ack, decode_ident, encode_command
 
 # %% auto #0
 __all__ = ['ClockMap', 'GloveSamples', 'samples_from_frames', 'GloveError', 'GloveDriver']

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, read_json
-from .glove_protocol import ADC_MAX, FINGERS, IMU_AXES
+from .spec import ADC_MAX, FINGERS, IMU_AXES
 
 # %% auto #0
 __all__ = ['MODELS', 'MAX_POSE_IQR', 'MIN_FLEX_SPAN', 'SCHEMA', 'VERSION', 'FLEX_COLUMNS', 'FORCE_COLUMNS', 'IMU_COLUMNS',

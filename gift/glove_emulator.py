@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .ptylink import close_pty_link, open_pty_link
-from .glove_protocol import (ADC_MAX, C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE,
-                                 FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample, imu_to_raw)
+from .spec import ADC_MAX
+from .glove_protocol import C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample, imu_to_raw
 
 # %% auto #0
 __all__ = ['HandState', 'PosedHand', 'GraspCycle', 'FSRModel', 'GloveSensors', 'GloveFaults', 'GloveEmulator', 'VirtualScale']

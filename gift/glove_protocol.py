@@ -7,13 +7,14 @@ from __future__ import annotations
 import binascii, struct
 from collections import Counter
 import numpy as np
+from .spec import ADC_CHANNELS, ADC_MAX, FINGERS, IMU_AXES, IMU_LSB_DEG
 
 # %% auto #0
 __all__ = ['SYNC', 'PROTOCOL_VERSION', 'T_SAMPLE', 'T_IDENT', 'T_ACK', 'C_CUE', 'C_RATE', 'C_IDENTIFY', 'FLAG_CUE',
-           'FLAG_IMU_STALE', 'FLAG_ADC_SAT', 'ACK_OK', 'ACK_BAD_ARG', 'ACK_UNKNOWN', 'FINGERS', 'ADC_CHANNELS',
-           'IMU_AXES', 'ADC_MAX', 'IMU_LSB_DEG', 'PAYLOAD_SIZES', 'SAMPLE_FRAME_SIZE', 'SAMPLE_DTYPE', 'FAULT_KINDS',
-           'crc16', 'encode_frame', 'encode_sample', 'encode_ident', 'encode_ack', 'encode_command', 'imu_to_raw',
-           'FrameDecoder', 'decode_ident', 'decode_ack', 'decode_command', 'frame_test_vectors']
+           'FLAG_IMU_STALE', 'FLAG_ADC_SAT', 'ACK_OK', 'ACK_BAD_ARG', 'ACK_UNKNOWN', 'PAYLOAD_SIZES',
+           'SAMPLE_FRAME_SIZE', 'SAMPLE_DTYPE', 'FAULT_KINDS', 'crc16', 'encode_frame', 'encode_sample', 'encode_ident',
+           'encode_ack', 'encode_command', 'imu_to_raw', 'FrameDecoder', 'decode_ident', 'decode_ack', 'decode_command',
+           'frame_test_vectors']
 
 # %% ../nbs/10_glove_protocol.ipynb #afeb55ab
 SYNC = b"\xa5\x5a"
@@ -22,11 +23,6 @@ T_SAMPLE, T_IDENT, T_ACK = 0x01, 0x02, 0x03
 C_CUE, C_RATE, C_IDENTIFY = 0x10, 0x11, 0x12
 FLAG_CUE, FLAG_IMU_STALE, FLAG_ADC_SAT = 0x1, 0x2, 0x4
 ACK_OK, ACK_BAD_ARG, ACK_UNKNOWN = 0, 1, 2
-FINGERS = ("thumb", "index", "middle", "ring", "pinky")
-ADC_CHANNELS = tuple(f"flex_{f}" for f in FINGERS) + tuple(f"fsr_{f}" for f in FINGERS)
-IMU_AXES = ("roll", "pitch", "yaw")
-ADC_MAX = 4095
-IMU_LSB_DEG = 180 / 32768
 
 _HEAD = struct.Struct("<2sBBH")
 _SAMPLE = struct.Struct("<IQ10H3hH")

@@ -8,18 +8,10 @@ import contextlib, io, threading, time
 from collections import deque
 from dataclasses import dataclass, field
 import numpy as np
+from .spec import ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN
 
 # %% auto #0
-__all__ = ['ACTUATORS', 'SERVO_BASELINES', 'TENSION_SIGN', 'SafetyLimits', 'limit_violations', 'HandReading', 'HandError',
-           'HandDriver', 'TelemetryLoop']
-
-# %% ../nbs/15_hand_driver.ipynb #fd96461b
-ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon", "pinky_tendon")
-SERVO_BASELINES = {   # firmware v0.1.0 Homing.cpp: (grasp_count, extend_count, direction) per channel
-    "right": ((910, 2048, -1), (2048, 3231, 1), (4095, 1115, -1), (0, 3278, 1), (0, 3278, 1), (0, 3278, 1), (0, 3278, 1)),
-    "left": ((3186, 2048, 1), (2048, 865, -1), (0, 2980, 1), (4095, 817, -1), (4095, 817, -1), (4095, 817, -1), (4095, 817, -1)),
-}
-TENSION_SIGN = {side: np.array([1 if e > g else -1 for g, e, _ in b]) for side, b in SERVO_BASELINES.items()}
+__all__ = ['SafetyLimits', 'limit_violations', 'HandReading', 'HandError', 'HandDriver', 'TelemetryLoop']
 
 # %% ../nbs/15_hand_driver.ipynb #36520f5c
 @dataclass
@@ -33,7 +25,7 @@ class SafetyLimits:
     frozen_reads: int = 15
 
     @property
-    def cap_ma(self) -> np.ndarray: return np.array(self.torque_cap_raw) * 6.5          # the current each servo's torque cap holds it to
+    def cap_ma(self) -> np.ndarray: return np.array(self.torque_cap_raw) * CURRENT_LSB_MA          # the current each servo's torque cap holds it to
     @property
     def max_current_ma(self) -> np.ndarray: return self.cap_ma * self.max_current_fraction
 

@@ -7,23 +7,22 @@ from __future__ import annotations
 import os, select, struct, sys, tempfile, threading, time
 from pathlib import Path
 import numpy as np
-from .world import ACT_HI, ACT_LO, World
+from .spec import ACT_HI, ACT_LO
+from .world import World
 from .ptylink import close_pty_link, open_pty_link
 
 # %% auto #0
 __all__ = ['HOMING', 'SET_ID', 'TRIM', 'CTRL_POS', 'CTRL_TOR', 'GET_ALL', 'GET_POS', 'GET_VEL', 'GET_CURR', 'GET_TEMP', 'SET_SPE',
-           'SET_TOR', 'RIGHT_HAND_SERVOS', 'CURRENT_SIGN', 'BOOT_TEXT', 'LSB_MA', 'RPM_LSB', 'frame', 'telemetry_words',
-           'HandEmulator']
+           'SET_TOR', 'RIGHT_HAND_SERVOS', 'CURRENT_SIGN', 'BOOT_TEXT', 'frame', 'telemetry_words', 'HandEmulator']
 
 # %% ../nbs/14_hand_emulator.ipynb #eb2a32a8
 HOMING, SET_ID, TRIM, CTRL_POS, CTRL_TOR, GET_ALL, GET_POS, GET_VEL, GET_CURR, GET_TEMP, SET_SPE, SET_TOR = (
     0x01, 0x02, 0x03, 0x11, 0x12, 0x21, 0x22, 0x23, 0x24, 0x25, 0x31, 0x32)
-from .hand import SERVO_BASELINES, TENSION_SIGN
+from .spec import CURRENT_LSB_MA as LSB_MA, SERVO_BASELINES, SPEED_LSB_RPM as RPM_LSB, TENSION_SIGN
 RIGHT_HAND_SERVOS = SERVO_BASELINES["right"]              # (grasp, extend, dir), firmware Homing.cpp
 CURRENT_SIGN = TENSION_SIGN["right"]                      # raw register sign of tendon tension, right hand
 BOOT_TEXT = ("[BOOT] Hand Type: RIGHT_HAND\r\n[Init] Pinging servos...\r\n" + "".join(f"  ID {i}: OK\r\n" for i in range(7))
              + "".join(f"Servo {i} dir={d}\r\n" for i, (_, _, d) in enumerate(RIGHT_HAND_SERVOS)))
-LSB_MA, RPM_LSB = 6.5, 0.732
 
 def frame(op: int, words=()) -> bytes:
     w = list(words) + [0] * (7 - len(words))

@@ -8,7 +8,8 @@ import threading, time
 from pathlib import Path
 import tempfile
 import numpy as np
-from .world import ACT_HI, ACT_LO, World, WorldParams
+from .spec import ACT_HI, ACT_LO
+from .world import World, WorldParams
 from .glove_emulator import GloveEmulator, PosedHand
 from .hand_emulator import HandEmulator
 from .arm import ArmEmulator, load_trajectory

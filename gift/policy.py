@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
+from .spec import FORCE_DIMS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['VARIANTS', 'MASKED_DIMS', 'FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'TrainConfig', 'fsr_baselines', 'preprocess_state',
@@ -19,7 +20,7 @@ __all__ = ['VARIANTS', 'MASKED_DIMS', 'FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'Tr
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
-MASKED_DIMS = {"with_force": (), "without_force": tuple(range(5, 10)), "vision_only": tuple(range(13))}
+MASKED_DIMS = {"with_force": (), "without_force": tuple(range(13))[FORCE_DIMS], "vision_only": tuple(range(len(STATE_NAMES)))}
 FORCE_DIMS, FLEX_DIMS, IMU_DIMS = slice(5, 10), slice(0, 5), slice(10, 13)
 
 @dataclass

@@ -8,6 +8,7 @@ import dataclasses, datetime as dt, json
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 from .files import FileProblem, atomic_write, canonical_json, read_json, require_number, sha256_bytes
+from .spec import FINGERS
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol', 'freeze_protocol', 'load_protocol',
@@ -76,7 +77,6 @@ _NUMBERS = dict(alpha=(0, 1), fisher_alpha=(0, 1), min_difference_pp=(0, 100), c
                 stale_frame_max_fraction=(0, 1), lift_force_n=(0, 100), lift_hold_s=(0, 600), lift_timeout_s=(0, 3600),
                 probe_max_shift_px=(0, 1000), probe_max_pose_error_deg=(0, 180))
 _INTS = dict(rollouts_per_policy=(1, 10_000), probe_every=(1, 10_000), vision_only_rollouts=(0, 10_000), control_every=(2, 10_000))
-_FINGERS = ("thumb", "index", "middle", "ring", "pinky")
 
 def save_protocol(p: Protocol, path) -> Path:
     d = {"schema": SCHEMA, "version": VERSION, "sha256": protocol_hash(p), **protocol_dict(p)}
@@ -103,7 +103,7 @@ def _check_fields(d, path):
     if d.get("alternative", "less") not in ("less", "greater"): raise FileProblem(path, f"{d['alternative']!r} is not 'less' or 'greater'", "state the pre-registered direction", "alternative")
     if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"): raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
     gf = d.get("grip_fingers", ["thumb", "index"])
-    if not isinstance(gf, list) or not gf or any(f not in _FINGERS for f in gf): raise FileProblem(path, f"{gf!r} is not a list of fingers from {_FINGERS}", "list the grip pair, e.g. [\"thumb\", \"index\"]", "grip_fingers")
+    if not isinstance(gf, list) or not gf or any(f not in FINGERS for f in gf): raise FileProblem(path, f"{gf!r} is not a list of fingers from {FINGERS}", "list the grip pair, e.g. [\"thumb\", \"index\"]", "grip_fingers")
     hp = d.get("hold_phases", ["lift", "settle"])
     if not isinstance(hp, list) or not hp or not all(isinstance(x, str) for x in hp): raise FileProblem(path, f"{hp!r} is not a list of phase names", "list the hold phases, e.g. [\"lift\", \"settle\"]", "hold_phases")
     if not isinstance(d.get("checkpoints", {}), dict): raise FileProblem(path, "expected an object policy -> checkpoint path", "correct the value", "checkpoints")

@@ -9,21 +9,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
+from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, OUTPUTS_OF_FINGER, THUMB_JOINT_HI
 
 # %% auto #0
-__all__ = ['ACTUATORS', 'FINGERS', 'OUTPUTS_OF_FINGER', 'ACT_LO', 'ACT_HI', 'THUMB_JOINT_HI', 'SCHEMA', 'thumb_joints',
-           'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'RetargetError', 'validate_anchors', 'Retargeter',
-           'default_anchors', 'median_hold_command', 'contact_onset_flex', 'save_retarget', 'load_retarget',
-           'RetargetPanel']
+__all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'RetargetError',
+           'validate_anchors', 'Retargeter', 'default_anchors', 'median_hold_command', 'contact_onset_flex',
+           'save_retarget', 'load_retarget', 'RetargetPanel']
 
 # %% ../nbs/02_retarget_fit.ipynb #89a822ef
-ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon", "pinky_tendon")
-FINGERS = ("thumb", "index", "middle", "ring", "pinky")
-OUTPUTS_OF_FINGER = {0: (0, 1, 2), 1: (3,), 2: (4,), 3: (5,), 4: (6,)}
-ACT_LO = np.array([0.0, 0.0, -15.2789, 0.0, 0.0, 0.0, 0.0])
-ACT_HI = np.array([100.0, 104.125, 247.15, 288.1603, 288.1603, 288.1603, 288.1603])
-THUMB_JOINT_HI = (100.0, 55.0, 90.0)        # cmc_abd, cmc_flex, mcp (= ip)
-
 def thumb_joints(abd_act, cmc_flex_act, tendon_act) -> tuple:
     "The SDK's inverse thumb model (ActuationsToJointsModelCompact), in degrees."
     abd = abd_act

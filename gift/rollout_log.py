@@ -9,15 +9,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, fsync_dir
+from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'FINGERS', 'ACTUATORS', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'is_success',
-           'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog', 'read_rollout_log']
+__all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'is_success', 'is_grasp', 'log_name',
+           'RolloutLogWriter', 'RolloutLog', 'read_rollout_log']
 
 # %% ../nbs/05b_rollout_log.ipynb #f77b908a
 SCHEMA, VERSION = "gift.rollout_log", 1
-FINGERS = ("thumb", "index", "middle", "ring", "pinky")
-ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon", "pinky_tendon")
 PHASES = ("approach", "grasp", "lift", "settle")
 STATUSES = ("completed", "estop", "watchdog", "limit", "crashed")
 OUTCOMES = ("no_grasp", "grasped", "crushed", "dropped", "held")

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, sha256_file
 from .protocol import Protocol, Slot, freeze_protocol, load_protocol, protocol_hash, schedule
-from .rollout_log import FINGERS, OUTCOMES, RolloutLogWriter, read_rollout_log, _NAME
+from .spec import FINGERS
+from .rollout_log import OUTCOMES, RolloutLogWriter, read_rollout_log, _NAME
 
 # %% auto #0
 __all__ = ['artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'Rig', 'realtime_rig', 'LiftTrigger',

@@ -11,7 +11,8 @@ from scipy import stats as sps
 from . import __version__
 from .files import FileProblem, atomic_write
 from .protocol import Protocol, load_protocol, protocol_hash, schedule
-from .rollout_log import FINGERS, OUTCOMES, RolloutLog, is_grasp, is_success, read_rollout_log, _NAME
+from .spec import FINGERS
+from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, read_rollout_log, _NAME
 
 # %% auto #0
 __all__ = ['ROW_COLUMNS', 'SUMMARY_COLUMNS', 'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction',

@@ -8,8 +8,8 @@ import threading, time
 from dataclasses import dataclass
 from pathlib import Path
 import numpy as np
-from .dataset import ACTION_NAMES, FINGERS
-from .gift_glove import FORCE_NAMES
+from .spec import ACTION_NAMES, FINGERS
+from .spec import FORCE_NAMES
 from .gift_aero_so101 import FORCE_KEYS
 
 # %% auto #0

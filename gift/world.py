@@ -7,17 +7,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, asdict
 import numpy as np
+from .spec import ACT_HI, ACT_LO, ACTUATORS, ARM_JOINTS, CURRENT_LSB_MA, FINGER_OF_ACTUATOR
 
 # %% auto #0
-__all__ = ['ACTUATORS', 'ACT_LO', 'ACT_HI', 'FINGER_OF_ACTUATOR', 'ARM_JOINTS', 'WorldParams', 'Cup', 'new_cup', 'RobotHand',
-           'grip_pair_n', 'update_cup', 'Arm', 'HumanDemonstrator', 'World', 'FingertipScale', 'fingertip_scale']
+__all__ = ['WorldParams', 'Cup', 'new_cup', 'RobotHand', 'grip_pair_n', 'update_cup', 'Arm', 'HumanDemonstrator', 'World',
+           'FingertipScale', 'fingertip_scale']
 
 # %% ../nbs/13_world.ipynb #bc473795
-ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon", "pinky_tendon")
-ACT_LO = np.array([0.0, 0.0, -15.2789, 0.0, 0.0, 0.0, 0.0])           # deg, aero_hand_constants
-ACT_HI = np.array([100.0, 104.125, 247.15, 288.1603, 288.1603, 288.1603, 288.1603])
-FINGER_OF_ACTUATOR = (None, None, 0, 1, 2, 3, 4)                         # which fingertip each tendon loads (thumb=0 ... pinky=4)
-
 @dataclass
 class WorldParams:
     "Every parameter of the simulated lab (units in the names)."
@@ -34,7 +30,7 @@ class WorldParams:
     friction_ma: tuple = (40, 60, 80, 60, 60, 60, 60)                  # Coulomb term, sign of motion
     current_noise_ma: float = 20.0                                      # per-sample sd (2-7 raw units on the real hand)
     session_drift_ma: float = 25.0                                      # sd of a slow per-session offset per actuator
-    current_lsb_ma: float = 6.5                                         # the firmware's unit
+    current_lsb_ma: float = CURRENT_LSB_MA                              # the firmware's unit
     # contact: fingertip force (N) -> tendon load (mA); force from cup penetration
     newton_to_ma: tuple = (0, 0, 240, 260, 260, 260, 260)
     cup_stiffness_n_per_u: float = 55.0                                 # compliant plastic cup: N per unit of normalised closure past contact
@@ -162,8 +158,6 @@ def update_cup(cup: Cup, hand: RobotHand, p: WorldParams, dt: float, lifting: bo
     cup.lifted = lifting and not cup.dropped
 
 # %% ../nbs/13_world.ipynb #dd76ec67
-ARM_JOINTS = ("shoulder_pan", "shoulder_lift", "elbow_flex", "wrist_flex", "wrist_roll")
-
 class Arm:
     "Five position servos (deg) tracking their goals at a speed limit."
     def __init__(self, max_speed_dps=90.0):

@@ -106,7 +106,7 @@ def test_hand_boot_text_and_misaligned_frames(lab):
 def test_hand_frozen_servo_stops_safely(lab):
     from gift.hand import HandError
     lab_, hand, _ = lab
-    from gift.world import ACT_HI, ACT_LO
+    from gift.spec import ACT_HI, ACT_LO
     hand.command(ACT_LO + 0.5 * (ACT_HI - ACT_LO)); lab_.advance(0.5)
     lab_.hand.freeze_servo(4)
     with pytest.raises(HandError, match="telemetry frozen"):

@@ -3,7 +3,7 @@ import numpy as np
 from gift.lab import Lab
 from gift.hand import HandDriver
 from gift.arm import ArmDriver, TrajectoryPlayer
-from gift.world import ACT_HI, ACT_LO
+from gift.spec import ACT_HI, ACT_LO
 
 def run(seed, late_at=()):
     lab = Lab(seed=seed).start(); lab.world.new_trial()

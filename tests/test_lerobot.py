@@ -46,7 +46,7 @@ def test_lerobot_teleoperate(lab):
 
 def test_lerobot_record_then_load(lab):
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
-    from gift.dataset import ACTION_NAMES
+    from gift.spec import ACTION_NAMES
     root = lab["dir"] / "recorded"
     r = lerobot("lerobot-record", *device_args(lab), "--dataset.repo_id=local/gift_teleop", f"--dataset.root={root}", "--dataset.no_stamp=true",
                 "--dataset.num_episodes=1", "--dataset.episode_time_s=7", "--dataset.reset_time_s=0", "--dataset.fps=30",
