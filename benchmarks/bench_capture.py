@@ -13,9 +13,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--seconds", type=float)
     ap.add_argument("--json"); a = ap.parse_args(argv)
     seconds = a.seconds or (4.0 if a.quick else 600.0)
-    from gift.glove_emulator import GloveEmulator, GraspCycle
+    from gift.sim.glove_emulator import GloveEmulator, GraspCycle
     from gift.glove import GloveDriver
-    from gift.camera import Scene, SimCamera
+    from gift.sim.camera import Scene, SimCamera
     from gift.capture import CaptureSession, load_session
     emu = GloveEmulator(hand=GraspCycle(0), seed=0, rate_hz=500, realtime=True).start()
     drv = GloveDriver(emu.port).connect()

@@ -14,7 +14,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--json"); a = ap.parse_args(argv)
     n = 120 if a.quick else 3000
     import torch
-    from gift.lab import Lab
+    from gift.sim.lab import Lab
     from gift.hand import HandDriver
     from gift.arm import ArmDriver, TrajectoryPlayer
     from gift.retarget import Retargeter, default_anchors

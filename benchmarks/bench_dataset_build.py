@@ -12,9 +12,10 @@ def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--paper", action="store_true"); ap.add_argument("--json")
     a = ap.parse_args(argv)
     n, secs = (2, 4.0) if a.quick else (73, 38150 / 73 / 30 + 0.05) if a.paper else (6, 10.0)
-    from gift.capture import capture_emulated, load_session, session_images
+    from gift.sim.operator import capture_emulated
+    from gift.capture import load_session, session_images
     from gift.dataset import build_dataset, episode_arrays, session_calibration, dataset_features, video_encoder, IMAGE_KEY, TASK
-    from gift.glove_calibration import calibrate_glove_emulated
+    from gift.sim.operator import calibrate_glove_emulated
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
     d = Path(tempfile.mkdtemp(prefix="gift-bench-ds-"))
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)

@@ -12,9 +12,9 @@ import numpy as np
 
 def paper_checkpoint(d: Path):
     "A paper-size ACT checkpoint (untrained weights: the cost is the same) in the kit's format, on a 1-episode dataset."
-    from gift.capture import capture_emulated
+    from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
-    from gift.glove_calibration import calibrate_glove_emulated
+    from gift.sim.operator import calibrate_glove_emulated
     from gift.policy import TrainConfig, train
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=4.0, calibration_path=cal)], d / "ds", progress=False)

@@ -10,9 +10,9 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")
 def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--json"); a = ap.parse_args(argv)
     n = 5 if a.quick else 20
-    from gift.capture import capture_emulated
+    from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
-    from gift.glove_calibration import calibrate_glove_emulated
+    from gift.sim.operator import calibrate_glove_emulated
     from gift.policy import TrainConfig, train, act_config, TrainingSet
     from lerobot.configs.default import DatasetConfig
     from lerobot.configs.train import TrainPipelineConfig

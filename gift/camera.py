@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 # %% auto #0
-__all__ = ['LED_ROI', 'Frame', 'CameraError', 'Camera', 'FrameGrabber', 'Scene', 'render_scene', 'SimCamera', 'FrameServer']
+__all__ = ['LED_ROI', 'Frame', 'CameraError', 'Camera', 'FrameGrabber']
 
 # %% ../nbs/17_camera.ipynb #62e70144
 @dataclass
@@ -59,121 +59,5 @@ class FrameGrabber:
         return f, (time.monotonic() - f.t) if f else float("inf")
     def stop(self): self._stop.set(); self._thread.join(timeout=2)
 
-# %% ../nbs/17_camera.ipynb #d5dcdd75
-@dataclass
-class Scene:
-    closure: np.ndarray              # 5 fingers, 0 open .. 1 closed
-    hand_height: float               # 0 = at the cup, 1 = far above (approach start), negative = lifted
-    cup_shift: float = 0.0           # cup position offset along the closing direction (normalised)
-    cup_size: float = 1.0
-    cup_lifted: float = 0.0          # how far the cup has been lifted with the hand (0 on the table)
-    cup_state: str = "intact"        # intact, crushed, dropped
-    lighting: float = 1.0
-    led: bool = False
-
-LED_ROI = (slice(2, 10), slice(2, 10))    # where the glove's cue LED shows (rows, cols at 96 x 128)
-
-def _disc(img, cy, cx, r, colour):
-    h, w, _ = img.shape
-    y, x = np.ogrid[:h, :w]
-    img[(y - cy) ** 2 + (x - cx) ** 2 <= r * r] = colour
-
-def _fiducial(img, r0, c0, n):
-    "A 2 x 2 checker target taped to the wall: static texture for the alignment probe."
-    for i in range(2):
-        for j in range(2): img[r0 + i * n:r0 + (i + 1) * n, c0 + j * n:c0 + (j + 1) * n] = (30, 30, 30) if (i + j) % 2 == 0 else (240, 240, 240)
-
-def render_scene(s: Scene, size=(96, 128), rng=None) -> np.ndarray:
-    "Draw the scene as an RGB uint8 image."
-    h, w = size; k = h / 96
-    img = np.empty((h, w, 3), np.float32); img[:] = (150, 140, 120)                       # wall
-    img[int(60 * k):] = (110, 90, 70)                                                       # table
-    n = max(2, int(5 * k))
-    for c0 in (int(22 * k), w - int(22 * k) - 2 * n): _fiducial(img, int(4 * k), c0, n)
-    cx, cy = w / 2 + 18 * s.cup_shift * k, (60 - 14 * s.cup_lifted) * k
-    cw, ch = 11 * s.cup_size * k, 22 * s.cup_size * k
-    if s.cup_state == "dropped": cy = 60 * k
-    squash = 0.6 if s.cup_state == "crushed" else 1.0
-    img[int(cy - ch):int(cy), int(cx - cw * squash):int(cx + cw * squash)] = (235, 235, 240)   # the cup
-    hy = (36 - 30 * max(0.0, s.hand_height) - 20 * max(0.0, -s.hand_height)) * k                  # above the cup, or lifted
-    img[max(0, int(hy - 10 * k)):max(0, int(hy)), int(w / 2 - 16 * k):int(w / 2 + 16 * k)] = (60, 70, 90)   # back of the hand
-    for i, c in enumerate(np.clip(s.closure, 0, 1)):
-        x0 = w / 2 + (-12 + 6 * i) * k
-        length, bend = 16 * k, 0.2 + 1.2 * c
-        for t in np.linspace(0, 1, 8):
-            y = hy + t * length * np.cos(bend * t); x = x0 + (1 if i else -1) * t * length * 0.5 * np.sin(bend * t)
-            _disc(img, y, x, 1.6 * k, (70, 80, 100))
-    if s.led: img[LED_ROI] = (255, 40, 40)
-    img *= s.lighting
-    if rng is not None: img += rng.normal(0, 3, img.shape)
-    return np.clip(img, 0, 255).astype(np.uint8)
-
-# %% ../nbs/17_camera.ipynb #5c224e28
-class SimCamera:
-    "A simulated head camera: scene_fn() -> Scene, rendered at `fps` on simulated or wall-clock time."
-    def __init__(self, scene_fn, fps: float = 30.0, size=(96, 128), seed: int = 0, clock=None):
-        self.scene_fn, self.fps, self.size, self.rng = scene_fn, fps, size, np.random.default_rng(seed)
-        self.clock = clock or time.monotonic
-        self.index, self.t0 = 0, None
-        self.offset_px = (0, 0)                                         # (rows, cols): the camera knocked out of place
-
-    def _render(self, t):
-        img = render_scene(self.scene_fn(), self.size, self.rng)
-        if any(self.offset_px): img = np.roll(img, self.offset_px, axis=(0, 1))
-        f = Frame(img, t, self.index); self.index += 1
-        return f
-
-    def frames_until(self, t: float) -> list[Frame]:
-        "Every frame due at or before simulated time t (lockstep)."
-        out = []
-        while self.index / self.fps <= t + 1e-9: out.append(self._render(self.index / self.fps))
-        return out
-
-    def read(self) -> Frame:
-        "The next frame on wall-clock time (blocks until it is due)."
-        if self.t0 is None: self.t0 = self.clock()
-        due = self.t0 + self.index / self.fps
-        time.sleep(max(0.0, due - self.clock()))
-        return self._render(self.clock())
-
-    def close(self): pass
-
-# %% ../nbs/17_camera.ipynb #e7b25641
-class FrameServer:
-    "Publish a camera's frames on a ZMQ PUB socket in LeRobot's image-server format (wall-clock time)."
-    def __init__(self, read_frame, name: str = "head", port: int = 0, fps: float = 30.0, quality: int = 90):
-        import zmq
-        self.read_frame, self.name, self.fps, self.quality = read_frame, name, fps, quality
-        self.ctx = zmq.Context(); self.sock = self.ctx.socket(zmq.PUB)
-        self.sock.setsockopt(zmq.SNDHWM, 20); self.sock.setsockopt(zmq.LINGER, 0)
-        if port: self.sock.bind(f"tcp://127.0.0.1:{port}")
-        self.port = port or self.sock.bind_to_random_port("tcp://127.0.0.1")
-        self.sent, self._stop, self._thread = 0, threading.Event(), None
-
-    @property
-    def address(self) -> str: return f"tcp://127.0.0.1:{self.port}"
-
-    def message(self, img: np.ndarray, t: float) -> str:
-        "One frame as LeRobot's image server sends it: the RGB array JPEG-encoded as it is (its ZMQ camera expects exactly that)."
-        import base64, json, cv2
-        ok, buf = cv2.imencode(".jpg", img, [int(cv2.IMWRITE_JPEG_QUALITY), self.quality])
-        return json.dumps({"timestamps": {self.name: t}, "images": {self.name: base64.b64encode(buf).decode()}})
-
-    def start(self):
-        self._thread = threading.Thread(target=self._run, daemon=True, name="frame-server"); self._thread.start()
-        return self
-
-    def _run(self):
-        import zmq
-        t0 = time.monotonic()
-        while not self._stop.is_set():
-            img = self.read_frame()
-            try: self.sock.send_string(self.message(img, time.time()), zmq.NOBLOCK); self.sent += 1
-            except zmq.Again: pass                                      # nobody reading fast enough: drop, as the image server does
-            except zmq.ZMQError: return                                 # closed
-            self._stop.wait(max(0.0, t0 + (self.sent + 1) / self.fps - time.monotonic()))
-
-    def close(self):
-        self._stop.set()
-        if self._thread: self._thread.join(timeout=2)
-        self.sock.close(); self.ctx.term()
+# %% ../nbs/17_camera.ipynb #4f99e89a
+LED_ROI = (slice(2, 10), slice(2, 10))

@@ -16,8 +16,7 @@ from .glove_protocol import FLAG_CUE
 # %% auto #0
 __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'VideoSegments', 'read_segment', 'SessionWriter',
            'CaptureSession', 'Session', 'refit_host_times', 'load_session', 'session_images', 'recover_session',
-           'glove_cue_times', 'video_cue_times', 'session_qa', 'qa_table', 'qa_figure', 'lockstep_glove',
-           'human_scene_fn', 'capture_emulated', 'CapturePanel']
+           'glove_cue_times', 'video_cue_times', 'session_qa', 'qa_table', 'qa_figure', 'CapturePanel']
 
 # %% ../nbs/01_capture.ipynb #1ad6231c
 SESSION_SCHEMA = "gift.capture_session"
@@ -321,47 +320,6 @@ def qa_figure(s: Session, calibration=None, path=None):
     if len(t) > 1: ax2.hist(np.diff(t) * 1000, bins=50); ax2.set_xlabel("glove inter-sample interval (ms)")
     if path: fig.savefig(path, dpi=120)
     return fig
-
-# %% ../nbs/01_capture.ipynb #bc7204bf
-def lockstep_glove(emu, driver, timeout: float = 5.0):
-    "An advance(seconds) for CaptureSession: emit, then wait until the driver has everything."
-    def advance(seconds):
-        emu.advance(seconds)
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            if emu.pending_bytes() == 0 and driver.decoder.last_seq is not None and driver.decoder.last_seq >= emu.seq - 1: return
-            time.sleep(0.0005)
-        raise TimeoutError(f"the glove's samples did not arrive within {timeout} s (faults: {driver.faults})")
-    return advance
-
-def human_scene_fn(demo, emu):
-    "The head camera's scene on the glove side: the demonstrator's hand reaching for, closing on and lifting the cup, and the glove's LED."
-    from gift.camera import Scene
-    def scene():
-        t = emu.t_sim
-        height = demo.height(t)
-        shift = float(demo.contact[1] - demo.p.human_contact_closure) / 0.1
-        return Scene(demo.c.copy(), height, shift, 1.0, max(0.0, -height), "intact", 1.0, t < emu.cue_until)
-    return scene
-
-def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_path=None, target_n: float = 1.2, end_cue: bool = False,
-                     camera_size=(96, 128), params=None, glove_seed: int = 0):
-    "Record one emulated demonstration session into `folder`; returns the folder. `seed`: the session (person, cup, noise); `glove_seed`: the glove unit."
-    from gift.world import HumanDemonstrator, WorldParams
-    from gift.glove_emulator import GloveEmulator
-    from gift.glove import GloveDriver
-    from gift.camera import SimCamera
-    p = params or WorldParams(seed=seed)
-    demo = HumanDemonstrator(p, np.random.default_rng(seed), target_n=target_n, reach_s=1.0)
-    emu = GloveEmulator(hand=demo, seed=seed, unit_seed=glove_seed, realtime=False).start()   # the glove calibrate_glove_emulated(seed=glove_seed) calibrated
-    drv = GloveDriver(emu.port, clock=lambda: emu.t_sim).connect()
-    cam = SimCamera(human_scene_fn(demo, emu), size=camera_size, seed=seed)
-    try:
-        cs = CaptureSession(folder, drv, lambda: cam.frames_until(emu.t_sim), calibration_path, operator="emulated",
-                            clock=lambda: emu.t_sim, advance=lockstep_glove(emu, drv))
-        cs.start(); cs.record(seconds); return cs.stop(end_cue=end_cue)
-    finally:
-        drv.close(); emu.close()
 
 # %% ../nbs/01_capture.ipynb #7d26b655
 class CapturePanel:

@@ -233,7 +233,7 @@ def _ask_label(r):
         print(f"  {o!r} is not one of {OUTCOMES}")
 
 def _emulated_rig(args, p, stack):
-    from gift.lab import Lab, lab_rig
+    from gift.sim.lab import Lab, lab_rig
     from gift.hand import HandDriver
     from gift.arm import ArmDriver
     from gift.rollouts import artefact_path, checkpoint_image_shape
@@ -263,7 +263,7 @@ def cmd_rollout_run(args) -> int:
     with contextlib.ExitStack() as stack:
         if args.emulated:
             rig, lab = _emulated_rig(args, p, stack)
-            from gift.lab import physics_outcome
+            from gift.sim.lab import physics_outcome
             labeller = (lambda r: physics_outcome(lab.world)) if args.label != "ask" else _ask_label
         else:
             rig = _hardware_rig(args, p, stack); labeller = _ask_label
@@ -303,23 +303,23 @@ def cmd_bench(args) -> int:
 def _start_emulator(args):
     "The emulator(s) for `gift emulate DEVICE`, started on wall-clock time, and their name=path lines."
     if args.device == "glove":
-        from gift.glove_emulator import GloveEmulator, GraspCycle
+        from gift.sim.glove_emulator import GloveEmulator, GraspCycle
         e = GloveEmulator(hand=GraspCycle(args.seed), seed=args.seed, rate_hz=args.rate, realtime=True).start()
         return e, [("glove", e.port)], None
-    from gift.world import World, WorldParams
+    from gift.sim.world import World, WorldParams
     if args.device == "hand":
-        from gift.hand_emulator import HandEmulator
+        from gift.sim.hand_emulator import HandEmulator
         w = World(WorldParams(seed=args.seed))
         if args.cup: w.new_trial()
         e = HandEmulator(w, realtime=True).start()
         return e, [("hand", e.port)], None
     if args.device == "arm":
-        from gift.arm import ArmEmulator
+        from gift.sim.arm_emulator import ArmEmulator
         e = ArmEmulator(World(WorldParams(seed=args.seed)), realtime=True).start()
         return e, [("arm", e.port)], None
-    from gift.lab import Lab
-    from gift.glove_emulator import GraspCycle
-    from gift.camera import FrameServer
+    from gift.sim.lab import Lab
+    from gift.sim.glove_emulator import GraspCycle
+    from gift.sim.camera import FrameServer
     lab = Lab(seed=args.seed, realtime=True, glove_hand=GraspCycle(args.seed)).start(); lab.world.new_trial()
     lab.frame_server = FrameServer(lambda: lab.camera._render(lab.world.t).image, port=args.camera_port).start()
     return lab, list(lab.ports.items()) + [("camera", str(lab.dir / "camera.png")), ("camera_stream", lab.frame_server.address)], lab
@@ -347,10 +347,10 @@ def cmd_emulate(args) -> int:
 
 # %% ../nbs/09_cli.ipynb #22abe501
 def _teleop_devices(args, stack):
-    from gift.config_gift_aero_so101 import GiftAeroSO101Config
-    from gift.config_gift_glove import GiftGloveConfig
-    from gift.gift_aero_so101 import GiftAeroSO101
-    from gift.gift_glove import GiftGlove
+    from gift.lerobot.config_gift_aero_so101 import GiftAeroSO101Config
+    from gift.lerobot.config_gift_glove import GiftGloveConfig
+    from gift.lerobot.gift_aero_so101 import GiftAeroSO101
+    from gift.lerobot.gift_glove import GiftGlove
     need = {"--glove": args.glove, "--hand": args.hand, "--arm": args.arm, "--glove-calibration": args.glove_calibration,
             "--retarget": args.retarget, "--force-calibration": args.force_calibration}
     missing = [k for k, v in need.items() if not v]
@@ -364,7 +364,8 @@ def _teleop_devices(args, stack):
 
 def cmd_teleop(args) -> int:
     import contextlib, tempfile, threading, signal
-    from gift.teleop import emulated_kit, emulated_teleop, format_step, summary, teleoperate
+    from gift.sim.operator import emulated_kit, emulated_teleop
+    from gift.lerobot.teleop import format_step, summary, teleoperate
     stop, last = threading.Event(), [0.0]
     def show(s):
         if s.t - last[0] >= args.print_every: last[0] = s.t; print(format_step(s), flush=True)

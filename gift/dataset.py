@@ -9,14 +9,12 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, sha256_file
 from .capture import Session, load_session, session_images, session_qa, glove_cue_times
-from .spec import ACTION_NAMES, FINGERS, STATE_NAMES
+from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'IMAGE_KEY', 'TASK', 'dataset_features', 'session_calibration',
-           'episode_arrays', 'video_encoder', 'build_dataset']
+__all__ = ['IMAGE_KEY', 'TASK', 'dataset_features', 'session_calibration', 'episode_arrays', 'video_encoder', 'build_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
-FORCE_DIMS, FLEX_DIMS, IMU_DIMS = slice(5, 10), slice(0, 5), slice(10, 13)
 IMAGE_KEY, TASK = "observation.images.head", "grasp and hold the cup"
 
 def dataset_features(image_shape) -> dict:

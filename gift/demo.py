@@ -11,9 +11,9 @@ import numpy as np
 from .files import atomic_write
 
 # %% auto #0
-__all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'operator_anchors',
-           'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'stage_analysis',
-           'findings', 'write_markdown_report', 'default_out', 'run_demo']
+__all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'stage_retarget',
+           'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'stage_analysis', 'findings',
+           'write_markdown_report', 'default_out', 'run_demo']
 
 # %% ../nbs/07_demo.ipynb #22daaa19
 @dataclass
@@ -71,12 +71,12 @@ class StageLog:
 
 # %% ../nbs/07_demo.ipynb #f2372982
 def stage_glove_calibration(out: Path, cfg: DemoConfig) -> Path:
-    from gift.glove_calibration import calibrate_glove_emulated
+    from gift.sim.operator import calibrate_glove_emulated
     return calibrate_glove_emulated(out / "glove_calibration.json", seed=cfg.seed)
 
 # %% ../nbs/07_demo.ipynb #5f246ccf
 def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> list[Path]:
-    from gift.capture import capture_emulated
+    from gift.sim.operator import capture_emulated
     rng = np.random.default_rng(cfg.seed)
     dirs = []
     for k in range(cfg.sessions):
@@ -96,37 +96,17 @@ def stage_dataset(out: Path, cfg: DemoConfig, sessions: list) -> dict:
     return rep
 
 # %% ../nbs/07_demo.ipynb #6b32143b
-def operator_anchors(dataset_root, params=None) -> list:
-    "Retargeting anchors posed on the emulated robot hand at the cup (see above)."
-    from gift.retarget import anchor, contact_onset_flex, default_anchors, median_hold_command
-    from gift.spec import ACT_HI, ACT_LO
-    from gift.world import WorldParams
-    p = params or WorldParams()
-    hold, onset = np.array(median_hold_command(dataset_root)), contact_onset_flex(dataset_root)
-    base = {a.name: a for a in default_anchors()}
-    x1, a1 = base["aperture-1"].flex[0], np.array(base["aperture-1"].actuations)
-    hold = np.maximum(hold, x1 + 0.1)
-    c_flex, c_act, h_act = [], np.array(base["aperture-2"].actuations), np.array(base["hold"].actuations)
-    act = lambda k, u: ACT_LO[k] + u * (ACT_HI[k] - ACT_LO[k])
-    for f, k in enumerate((2, 3, 4, 5, 6)):
-        cu = p.contact_u_nominal[k]
-        if onset[f] is not None and cu < 1.0 and x1 + 0.02 < onset[f] < hold[f] - 0.005:
-            c_flex.append(onset[f]); c_act[k] = max(act(k, cu), a1[k] + 1.0)
-            h_act[k] = max(act(k, cu + max(0.01, hold[f] - onset[f])), c_act[k] + 1.0)
-        else:                                                           # not pressed by the demonstrators: posed resting on the cup
-            if cu < 1.0: h_act[k] = max(min(h_act[k], act(k, cu)), a1[k] + 2.0)
-            c_flex.append((x1 + hold[f]) / 2); c_act[k] = (a1[k] + h_act[k]) / 2
-    return [base["open"], base["aperture-1"], anchor("contact", c_flex, c_act.tolist()), anchor("hold", hold.tolist(), h_act.tolist())]
-
 def stage_retarget(out: Path, cfg: DemoConfig) -> Path:
     from gift.retarget import Retargeter, save_retarget
+    from gift.sim.operator import operator_anchors
     rt = Retargeter(operator_anchors(out / "dataset"))
     hold = next(a for a in rt.anchors if a.name == "hold")
     return save_retarget(rt, out / "retarget.json", hold_source=f"median hold command of {out / 'dataset'}: {np.round(hold.flex, 3).tolist()}; contact and hold posed at the cup (operator_anchors)")
 
 # %% ../nbs/07_demo.ipynb #7ebfc75b
 def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
-    from gift.force import calibrate_force_emulated, fsr_range_from_dataset
+    from gift.sim.operator import calibrate_force_emulated
+    from gift.force import fsr_range_from_dataset
     return calibrate_force_emulated(out, out / "retarget.json", seed=cfg.seed + 1, fsr_range=fsr_range_from_dataset(out / "dataset"))
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
@@ -157,7 +137,7 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path)
     return register_protocol(p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep)
 
 def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
-    from gift.lab import Lab, lab_rig, physics_outcome
+    from gift.sim.lab import Lab, lab_rig, physics_outcome
     from gift.hand import HandDriver
     from gift.arm import ArmDriver
     from gift.rollouts import RolloutSession, run_protocol

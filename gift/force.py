@@ -14,7 +14,7 @@ from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, TENDON_OF_FING
 # %% auto #0
 __all__ = ['SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline', 'ResidualFilter', 'contact_log',
            'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch', 'instrument_figure',
-           'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset', 'calibrate_force_emulated']
+           'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
 def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None, flex_max: float = 1.0) -> dict:
@@ -291,28 +291,3 @@ def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:
     "Per finger, the training set's glove-force range (N)."
     st = dataset_columns(dataset_root, ["observation.state"])["observation.state"]
     return FSRRange([float(x) for x in np.percentile(st[:, FORCE_DIMS], q, axis=0)])
-
-# %% ../nbs/03_free_space_baseline.ipynb #7454a792
-def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None, period_s: float = 4.0,
-                             reporting: bool = True) -> tuple[Path, Path | None]:
-    "Deployment and (unless `reporting=False`) reporting force calibrations of an emulated hand: (deployment path, reporting path or None)."
-    from gift.world import World, WorldParams, fingertip_scale
-    from gift.hand_emulator import HandEmulator
-    from gift.hand import HandDriver, SafetyLimits
-    from gift.retarget import load_retarget
-    out = Path(out_dir); out.mkdir(parents=True, exist_ok=True)
-    rt, cap = load_retarget(retarget_path), SafetyLimits().cap_ma
-    w = World(WorldParams(seed=seed)); emu = HandEmulator(w, realtime=False).start()
-    try:
-        with HandDriver(emu.port) as hand:
-            sweep = free_space_sweep(hand, rt, period_s=period_s, cycles=2, advance=emu.advance)
-            bl = fit_baseline(sweep)
-            scale = fingertip_scale(w, contact_flex_u=0.5)
-            rows = contact_log(hand, rt, scale, flex_steps=np.linspace(0.45, 0.8, 25), advance=emu.advance, baseline=bl)
-            dep = save_force_calibration(out / "force_deployment.json", bl, fit_newtons(rows, bl, cap), cap, sweep, rows, fsr_range)
-            rep = None
-            if reporting:
-                rows2 = contact_log(hand, rt, scale, flex_steps=np.linspace(0.42, 0.85, 44), advance=emu.advance, baseline=bl)
-                rep = save_force_calibration(out / "force_reporting.json", bl, fit_newtons(rows2, bl, cap), cap, sweep, rows2, None, role="reporting")
-    finally: emu.close()
-    return dep, rep

@@ -15,7 +15,7 @@ from .spec import ADC_MAX, FINGERS, IMU_AXES
 __all__ = ['MODELS', 'MAX_POSE_IQR', 'MIN_FLEX_SPAN', 'SCHEMA', 'VERSION', 'FLEX_COLUMNS', 'FORCE_COLUMNS', 'IMU_COLUMNS',
            'LEVELS_N', 'Divider', 'FSRFit', 'fit_fsr', 'FlexCal', 'pose_stats', 'fit_flex', 'wrap_deg', 'imu_zero',
            'GloveCalibration', 'load_glove_calibration', 'calibrated_arrays', 'calibrate_samples', 'collect',
-           'fsr_count', 'run_calibration', 'calibrate_emulated', 'calibrate_glove_emulated', 'CalibrationPanel']
+           'fsr_count', 'run_calibration', 'CalibrationPanel']
 
 # %% ../nbs/00_glove_calibration.ipynb #e49d1228
 @dataclass
@@ -264,22 +264,6 @@ def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advan
         lift(i); collect(driver, 0.2, advance)
         c, f, l = zip(*pts); fits[name] = fit_fsr(c, f, l)
     return GloveCalibration(driver.identity["glove_id"], user, fits, fit_flex(open_s.adc[:, :5], fist_s.adc[:, :5]), imu_zero(imu_s.imu_deg))
-
-def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator", levels=LEVELS_N) -> GloveCalibration:
-    "Run the whole calibration procedure against an emulated glove: the posed hand and the virtual scale stand in for the person."
-    hand.release(); hand.wrist(0, 0, 0)
-    def press(i, lv): scale.press(i, lv); return scale.reading()
-    return run_calibration(driver, lambda name: hand.pose({"open": 0.0, "fist": 1.0, "neutral": 0.6}[name]), press,
-                           lambda i: scale.release(), user, levels, advance)
-
-def calibrate_glove_emulated(path, seed: int = 0) -> Path:
-    "Calibrate a fresh emulated glove of `seed` in lockstep and save it to `path` (the glove every emulated capture of that seed uses)."
-    from gift.glove_emulator import GloveEmulator, PosedHand, VirtualScale
-    from gift.glove import GloveDriver
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=seed, realtime=False).start()
-    try:
-        with GloveDriver(e.port) as g: return calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(path)
-    finally: e.close()
 
 # %% ../nbs/00_glove_calibration.ipynb #da1dd253
 class CalibrationPanel:

@@ -8,7 +8,7 @@ import contextlib, io, threading, time
 from collections import deque
 from dataclasses import dataclass, field
 import numpy as np
-from .spec import ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN
+from .spec import ACT_LO, ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN
 
 # %% auto #0
 __all__ = ['SafetyLimits', 'limit_violations', 'HandReading', 'HandError', 'HandDriver', 'TelemetryLoop']
@@ -161,7 +161,7 @@ def _send(self: HandDriver, actuations_deg):
 @patch
 def open_hand(self: HandDriver):
     "Release: every actuator to its open limit (allowed even when tripped)."
-    self._send([0.0, 0.0, -15.2789, 0.0, 0.0, 0.0, 0.0])
+    self._send(ACT_LO.tolist())
 
 @patch
 def trip(self: HandDriver, reason: str):

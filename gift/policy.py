@@ -10,18 +10,16 @@ from pathlib import Path
 import numpy as np
 from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
-from .spec import FORCE_DIMS, STATE_NAMES
+from .spec import FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['VARIANTS', 'MASKED_DIMS', 'FORCE_DIMS', 'FLEX_DIMS', 'IMU_DIMS', 'TrainConfig', 'fsr_baselines', 'preprocess_state',
-           'preprocessing_figure', 'masked_stats', 'act_config', 'TrainingSet', 'dataset_identity', 'code_version',
-           'save_checkpoint', 'train', 'pretrained_dir', 'load_policy', 'compare_checkpoints', 'loss_figure',
-           'heldout_actions', 'heldout_figure']
+__all__ = ['VARIANTS', 'MASKED_DIMS', 'TrainConfig', 'fsr_baselines', 'preprocess_state', 'preprocessing_figure', 'masked_stats',
+           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train',
+           'pretrained_dir', 'load_policy', 'compare_checkpoints', 'loss_figure', 'heldout_actions', 'heldout_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
 MASKED_DIMS = {"with_force": (), "without_force": tuple(range(13))[FORCE_DIMS], "vision_only": tuple(range(len(STATE_NAMES)))}
-FORCE_DIMS, FLEX_DIMS, IMU_DIMS = slice(5, 10), slice(0, 5), slice(10, 13)
 
 @dataclass
 class TrainConfig:

@@ -19,12 +19,12 @@ def gift():
 @pytest.fixture(scope="session")
 def tiny_kit(tmp_path_factory):
     "Every artefact a rollout session needs, made on the emulators in seconds: tiny policies (two training steps), retargeting, force calibrations."
-    from gift.capture import capture_emulated
+    from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
-    from gift.glove_calibration import calibrate_glove_emulated
+    from gift.sim.operator import calibrate_glove_emulated
     from gift.policy import TrainConfig, train
     from gift.retarget import Retargeter, default_anchors, save_retarget
-    from gift.force import calibrate_force_emulated
+    from gift.sim.operator import calibrate_force_emulated
     d = tmp_path_factory.mktemp("kit")
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, camera_size=(48, 64))], d / "ds", progress=False)

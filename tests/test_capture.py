@@ -5,7 +5,7 @@ from conftest import run_gift
 
 CAPTURE = """
 import sys
-from gift.capture import capture_emulated
+from gift.sim.operator import capture_emulated
 capture_emulated(sys.argv[1], seed=3, seconds=60.0)
 """
 

@@ -6,8 +6,8 @@ from conftest import run_gift
 
 @pytest.fixture(scope="module")
 def dataset(tmp_path_factory):
-    from gift.capture import capture_emulated
-    from gift.glove_calibration import calibrate_glove_emulated
+    from gift.sim.operator import capture_emulated
+    from gift.sim.operator import calibrate_glove_emulated
     d = tmp_path_factory.mktemp("ds")
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     sessions = [capture_emulated(d / f"s{k}", seed=k, seconds=2.5, calibration_path=cal) for k in range(2)]

@@ -24,7 +24,7 @@ def summary():
 
 # ---------------------------------------------------------------- the glove link, during a capture
 def _capture(tmp_path, faults=None, script=None, seconds=3.0):
-    from gift.glove_emulator import GloveEmulator, GraspCycle
+    from gift.sim.glove_emulator import GloveEmulator, GraspCycle
     from gift.glove import GloveDriver
     from gift.capture import CaptureSession, load_session, session_qa
     emu = GloveEmulator(hand=GraspCycle(1), seed=1, realtime=True, faults=faults).start()
@@ -39,7 +39,7 @@ def _capture(tmp_path, faults=None, script=None, seconds=3.0):
     return emu, drv, s, session_qa(s)
 
 def test_glove_byte_faults_keep_every_good_sample(tmp_path):
-    from gift.glove_emulator import GloveFaults
+    from gift.sim.glove_emulator import GloveFaults
     emu, drv, s, qa = _capture(tmp_path, GloveFaults(garbage=0.01, drop_byte=0.004, corrupt=0.004, duplicate=0.004))
     inj = emu.injected
     first, last = int(s.glove["seq"].min()), int(s.glove["seq"].max())            # the session's span (before and after it: not recorded)
@@ -71,7 +71,7 @@ def test_disk_full_during_capture_keeps_what_was_written(tmp_path):
         import resource, signal, sys
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (400_000, 400_000))           # the disk fills up after ~400 kB per file
-        from gift.capture import capture_emulated
+        from gift.sim.operator import capture_emulated
         try: capture_emulated(sys.argv[1], seed=2, seconds=60.0)
         except OSError as e: print("ERROR", e); sys.exit(3)
     """)
@@ -86,7 +86,7 @@ def test_disk_full_during_capture_keeps_what_was_written(tmp_path):
 # ---------------------------------------------------------------- the hand link
 @pytest.fixture
 def lab():
-    from gift.lab import Lab
+    from gift.sim.lab import Lab
     from gift.hand import HandDriver
     from gift.arm import ArmDriver
     with Lab(seed=4) as lab:
@@ -169,7 +169,7 @@ def test_sigkill_during_training_resumes_exactly(tiny_kit, tmp_path):
     record("process", "SIGKILL during training", 1, 1, 0, "resumed from the last complete checkpoint; the losses equal an uninterrupted run's")
 
 def test_sigkill_during_dataset_build_then_rebuild(tiny_kit, tmp_path):
-    from gift.capture import capture_emulated
+    from gift.sim.operator import capture_emulated
     sessions = [capture_emulated(tmp_path / f"s{k}", seed=10 + k, seconds=2.0, calibration_path=tiny_kit["dir"] / "glove.json", camera_size=(48, 64)) for k in range(4)]
     out = tmp_path / "ds"
     p = subprocess.Popen([sys.executable, "-m", "gift.cli", "dataset", "build", *map(str, sessions), "--out", str(out)],
@@ -279,8 +279,8 @@ def test_fuzz_glove_frame_decoder(chunks):
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.binary(min_size=16, max_size=16 * 8))
 def test_fuzz_hand_firmware_frame_parser(data):
-    from gift.hand_emulator import HandEmulator
-    from gift.world import World
+    from gift.sim.hand_emulator import HandEmulator
+    from gift.sim.world import World
     e = HandEmulator(World(), realtime=False)
     for k in range(0, len(data) - 15, 16): e._handle(data[k:k + 16])
     assert len(e.out) < 1 << 16
@@ -289,7 +289,7 @@ def test_fuzz_hand_firmware_frame_parser(data):
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.binary(max_size=200), max_size=10))
 def test_fuzz_feetech_packet_parser(chunks):
-    from gift.arm import ArmEmulator
+    from gift.sim.arm_emulator import ArmEmulator
     e = ArmEmulator(realtime=False)
     for c in chunks:
         e.rx += c; e._parse()

@@ -1,6 +1,6 @@
 "Seeded and in lockstep, the emulated lab repeats a run exactly, through the real drivers and serial ports."
 import numpy as np
-from gift.lab import Lab
+from gift.sim.lab import Lab
 from gift.hand import HandDriver
 from gift.arm import ArmDriver, TrajectoryPlayer
 from gift.spec import ACT_HI, ACT_LO

@@ -10,7 +10,7 @@ BIN = Path(sys.executable).parent
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     "The emulated lab on wall-clock time in its own process, and the kit's calibrations for it where LeRobot looks for them."
-    from gift.teleop import emulated_kit
+    from gift.sim.operator import emulated_kit
     d = tmp_path_factory.mktemp("lerobot")
     kit = emulated_kit(d / "kit", seed=SEED)
     robots, teleops = d / "calibration" / "robots", d / "calibration" / "teleoperators"
@@ -29,10 +29,10 @@ def lab(tmp_path_factory):
 def device_args(lab):
     host, port = lab["ports"]["camera_stream"].removeprefix("tcp://").split(":")
     cams = f"{{head: {{type: zmq, server_address: {host}, port: {port}, camera_name: head, width: 128, height: 96, fps: 30}}}}"
-    return ["--robot.discover_packages_path=gift", "--robot.type=gift_aero_so101", "--robot.id=lab", f"--robot.calibration_dir={lab['robots']}",
+    return ["--robot.discover_packages_path=gift.lerobot", "--robot.type=gift_aero_so101", "--robot.id=lab", f"--robot.calibration_dir={lab['robots']}",
             f"--robot.hand_port={lab['ports']['hand']}", f"--robot.arm_port={lab['ports']['arm']}", "--robot.arm_pose=grasp",
             "--robot.arm_speed_deg_s=60", f"--robot.cameras={cams}",
-            "--teleop.discover_packages_path=gift", "--teleop.type=gift_glove", "--teleop.id=glove", f"--teleop.calibration_dir={lab['teleops']}",
+            "--teleop.discover_packages_path=gift.lerobot", "--teleop.type=gift_glove", "--teleop.id=glove", f"--teleop.calibration_dir={lab['teleops']}",
             f"--teleop.port={lab['ports']['glove']}", "--teleop.rate_hz=30"]
 
 def lerobot(cmd, *args, home):

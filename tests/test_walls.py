@@ -1,12 +1,90 @@
-"The walls of the design: cheap imports, no hardware at import time, an analysis free of torch and LeRobot."
-import json, subprocess, sys
+"""The walls of the design: cheap imports, no hardware at import time, an analysis free of torch and LeRobot, the simulated
+lab reached only by its faces, and the hardware facts defined once."""
+import ast, json, subprocess, sys
+from pathlib import Path
 
+ROOT = Path(__file__).resolve().parents[1]
+GIFT = ROOT / "gift"
 HEAVY = ("torch", "lerobot", "serial", "scservo_sdk", "aero_open_sdk", "cv2", "torchvision")
+SIM_FACES = ("gift.sim", "gift.demo", "gift.cli")           # the only modules that may import gift.sim
+DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.runner", "gift.rollouts",
+              "gift.stats", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
 
 def imported_after(stmt):
     code = f"import sys; {stmt}; print(__import__('json').dumps(sorted({{m.split('.')[0] for m in sys.modules}})))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     return set(json.loads(out))
+
+def gift_modules_imported_after(stmt):
+    code = f"import sys; {stmt}; print(__import__('json').dumps(sorted(m for m in sys.modules if m.startswith('gift'))))"
+    return set(json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout))
+
+def module_name(py: Path, root: Path = ROOT) -> str:
+    parts = py.relative_to(root).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+def imports_of(py: Path, root: Path = ROOT):
+    "Every module `py` imports, at any depth (function bodies too), relative imports resolved; with line numbers."
+    name = module_name(py, root)
+    package = name if py.name == "__init__.py" else name.rpartition(".")[0]
+    for node in ast.walk(ast.parse(py.read_text(), str(py))):
+        if isinstance(node, ast.Import):
+            for a in node.names: yield a.name, node.lineno
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")[:len(package.split(".")) - node.level + 1] if node.level else []
+            mod = ".".join(base + ([node.module] if node.module else []))
+            yield mod, node.lineno
+            for a in node.names: yield f"{mod}.{a.name}", node.lineno     # `from gift import sim`
+        elif isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(node.func, "id", "")) in ("import_module", "__import__"):
+            if node.args and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
+                yield node.args[0].value, node.lineno
+
+def test_imports_of_resolves_relative_and_nested(tmp_path):
+    "The wall's own check: a relative import inside a function body of a subpackage is seen and resolved."
+    pkg = tmp_path / "gift" / "lerobot"; pkg.mkdir(parents=True)
+    f = pkg / "x.py"
+    f.write_text("def f():\n    from ..sim import world\n    import importlib; importlib.import_module('gift.sim.lab')\n")
+    mods = {m for m, _ in imports_of(f, tmp_path)}
+    assert {"gift.sim", "gift.sim.world", "gift.sim.lab"} <= mods, mods
+
+def test_only_the_faces_import_the_simulated_lab():
+    "Nothing outside gift/sim/, gift/demo.py and gift/cli.py imports gift.sim, at module level or inside a function."
+    bad = []
+    for py in sorted(GIFT.rglob("*.py")):
+        name = module_name(py)
+        if name == "gift._modidx" or any(name == f or name.startswith(f + ".") for f in SIM_FACES): continue
+        bad += [f"{py.relative_to(ROOT)}:{line} imports {mod}" for mod, line in imports_of(py)
+                if mod == "gift.sim" or mod.startswith("gift.sim.")]
+    assert not bad, "the deployment path must not reach the simulated lab:\n" + "\n".join(bad)
+
+def test_the_deployment_path_loads_no_simulation():
+    mods = gift_modules_imported_after("import " + ", ".join(DEPLOYMENT + ("gift.lerobot.gift_aero_so101", "gift.lerobot.gift_glove",
+                                                                          "gift.lerobot.teleop")))
+    assert not {m for m in mods if m.startswith("gift.sim")}, mods
+
+def assigned_names(targets):
+    "The names an assignment binds (not the subscripts or attributes it writes into)."
+    for t in targets:
+        if isinstance(t, ast.Name): yield t.id
+        elif isinstance(t, (ast.Tuple, ast.List)): yield from assigned_names(t.elts)
+        elif isinstance(t, ast.Starred): yield from assigned_names([t.value])
+
+def test_hardware_facts_are_defined_once():
+    "Every name of gift.spec is assigned in gift/spec.py only; the actuator limits appear nowhere else as literals."
+    spec = ast.parse((GIFT / "spec.py").read_text())
+    names = {t.id for n in spec.body if isinstance(n, ast.Assign) for t in n.targets
+             if isinstance(t, ast.Name) and not t.id.startswith("__")}
+    assert {"ACTUATORS", "ACT_LO", "ACT_HI", "FINGERS", "STATE_NAMES", "CURRENT_LSB_MA", "TENDON_OF_FINGER"} <= names
+    again = []
+    for py in sorted(GIFT.rglob("*.py")):
+        if py.name in ("spec.py", "_modidx.py"): continue
+        text = py.read_text()
+        for node in ast.walk(ast.parse(text)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+            for n in assigned_names(targets):
+                if n in names: again.append(f"{py.relative_to(ROOT)}:{node.lineno} {n}")
+        if "288.1603" in text or "-15.2789" in text: again.append(f"{py.relative_to(ROOT)}: the actuator limits as literals")
+    assert not again, "import these from gift.spec instead:\n" + "\n".join(again)
 
 def test_import_gift_is_cheap():
     mods = imported_after("import gift")
@@ -20,15 +98,19 @@ def test_analysis_runs_without_torch_lerobot_or_devices():
     mods = imported_after("import gift.stats, gift.figures, gift.protocol, gift.rollout_log")
     assert not mods & set(HEAVY), mods & set(HEAVY)
 
-def test_deployment_path_imports_no_emulator():
-    code = ("import sys, gift.rollouts, gift.runner, gift.force, gift.retarget, gift.hand, gift.arm, gift.camera, gift.gift_aero_so101, gift.gift_glove; "
-            "print(__import__('json').dumps(sorted(m for m in sys.modules if m.startswith('gift'))))")
-    mods = set(json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout))
-    assert not mods & {"gift.world", "gift.lab", "gift.hand_emulator", "gift.glove_emulator"}, mods
+def test_lerobot_discovery_imports_only_the_devices():
+    "LeRobot's --*.discover_packages_path=gift.lerobot imports gift.lerobot's modules: no simulation, no other stage, no thread."
+    code = ("import importlib, pkgutil, threading, sys, json, gift.lerobot as p; "
+            "[importlib.import_module(m.name) for m in pkgutil.iter_modules(p.__path__, 'gift.lerobot.')]; "
+            "print(json.dumps([threading.active_count(), sorted(m for m in sys.modules if m.startswith('gift'))]))")
+    threads, mods = json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+    assert threads == 1, threads
+    assert {"gift.lerobot.gift_aero_so101", "gift.lerobot.gift_glove"} <= set(mods), mods
+    assert not {m for m in mods if m.startswith("gift.sim")} | ({"gift.policy", "gift.rollouts", "gift.stats", "gift.demo"} & set(mods)), mods
 
-def test_lerobot_discovery_imports_no_device():
-    "LeRobot's --*.discover_packages_path=gift imports every gift module: none may touch hardware or start an emulator on import."
-    code = ("import importlib, pkgutil, threading, gift; [importlib.import_module(m.name) for m in pkgutil.iter_modules(gift.__path__, 'gift.')]; "
-            "print(threading.active_count())")
+def test_no_module_touches_hardware_on_import():
+    "Importing every gift module (sim included) starts no thread and opens no port."
+    code = ("import importlib, pkgutil, threading, gift; "
+            "[importlib.import_module(m.name) for m in pkgutil.walk_packages(gift.__path__, 'gift.')]; print(threading.active_count())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "1", out
