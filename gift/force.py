@@ -12,9 +12,9 @@ from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, TENDON_OF_FINGER
 
 # %% auto #0
-__all__ = ['SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline', 'ResidualFilter', 'contact_log',
-           'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch', 'instrument_figure',
-           'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset']
+__all__ = ['CAP_MARGIN', 'NORMALISATIONS', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline',
+           'ResidualFilter', 'contact_log', 'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch',
+           'instrument_figure', 'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
 def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None, flex_max: float = 1.0) -> dict:
@@ -167,6 +167,8 @@ def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8,
         rows.append(dict(flex=float(x), pos=pos, current=cur, scale_n=np.asarray(scale.readings(), float)))
     return rows
 
+CAP_MARGIN = 0.97        # a current within 3 % of its torque cap is censored: the servo is stalled at the cap, not measuring
+
 @dataclass
 class NewtonCal:
     a: list              # per finger, N per mA
@@ -183,7 +185,7 @@ def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> N
     a, r0, dead, r2, valid, ceil = [], [], [], [], [], []
     for f, k in enumerate(TENDON_OF_FINGER):
         sd = baseline.residual_sd_ma[ACTUATORS[k]][baseline.model[k]]
-        m = (F[:, f] >= min_force_n) & np.array([abs(r["current"][k]) < 0.97 * cap_ma[k] for r in rows])   # at the cap: censored, not data
+        m = (F[:, f] >= min_force_n) & np.array([abs(r["current"][k]) < CAP_MARGIN * cap_ma[k] for r in rows])   # at the cap: censored, not data
         if m.sum() < 3:                                                # a finger that never touched the scale (the pinky on a cup)
             a.append(0.0); r0.append(0.0); dead.append(float(3 * sd)); r2.append(float("nan")); valid.append([0.0, 0.0]); continue
         slope, icpt = np.polyfit(res[m, k], F[m, f], 1)
@@ -197,21 +199,48 @@ def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> N
     return NewtonCal(a, r0, dead, r2, valid, float(min(ceil)) if ceil else 0.0)
 
 # %% ../nbs/03_free_space_baseline.ipynb #aa5e626b
+NORMALISATIONS = ("clip", "none", "affine")
+
 @dataclass
 class FSRRange:
     max_n: list           # per finger, the training set's largest glove force (N)
 
-    def normalise(self, f) -> np.ndarray: return np.clip(f, 0.0, np.asarray(self.max_n, float))
+    def normalise(self, f, mode: str = "clip", robot_max_n=None) -> np.ndarray:
+        "The policy's force input from a newton estimate `f` (5), by a declared normalisation (see `NORMALISATIONS`)."
+        f, top = np.maximum(np.asarray(f, float), 0.0), np.asarray(self.max_n, float)
+        if mode == "clip": return np.minimum(f, top)
+        if mode == "none": return f
+        if mode == "affine":
+            hi = np.asarray(robot_max_n, float)
+            return np.where(hi > 0, f * top / np.where(hi > 0, hi, 1.0), 0.0)
+        raise ValueError(f"force normalisation {mode!r} is not one of {NORMALISATIONS}")
 
 class ForceEstimator:
     "Streaming per-finger force (N) from actuator positions and currents. O(1) per step."
-    def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = 30.0, fsr_range: FSRRange | None = None, **filter_kw):
+    def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = 30.0, fsr_range: FSRRange | None = None,
+                 normalisation: str = "clip", **filter_kw):
         self.filter, self.cal, self.cap = ResidualFilter(baseline, rate_hz, **filter_kw), newtons, np.asarray(cap_ma, float)
         self.range = fsr_range
         self._tendons = list(TENDON_OF_FINGER)
         self._al, self._r0l, self._deadl = list(map(float, newtons.a)), list(map(float, newtons.r0)), list(map(float, newtons.deadband_ma))
-        self._capl = [0.97 * float(c) for c in self.cap]
-        self._maxl = list(map(float, fsr_range.max_n)) if fsr_range else None
+        self._capl = [CAP_MARGIN * float(c) for c in self.cap]
+        self.set_normalisation(normalisation)
+        self.newtons_n = np.zeros(5)
+
+    def set_normalisation(self, mode: str):
+        "How the newton estimate becomes the policy's input: `clip` to the training range (the paper's), `none`, or `affine`."
+        if mode not in NORMALISATIONS: raise ValueError(f"force normalisation {mode!r} is not one of {NORMALISATIONS}")
+        self.normalisation, rng = mode, self.range
+        top = list(map(float, rng.max_n)) if rng else None
+        robot = [float(v[1]) for v in self.cal.valid_n]
+        self._maxl = top if (rng and mode == "clip") else None
+        self._gain = [t / r if r > 0 else 0.0 for t, r in zip(top, robot)] if (rng and mode == "affine") else None
+        self.ceiling_n = top if (rng and mode in ("clip", "affine")) else None
+
+    @property
+    def robot_max_n(self) -> list:
+        "Per finger, the largest force the calibration's scale saw before the cap: the robot side of the affine map."
+        return [float(v[1]) for v in self.cal.valid_n]
 
     def reset(self): self.filter.reset()
 
@@ -224,7 +253,9 @@ class ForceEstimator:
             x = r[k] - self._r0l[i]
             f[i] = self._al[i] * x if x > self._deadl[i] else 0.0
             if f[i] < 0.0: f[i] = 0.0
+            self.newtons_n[i] = f[i]
             if self._maxl is not None and f[i] > self._maxl[i]: f[i] = self._maxl[i]
+            elif self._gain is not None: f[i] = f[i] * self._gain[i]
             cens[i] = abs(current[k]) >= self._capl[k]
         return np.array(f), np.array(cens)
 
@@ -268,7 +299,7 @@ def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma,
              data=dict(sweep=_jsonable(sweep) if sweep else None, contact=_jsonable(contact_rows) if contact_rows else None))
     return atomic_write(path, json.dumps(_jsonable(d)) + "\n")
 
-def load_force_calibration(path, rate_hz: float = 30.0) -> ForceEstimator:
+def load_force_calibration(path, rate_hz: float = 30.0, normalisation: str = "clip") -> ForceEstimator:
     "A ForceEstimator from a saved calibration (validated)."
     d = read_json(path, SCHEMA, (1,), fix="record the sweep and contact log again with 03_free_space_baseline")
     if d.get("role") not in ("deployment", "reporting"):
@@ -284,7 +315,7 @@ def load_force_calibration(path, rate_hz: float = 30.0) -> ForceEstimator:
     except (KeyError, TypeError, ValueError) as e:
         raise FileProblem(path, f"malformed calibration ({e})", "record the sweep and contact log again with 03_free_space_baseline") from None
     fr = FSRRange(**d["fsr_range"]) if d.get("fsr_range") else None
-    return ForceEstimator(bl, nc, d["cap_ma"], rate_hz, fsr_range=fr)
+    return ForceEstimator(bl, nc, d["cap_ma"], rate_hz, fsr_range=fr, normalisation=normalisation)
 
 # %% ../nbs/03_free_space_baseline.ipynb #e5639bb4
 def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:

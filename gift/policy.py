@@ -10,12 +10,14 @@ from pathlib import Path
 import numpy as np
 from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
-from .spec import FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
+from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['VARIANTS', 'MASKED_DIMS', 'TrainConfig', 'fsr_baselines', 'preprocess_state', 'preprocessing_figure', 'masked_stats',
-           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train',
-           'pretrained_dir', 'load_policy', 'compare_checkpoints', 'loss_figure', 'heldout_actions', 'heldout_figure']
+__all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROBE_FINGERS', 'TrainConfig', 'fsr_baselines',
+           'grip_frames', 'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config',
+           'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train', 'pretrained_dir',
+           'read_train_meta', 'load_policy', 'compare_checkpoints', 'loss_figure', 'heldout_actions', 'heldout_figure',
+           'probe_frames', 'force_probe', 'probe_verdict', 'probe_line', 'probe_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
@@ -45,6 +47,7 @@ class TrainConfig:
     latent_dim: int = 32
     kl_weight: float = 10.0
     fsr_baseline_shift: bool = True
+    constant_std_floor: tuple = (0.001, 0.01, 0.01)    # flex, N, deg: a state dim whose training std is below is constant
     pinch_imputation: bool = True
     image_augmentation: bool = True
     save_every: int = 5_000
@@ -72,14 +75,23 @@ def fsr_baselines(state: np.ndarray, episode: np.ndarray, open_below: float = 0.
         out[int(e)] = np.array([np.median(s[s[:, f] < open_below, 5 + f]) if (s[:, f] < open_below).any() else 0.0 for f in range(5)])
     return out
 
+CONTACT_N = 0.3          # the paper's contact threshold on the grip pair (Protocol.contact_threshold_n)
+PINCH_DROPOUT_N = 0.05   # below this a thumb or index reading is taken as dropped out while its partner presses
+
+def grip_frames(state: np.ndarray, threshold_n: float = CONTACT_N) -> np.ndarray:
+    "Frames of (N, 13) states where the demonstrator grips: the grip pair's mean force above the contact threshold."
+    return np.asarray(state)[:, FORCE_DIMS][:, list(GRIP_FINGERS)].mean(1) > threshold_n
+
 def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool = True, impute: bool = True) -> np.ndarray:
     "Apply the baseline shift and the pinch imputation to (N, 13) or (13,) states."
     s = np.array(state, np.float32, copy=True); two = s.ndim == 1
     s = s.reshape(-1, 13)
     if shift and baseline is not None: s[:, FORCE_DIMS] = np.maximum(0.0, s[:, FORCE_DIMS] - baseline)
     if impute:
-        th, ix = s[:, 5].copy(), s[:, 6].copy()
-        s[:, 5] = np.where((th < 0.05) & (ix > 0.3), ix, th); s[:, 6] = np.where((ix < 0.05) & (th > 0.3), th, ix)
+        t, i = FORCE_DIMS.start + GRIP_FINGERS[0], FORCE_DIMS.start + GRIP_FINGERS[1]
+        th, ix = s[:, t].copy(), s[:, i].copy()
+        s[:, t] = np.where((th < PINCH_DROPOUT_N) & (ix > CONTACT_N), ix, th)
+        s[:, i] = np.where((ix < PINCH_DROPOUT_N) & (th > CONTACT_N), th, ix)
     return s[0] if two else s
 
 # %% ../nbs/04_train_act.ipynb #aa41750c
@@ -95,12 +107,18 @@ def preprocessing_figure(state: np.ndarray, baseline=None, path=None):
     return fig
 
 # %% ../nbs/04_train_act.ipynb #f2cf9759
-def masked_stats(stats: dict, variant: str, state_stats: dict | None = None) -> dict:
-    "Dataset stats with the state's masked dims set to mean 0, std inf (normalised to exactly 0)."
+def constant_dims(std, floors=(0.001, 0.01, 0.01)) -> tuple:
+    "State dims whose training std is below the declared floor of their group (flex, force N, IMU deg)."
+    floor = np.zeros(len(STATE_NAMES))
+    for sl, f in zip((FLEX_DIMS, FORCE_DIMS, IMU_DIMS), floors): floor[sl] = f
+    return tuple(int(d) for d in np.flatnonzero(np.asarray(std, float) < floor))
+
+def masked_stats(stats: dict, variant: str, state_stats: dict | None = None, constant: tuple = ()) -> dict:
+    "Dataset stats with the state's masked dims (the variant's, and the `constant` ones) set to mean 0, std inf (normalised to exactly 0)."
     out = {k: {kk: np.array(vv, dtype=np.float32, copy=True) for kk, vv in v.items()} for k, v in stats.items()}
     if state_stats: out["observation.state"].update({k: np.asarray(v, np.float32) for k, v in state_stats.items()})
     st = out["observation.state"]
-    for d in MASKED_DIMS[variant]:
+    for d in sorted(set(MASKED_DIMS[variant]) | set(constant)):
         st["mean"][d], st["std"][d] = 0.0, np.inf
         for k in ("min", "max"):
             if k in st: st[k][d] = 0.0
@@ -151,8 +169,10 @@ class TrainingSet:
         pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)), cfg.fsr_baseline_shift, cfg.pinch_imputation)
                               for e in np.unique(self.episode)])
         self.state_stats = dict(mean=pre.mean(0), std=pre.std(0), min=pre.min(0), max=pre.max(0))
-        self.stats = masked_stats(self.meta.stats, cfg.variant, self.state_stats)
-        self.imu_hold = np.median(pre[(pre[:, 5] + pre[:, 6]) / 2 > 0.3][:, IMU_DIMS], 0).tolist() if ((pre[:, 5] + pre[:, 6]) / 2 > 0.3).any() else np.median(pre[:, IMU_DIMS], 0).tolist()
+        self.constant = constant_dims(self.state_stats["std"], cfg.constant_std_floor)
+        self.stats = masked_stats(self.meta.stats, cfg.variant, self.state_stats, self.constant)
+        grip = grip_frames(pre)
+        self.imu_hold = np.median(pre[grip if grip.any() else slice(None)][:, IMU_DIMS], 0).tolist()
 
         self.frame_cache = self._cache_frames()
 
@@ -223,6 +243,7 @@ def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: Trai
     policy.save_pretrained(pm); pre.save_pretrained(pm); post.save_pretrained(pm)
     atomic_write(pm / "gift_train.json", json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg), dataset=dataset_identity(cfg.dataset_root),
                                                          code=code_version(), masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
+                                                         constant_dims=list(tset.constant),
                                                          step=step), indent=1) + "\n")
     tensors, plain = _optimizer_state(opt)
     import torch
@@ -255,7 +276,8 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
         from safetensors.torch import load_file
         from safetensors.torch import load_model
         prev = json.loads((last / "pretrained_model" / "gift_train.json").read_text())
-        if {k: v for k, v in prev["config"].items() if k != "steps"} != {k: v for k, v in asdict(cfg).items() if k != "steps"}:
+        now = json.loads(json.dumps(asdict(cfg)))                      # as the checkpoint stores it (tuples as lists)
+        if {k: v for k, v in prev["config"].items() if k != "steps"} != {k: v for k, v in now.items() if k != "steps"}:
             raise ValueError(f"{last}: the checkpoint was trained with another config; resume only with the same config (steps may grow)")
         load_model(policy, str(last / "pretrained_model" / "model.safetensors"))
         ts = load_file(str(last / "training_state.safetensors")); st = json.loads((last / "training_state.json").read_text())
@@ -286,20 +308,23 @@ def pretrained_dir(ckpt) -> Path:
     "A checkpoint's `pretrained_model` folder (given the checkpoint or the folder itself)."
     return Path(ckpt) / "pretrained_model" if (Path(ckpt) / "pretrained_model").exists() else Path(ckpt)
 
+def read_train_meta(ckpt) -> dict:
+    "The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, masked and constant dims."
+    return read_json(pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)")
+
 def load_policy(ckpt, device: str = "cpu"):
     "(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot."
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     pm = pretrained_dir(ckpt)
     if not (pm / "model.safetensors").exists(): raise FileProblem(pm, "no model.safetensors: not a policy checkpoint", "point at checkpoints/NNNNNN or checkpoints/last of a training run")
-    meta = read_json(pm / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)")
+    meta = read_train_meta(pm)
     policy = ACTPolicy.from_pretrained(str(pm)); policy.config.device = device; policy.to(device).eval()
     pre, post = make_pp(policy.config, pretrained_path=str(pm))
     return policy, pre, post, meta
 
 def compare_checkpoints(a, b) -> dict:
     "Differences between two checkpoints' training runs, apart from the variant."
-    ma = read_json(Path(a) / "pretrained_model" / "gift_train.json", "gift.train", (1,))
-    mb = read_json(Path(b) / "pretrained_model" / "gift_train.json", "gift.train", (1,))
+    ma, mb = read_train_meta(a), read_train_meta(b)
     diff = {}
     for sect in ("config", "dataset", "code"):
         for k in sorted(set(ma[sect]) | set(mb[sect])):
@@ -307,7 +332,9 @@ def compare_checkpoints(a, b) -> dict:
             if sect == "code" and k == "git_commit": continue
             if ma[sect].get(k) != mb[sect].get(k): diff[f"{sect}.{k}"] = (ma[sect].get(k), mb[sect].get(k))
     if ma["step"] != mb["step"]: diff["step"] = (ma["step"], mb["step"])
-    return dict(variants=(ma["config"]["variant"], mb["config"]["variant"]), same_except_variant=not diff, differences=diff)
+    if ma.get("constant_dims") != mb.get("constant_dims"): diff["constant_dims"] = (ma.get("constant_dims"), mb.get("constant_dims"))
+    return dict(variants=(ma["config"]["variant"], mb["config"]["variant"]), same_except_variant=not diff, differences=diff,
+                constant_dims=[STATE_NAMES[d] for d in ma.get("constant_dims", [])])
 
 def loss_figure(runs: dict, path=None):
     "Loss curves of {name: losses}."
@@ -341,5 +368,95 @@ def heldout_figure(result: dict, path=None):
         ax.plot(result["demonstrated"][:, k], "k-", lw=1, label="demonstrated"); ax.plot(result["predicted"][:, k], "C1-", lw=1, label=result["variant"])
         ax.set_title(f"target flex, {name}", fontsize=9); ax.set_xlabel("frame")
     axs[0].legend(fontsize=8)
+    if path: fig.savefig(path, dpi=120)
+    return fig
+
+# %% ../nbs/04_train_act.ipynb #83fba1c4
+PROBE_FINGERS = {"grip pair": list(GRIP_FINGERS), **{f: [k] for k, f in enumerate(FINGERS)}}
+
+def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n: float = CONTACT_N, repo_id: str = "local/gift_cup",
+                 cfg: dict | None = None) -> dict:
+    "Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, frames' indices, images."
+    torch, LeRobotDataset, *_ = _lerobot()
+    ds = LeRobotDataset(repo_id, root=dataset_root, episodes=episodes, video_backend="pyav")
+    states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
+    episode = np.array(ds.hf_dataset["episode_index"])
+    shift, impute = (cfg or {}).get("fsr_baseline_shift", True), (cfg or {}).get("pinch_imputation", True)
+    base = fsr_baselines(states, episode) if shift else {}
+    pre = np.concatenate([preprocess_state(states[episode == e], base.get(int(e)), shift, impute) for e in np.unique(episode)])
+    order = np.concatenate([np.flatnonzero(episode == e) for e in np.unique(episode)])
+    pre = pre[np.argsort(order)]
+    idx = np.flatnonzero(grip_frames(pre, threshold_n))
+    if not len(idx): raise FileProblem(dataset_root, "no frame where the grip pair's force exceeds the contact threshold",
+                                       "probe on a dataset of grasps (the demonstrations the policy learned from, or held-out ones)")
+    idx = idx[np.linspace(0, len(idx) - 1, min(max_frames, len(idx))).round().astype(int)]
+    images = torch.stack([ds[int(i)]["observation.images.head"] for i in idx])
+    hi = float(np.percentile(pre[grip_frames(pre, threshold_n)][:, FORCE_DIMS][:, list(GRIP_FINGERS)], 99))
+    return dict(states=pre[idx], index=idx, images=images, force_hi_n=hi, frames=len(idx), dataset=str(dataset_root))
+
+# %% ../nbs/04_train_act.ipynb #6f3030e7
+def _first_actions(policy, pre, post, obs: dict, frame: np.ndarray) -> np.ndarray:
+    "The first action of each observation's chunk; observations that normalise to the same input are computed once (same input, same output)."
+    import torch
+    b = pre(obs)
+    key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
+    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in b.items()}
+    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, 0].cpu().numpy()
+    return a[inv.ravel()]
+
+def _slopes(levels, y) -> np.ndarray:
+    "Per frame, the least-squares slope of y (frames, levels) against levels."
+    x = levels - levels.mean()
+    return ((y - y[:, :1]) * x).sum(1) / (x * x).sum()             # against the first level: exactly 0 where y does not move
+
+def _mean_ci(v, n_boot: int, rng) -> tuple:
+    if np.all(v == v[0]): return float(v[0]), float(v[0]), float(v[0])
+    boot = v[rng.integers(0, len(v), (n_boot, len(v)))].mean(1)
+    return float(v.mean()), float(np.percentile(boot, 2.5)), float(np.percentile(boot, 97.5))
+
+def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000, seed: int = 0, **frame_kw) -> dict:
+    "The force-reliance probe of one checkpoint: per probed input, the change of each finger target per newton (mean, 95 % CI)."
+    import torch
+    policy, pre, post, meta = load_policy(ckpt)
+    fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)
+    levels = np.linspace(0.0, fr["force_hi_n"], n_levels)
+    n, rng, probes = fr["frames"], np.random.default_rng(seed), {}
+    for name, fingers in PROBE_FINGERS.items():
+        st = np.repeat(fr["states"][:, None, :], n_levels, 1)             # (frames, levels, 13): as recorded ...
+        for f in fingers: st[:, :, FORCE_DIMS.start + f] = levels         # ... but the probed force inputs
+        obs = {"observation.images.head": fr["images"].repeat_interleave(n_levels, 0),
+               "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
+        a = _first_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels)).reshape(n, n_levels, -1)
+        grip = a[:, :, list(GRIP_FINGERS)].mean(2)
+        s = {"grip pair target": _slopes(levels, grip), **{FINGERS[k]: _slopes(levels, a[:, :, k]) for k in range(len(FINGERS))}}
+        probes[name] = dict(slope_flex_per_n={k: _mean_ci(v, n_boot, rng) for k, v in s.items()},
+                            curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
+    head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
+    return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"], dataset=fr["dataset"],
+                frames=n, force_range_n=[0.0, fr["force_hi_n"]], reliance=head, verdict=probe_verdict(head), probes=probes)
+
+def probe_verdict(ci) -> str:
+    "What the grip-pair reliance (mean, lo, hi) says, in words."
+    mean, lo, hi = ci
+    if lo == hi == 0.0: return "ignores its force input (exactly 0)"
+    if hi < 0: return "closes less when it feels more"
+    if lo > 0: return "closes more when it feels more"
+    return "indistinguishable from 0: does not use its force input"
+
+def probe_line(r: dict) -> str:
+    m, lo, hi = r["reliance"]
+    return f"{r['variant']}: {m:+.4f} flex/N (95 % CI {lo:+.4f} to {hi:+.4f}, {r['frames']} grip frames): {r['verdict']}"
+
+# %% ../nbs/04_train_act.ipynb #16495810
+def probe_figure(results: list, path=None):
+    "Grip-pair target against the thumb and index force inputs, one line per probed checkpoint."
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(4.8, 3.2), layout="constrained"); ax = fig.add_subplot()
+    for r in results:
+        c = r["probes"]["grip pair"]["curve"]
+        ax.plot(c["levels_n"], c["grip_target"], "o-", ms=3, label=f"{r['variant']} ({r['reliance'][0]:+.3f} flex/N)")
+    ax.set_xlabel("thumb and index force input (N)"); ax.set_ylabel("grip-pair target (flex)")
+    ax.set_title("force reliance: next target vs force input", fontsize=9); ax.legend(fontsize=7)
     if path: fig.savefig(path, dpi=120)
     return fig

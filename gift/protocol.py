@@ -11,8 +11,8 @@ from .files import FileProblem, atomic_write, canonical_json, read_json, require
 from .spec import FINGERS
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol', 'freeze_protocol', 'load_protocol',
-           'Slot', 'schedule']
+__all__ = ['SCHEMA', 'VERSION', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol', 'freeze_protocol',
+           'load_protocol', 'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
@@ -53,6 +53,9 @@ class Protocol:
     deployment_calibration: str | None = None
     reporting_calibration: str | None = None
     artefacts: dict = field(default_factory=dict)
+    force_normalisation: str = "clip"
+    primary_metric: str = "grip_force"
+    force_target_n: float | None = None
     frozen_at: str | None = None
 
     def __post_init__(self):                                            # 30 and 30.0 are one protocol (and one hash)
@@ -66,9 +69,13 @@ def protocol_dict(p: Protocol) -> dict:
     d["grip_fingers"], d["hold_phases"], d["probe_roi"] = list(p.grip_fingers), list(p.hold_phases), list(p.probe_roi)
     return d
 
+LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None)   # added after version 1's first files
+
 def protocol_hash(p: Protocol) -> str:
-    "SHA-256 of the protocol's content (all fields but `frozen_at`)."
+    "SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so older files keep their hash)."
     d = protocol_dict(p); d.pop("frozen_at")
+    for k, v in LATER_FIELDS.items():
+        if d.get(k) == v: d.pop(k)
     return sha256_bytes(canonical_json(d).encode())
 
 # %% ../nbs/05a_protocol.ipynb #5a986ee1
@@ -100,6 +107,13 @@ def _check_fields(d, path):
             raise FileProblem(path, f"expected a whole number in [{lo}, {hi}], got {d[k]!r}", "correct the value", k)
     for k in ("name", "policy_a", "policy_b", "vision_only"):
         if k in d and (not isinstance(d[k], str) or not d[k]): raise FileProblem(path, f"expected a non-empty string, got {d[k]!r}", "correct the value", k)
+    if d.get("force_normalisation", "clip") not in ("clip", "none", "affine"):
+        raise FileProblem(path, f"{d['force_normalisation']!r} is not 'clip', 'none' or 'affine'", "declare how the force estimate is normalised", "force_normalisation")
+    if d.get("primary_metric", "grip_force") not in ("grip_force", "target_deviation"):
+        raise FileProblem(path, f"{d['primary_metric']!r} is not 'grip_force' or 'target_deviation'", "declare the primary force metric", "primary_metric")
+    if d.get("force_target_n") is not None: d["force_target_n"] = require_number(d, "force_target_n", path, 0, 100)
+    if d.get("primary_metric") == "target_deviation" and d.get("force_target_n") is None:
+        raise FileProblem(path, "primary_metric is 'target_deviation' but no force_target_n is declared", "declare the target grip force in newtons", "force_target_n")
     if d.get("alternative", "less") not in ("less", "greater"): raise FileProblem(path, f"{d['alternative']!r} is not 'less' or 'greater'", "state the pre-registered direction", "alternative")
     if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"): raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
     gf = d.get("grip_fingers", ["thumb", "index"])

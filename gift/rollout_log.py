@@ -12,8 +12,8 @@ from .files import FileProblem, fsync_dir
 from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'is_success', 'is_grasp', 'log_name',
-           'RolloutLogWriter', 'RolloutLog', 'read_rollout_log']
+__all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'is_success',
+           'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog', 'read_rollout_log']
 
 # %% ../nbs/05b_rollout_log.ipynb #f77b908a
 SCHEMA, VERSION = "gift.rollout_log", 1
@@ -22,6 +22,7 @@ STATUSES = ("completed", "estop", "watchdog", "limit", "crashed")
 OUTCOMES = ("no_grasp", "grasped", "crushed", "dropped", "held")
 GRASPED = ("grasped", "crushed", "dropped", "held")
 VECTORS = dict(action=len(FINGERS), cmd=len(ACTUATORS), pos=len(ACTUATORS), current=len(ACTUATORS), force=len(FINGERS))
+OPTIONAL_VECTORS = dict(force_est=len(FINGERS))   # the newton estimate before the protocol's normalisation (`force` is the policy's input)
 
 # %% ../nbs/05b_rollout_log.ipynb #56a4499a
 def is_success(outcome: str) -> bool: return outcome == "held"
@@ -74,14 +75,15 @@ from fastcore.basics import patch
 
 @patch
 def step(self: RolloutLogWriter, t: float, phase: str, action, cmd, pos, current, force,
-         frame_t: float | None = None, frame_age: float | None = None):
-    "Append one control step."
+         frame_t: float | None = None, frame_age: float | None = None, force_est=None):
+    "Append one control step (`force`: the policy's force input; `force_est`: the newton estimate it came from)."
     if self.state != "running": raise RuntimeError(f"{self.part}: the rollout has ended; no more steps can be logged")
     if phase not in PHASES: raise ValueError(f"phase {phase!r} is not one of {PHASES}")
     rec = dict(kind="step", t=float(t), phase=phase)
-    for k, v in dict(action=action, cmd=cmd, pos=pos, current=current, force=force).items():
-        v = np.asarray(v, dtype=float).ravel()
-        if v.shape != (VECTORS[k],): raise ValueError(f"{k} has {v.size} values, expected {VECTORS[k]}")
+    for k, v in dict(action=action, cmd=cmd, pos=pos, current=current, force=force, force_est=force_est).items():
+        if v is None and k in OPTIONAL_VECTORS: continue
+        v, n = np.asarray(v, dtype=float).ravel(), {**VECTORS, **OPTIONAL_VECTORS}[k]
+        if v.shape != (n,): raise ValueError(f"{k} has {v.size} values, expected {n}")
         rec[k] = _finite(v)
     rec["frame_t"], rec["frame_age"] = [None if x is None else _finite([x])[0] for x in (frame_t, frame_age)]
     self._write(rec); self.n_steps += 1
@@ -149,11 +151,14 @@ def _stack(recs):
     s["phase"] = np.array([r["phase"] for r in recs], dtype=object)
     for k in ("frame_t", "frame_age"): s[k] = np.array([r.get(k) for r in recs], dtype=float)
     for k in VECTORS: s[k] = np.array([r[k] for r in recs], dtype=float)
+    for k in OPTIONAL_VECTORS:
+        if all(k in r for r in recs): s[k] = np.array([r[k] for r in recs], dtype=float)
     return s
 
 def _valid_step(r):
     return (isinstance(r.get("t"), (int, float)) and r.get("phase") in PHASES
-            and all(isinstance(r.get(k), list) and len(r[k]) == n for k, n in VECTORS.items()))
+            and all(isinstance(r.get(k), list) and len(r[k]) == n for k, n in VECTORS.items())
+            and all(isinstance(r[k], list) and len(r[k]) == n for k, n in OPTIONAL_VECTORS.items() if k in r))
 
 def read_rollout_log(path) -> RolloutLog:
     "Read a rollout log (final or `.part`), recovering everything before any damage."

@@ -14,9 +14,10 @@ from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, read_rollout_log, _NAME
 
 # %% auto #0
-__all__ = ['artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'Rig', 'realtime_rig', 'LiftTrigger',
-           'EStop', 'RolloutVideo', 'RolloutResult', 'run_rollout', 'release', 'image_shift', 'ProbeResult',
-           'run_probe', 'SessionError', 'RolloutSession', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+__all__ = ['PROBE_FILE', 'artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight',
+           'preflight_warnings', 'Rig', 'realtime_rig', 'LiftTrigger', 'EStop', 'RolloutVideo', 'RolloutResult',
+           'run_rollout', 'release', 'image_shift', 'ProbeResult', 'run_probe', 'SessionError', 'RolloutSession',
+           'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -31,8 +32,9 @@ def artefact_sha256(path) -> str:
 
 def _rel(path, base: Path) -> str: return os.path.relpath(Path(path).resolve(), base.resolve())
 
-def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration, reporting_calibration=None) -> Protocol:
-    "Name and hash every artefact the evaluation runs on, and freeze the protocol to `path`."
+def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration, reporting_calibration=None,
+                      probe_dataset=None) -> Protocol:
+    "Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, given a dataset), and freeze the protocol to `path`."
     path = Path(path); base = path.parent; base.mkdir(parents=True, exist_ok=True)
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
     missing = [k for k in needed if k not in checkpoints]
@@ -41,6 +43,9 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     named = dict(retarget=_rel(retarget, base), deployment_calibration=_rel(deployment_calibration, base),
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)
     files = [*ck.values(), *(v for v in named.values() if v)]
+    if probe_dataset is not None:
+        force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, base / PROBE_FILE)
+        files.append(PROBE_FILE)
     arts = {f: artefact_sha256(base / f) for f in files}
     return freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
 
@@ -56,6 +61,28 @@ def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
         elif artefact_sha256(q) != sha: out.append(f"{q}: changed since the protocol was frozen (sha256 {artefact_sha256(q)[:12]} != {sha[:12]})")
     return out
 
+# %% ../nbs/05_rollouts.ipynb #c9027586
+PROBE_FILE = "force_probe.json"
+
+def force_preflight(checkpoints: dict, dataset, out) -> dict:
+    "The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the plain-words warnings."
+    from gift.policy import force_probe, probe_frames, read_train_meta
+    frames = probe_frames(dataset, cfg=read_train_meta(next(iter(checkpoints.values())))["config"])
+    results = {k: force_probe(ck, frames=frames) for k, ck in checkpoints.items()}
+    first = next(iter(results))
+    res = dict(schema="gift.force_probe_set", version=1, dataset=str(dataset), probes=results, warnings=preflight_warnings(results, first))
+    atomic_write(out, json.dumps(res, indent=1) + "\n")
+    return res
+
+def preflight_warnings(results: dict, policy_a: str) -> list[str]:
+    "What the probe means for the comparison, in plain words (empty when the with-force policy does use its force)."
+    lo, hi = results[policy_a]["reliance"][1:]
+    if lo <= 0 <= hi:
+        return [f"this comparison cannot show force regulation: the {policy_a} policy ignores its force input "
+                f"(reliance {results[policy_a]['reliance'][0]:+.4f} flex/N, 95 % CI {lo:+.4f} to {hi:+.4f})"]
+    if lo > 0: return [f"the {policy_a} policy closes more when it feels more (reliance CI {lo:+.4f} to {hi:+.4f}): it does not regulate its grip"]
+    return []
+
 # %% ../nbs/05_rollouts.ipynb #d7198998
 @dataclass
 class Rig:
@@ -67,6 +94,7 @@ class Rig:
     reset_scene: object = None        # () -> None: the cup back at its mark (the operator, or the emulated world)
     rate_hz: float = 30.0
     lockstep: bool = False            # simulated time: policies compute their chunks synchronously
+    on_step: object = None            # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
 
 def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0) -> Rig:
     "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber."
@@ -181,7 +209,9 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
             hand.command(cmd)
             goal, phase = player.tick(lift.update(player.phase, force))
             arm.move(goal)
-            writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force, frame_t=frame.t - t0, frame_age=age)
+            writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force, frame_t=frame.t - t0, frame_age=age,
+                        force_est=estimator.newtons_n)
+            if rig.on_step is not None: rig.on_step(force, estimator.newtons_n.copy())
             steps += 1; work.append(time.perf_counter() - w0)
             if work[-1] > hand.limits.watchdog_s and not rig.lockstep: status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"; break
             rig.wait(dt)
@@ -268,7 +298,8 @@ class RolloutSession:
         self.folder = Path(folder); self.folder.mkdir(parents=True, exist_ok=True)
         self.rig, self.operator, self.device, self.estop = rig, operator, device, EStop()
         self.retargeter = load_retarget(artefact_path(self.protocol_path, self.p.retarget))
-        self.estimator = load_force_calibration(artefact_path(self.protocol_path, self.p.deployment_calibration), rig.rate_hz)
+        self.estimator = load_force_calibration(artefact_path(self.protocol_path, self.p.deployment_calibration), rig.rate_hz,
+                                                normalisation=self.p.force_normalisation)
         self.trajectory = load_trajectory()
         self._runners, self.pending, self.paused, self.interrupted = dict(runners or {}), None, None, None
         self.results: list[RolloutResult] = []
@@ -375,7 +406,8 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash, fps=self.rig.rate_hz,
                          slot=slot.slot, role=slot.role, checkpoint=ck, checkpoint_sha256=self.p.artefacts.get(ck),
                          n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw), operator=self.operator,
-                         lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}")
+                         lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
+                         force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n)
     video = RolloutVideo(self.folder / "video" / f"rollout-{self.next_rollout:04d}", self.rig.rate_hz)
     self.next_rollout += 1
     res = run_rollout(self.rig, runner, self.estimator, self.retargeter, self.trajectory, self.p, w, self.estop, video)
