@@ -10,8 +10,8 @@ from . import __version__
 
 # %% auto #0
 __all__ = ['summary_text', 'cmd_stats', 'cmd_capture_recover', 'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run',
-           'cmd_train_compare', 'cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status', 'cmd_demo',
-           'cmd_bench', 'cmd_emulate', 'cmd_teleop', 'main']
+           'cmd_train_compare', 'cmd_train_probe', 'cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status',
+           'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop', 'main']
 
 # %% ../nbs/09_cli.ipynb #10baef61
 def _parser() -> argparse.ArgumentParser:
@@ -47,6 +47,11 @@ def _parser() -> argparse.ArgumentParser:
     tr.set_defaults(func=cmd_train_run)
     tc = tsub.add_parser("compare", help="are two checkpoints the same except the variant?"); tc.add_argument("a"); tc.add_argument("b")
     tc.set_defaults(func=cmd_train_compare)
+    tpr = tsub.add_parser("probe", help="does a policy use its force input? (the force-reliance probe)")
+    tpr.add_argument("checkpoint"); tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
+    tpr.add_argument("--frames", type=int, default=48, help="grip frames to probe (default 48)")
+    tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
+    tpr.set_defaults(func=cmd_train_probe)
     ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
                         description="Freeze a protocol over its artefacts, run its rollouts in the pre-registered order, see where a session stands.")
     rsub = ro.add_subparsers(dest="rollout_command", metavar="ACTION", required=True)
@@ -56,6 +61,8 @@ def _parser() -> argparse.ArgumentParser:
     rg.add_argument("--retarget", required=True); rg.add_argument("--deployment-calibration", required=True)
     rg.add_argument("--reporting-calibration", help="the digital-scale calibration the reported forces are recomputed with")
     rg.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="a protocol field other than the paper's (a JSON value), e.g. rollouts_per_policy=5")
+    rg.add_argument("--probe-dataset", help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)")
+    rg.add_argument("--no-probe", action="store_true", help="register without the force-reliance pre-flight check")
     rg.set_defaults(func=cmd_rollout_register)
     rr = rsub.add_parser("run", help="run the next rollouts of a session (Ctrl-C is the e-stop)")
     rr.add_argument("--protocol", required=True); rr.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
@@ -76,6 +83,8 @@ def _parser() -> argparse.ArgumentParser:
                                     "evaluation and analyse it, all on the emulated lab through the real drivers. Rerun with the same --out to continue.")
     dm.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")
     dm.add_argument("--paper", action="store_true", help="the paper's sizes: 73 sessions, the paper's ACT for 20k steps, 25 + 25 + 18 rollouts (use a GPU)")
+    dm.add_argument("--world", default="default", choices=["default", "positive-control"],
+                    help="the simulated world: the documented default, or the positive control where touch is necessary (13_world)")
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
     dm.add_argument("--seed", type=int, default=0); dm.add_argument("--device", default="cpu", help="cpu or cuda")
     dm.set_defaults(func=cmd_demo)
@@ -199,9 +208,22 @@ def cmd_train_compare(args) -> int:
     from gift.policy import compare_checkpoints
     c = compare_checkpoints(args.a, args.b)
     print(f"variants: {c['variants'][0]} / {c['variants'][1]}")
+    if c["constant_dims"]: print(f"constant in training, masked in both: {', '.join(c['constant_dims'])}")
     if c["same_except_variant"]: print("same except the variant: config, dataset and code are identical"); return 0
     for k, (x, y) in c["differences"].items(): print(f"  {k}: {x!r} != {y!r}")
     return 1
+
+def cmd_train_probe(args) -> int:
+    from gift.policy import force_probe, probe_line
+    r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames)
+    print(probe_line(r))
+    for name, pr in r["probes"].items():
+        m, lo, hi = pr["slope_flex_per_n"]["grip pair target"]
+        print(f"  {name:>9} force input: grip-pair target {m:+.4f} flex/N ({lo:+.4f} to {hi:+.4f})")
+    if args.json_out:
+        from gift.files import atomic_write
+        atomic_write(args.json_out, json.dumps(r, indent=1) + "\n"); print(f"wrote {args.json_out}")
+    return 0
 
 # %% ../nbs/09_cli.ipynb #cb5efdd0
 def cmd_rollout_register(args) -> int:
@@ -215,10 +237,25 @@ def cmd_rollout_register(args) -> int:
         except ValueError: fields[k] = v
     for k in ("grip_fingers", "hold_phases", "probe_roi"):
         if k in fields: fields[k] = tuple(fields[k])
-    p = register_protocol(Protocol(**fields), args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration)
+    proto = Protocol(**fields)
+    probe = None if args.no_probe else (args.probe_dataset or _training_dataset(ck.get(proto.policy_a)))
+    if probe is None and not args.no_probe: print("no dataset to probe the force reliance on: pass --probe-dataset DIR (or --no-probe)")
+    p = register_protocol(proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe)
     from gift.protocol import protocol_hash
     print(f"froze {args.out}: sha256 {protocol_hash(p)[:12]} at {p.frozen_at}, {len(p.artefacts)} artefacts hashed")
+    if probe is not None:
+        from gift.policy import probe_line
+        pre = json.loads((Path(args.out).parent / "force_probe.json").read_text())
+        for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
+        for w in pre["warnings"]: print("WARNING: " + w)
     return 0
+
+def _training_dataset(ckpt) -> str | None:
+    "The dataset a checkpoint was trained on, if it is still where training found it."
+    if ckpt is None: return None
+    from gift.policy import read_train_meta
+    root = read_train_meta(ckpt)["config"]["dataset_root"]
+    return root if (Path(root) / "meta" / "info.json").exists() else None
 
 def _ask_label(r):
     from gift.rollout_log import OUTCOMES
@@ -289,7 +326,7 @@ def cmd_demo(args) -> int:
     from gift.demo import DemoConfig, run_demo
     if args.quick and args.paper: raise ValueError("choose one of --quick and --paper")
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
-    res = run_demo(make(seed=args.seed, device=args.device), args.out)
+    res = run_demo(make(seed=args.seed, device=args.device, world=args.world), args.out)
     print(f"wrote {res['out']}; report: {res['report_md']}")
     return 0
 

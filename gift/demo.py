@@ -9,10 +9,12 @@ from dataclasses import dataclass, asdict
 from pathlib import Path
 import numpy as np
 from .files import atomic_write
+from .spec import FINGERS
 
 # %% auto #0
 __all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'stage_retarget',
-           'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'stage_analysis', 'findings',
+           'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'stage_analysis', 'force_channel_summary',
+           'force_channel_figures', 'findings', 'positive_control_verdict', 'force_channel_markdown',
            'write_markdown_report', 'default_out', 'run_demo']
 
 # %% ../nbs/07_demo.ipynb #22daaa19
@@ -33,6 +35,23 @@ class DemoConfig:
     control_every: int = 6
     lift_timeout_s: float = 18.0
     device: str = "cpu"
+    world: str = "default"              # "default" (13_world as documented) or "positive-control" (a world built to test the pipeline)
+    probe_sessions: int = 2             # held-out demonstrations the force-reliance probe runs on (never trained on)
+
+    def __post_init__(self):
+        from gift.sim.world import WORLDS
+        if self.world not in WORLDS: raise ValueError(f"world {self.world!r} is not one of {sorted(WORLDS)}")
+
+    def world_params(self, seed: int):
+        "The simulated world's parameters for `seed`: the default world, or the declared positive control."
+        from gift.sim.world import WORLDS
+        return WORLDS[self.world](seed=seed)
+
+    def protocol_fields(self) -> dict:
+        "What the demo's protocol declares beyond the paper's defaults: sizes, the demonstrators' target, the world's primary metric."
+        return dict(rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
+                    control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
+                    primary_metric="target_deviation" if self.world == "positive-control" else "grip_force")
 
     @classmethod
     def quick(cls, **kw) -> "DemoConfig":
@@ -75,23 +94,25 @@ def stage_glove_calibration(out: Path, cfg: DemoConfig) -> Path:
     return calibrate_glove_emulated(out / "glove_calibration.json", seed=cfg.seed)
 
 # %% ../nbs/07_demo.ipynb #5f246ccf
-def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> list[Path]:
+def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
     from gift.sim.operator import capture_emulated
-    rng = np.random.default_rng(cfg.seed)
-    dirs = []
-    for k in range(cfg.sessions):
-        d = out / "sessions" / f"session-{k:03d}"
-        if not (d / "session.json").exists() or not json.loads((d / "session.json").read_text()).get("complete"):
-            if d.exists():
-                import shutil; shutil.rmtree(d)
-            capture_emulated(d, seed=cfg.seed * 1000 + k, seconds=cfg.session_s, calibration_path=cal, target_n=cfg.target_n, camera_size=cfg.camera_size,
-                             glove_seed=cfg.seed)                      # every session with the one glove stage 1 calibrated
-        dirs.append(d)
-    return dirs
+    if not (d / "session.json").exists() or not json.loads((d / "session.json").read_text()).get("complete"):
+        if d.exists():
+            import shutil; shutil.rmtree(d)
+        capture_emulated(d, seed=seed, seconds=cfg.session_s, calibration_path=cal, target_n=cfg.target_n, camera_size=cfg.camera_size,
+                         glove_seed=cfg.seed, params=cfg.world_params(seed))   # every session with the one glove stage 1 calibrated
+    return d
 
-def stage_dataset(out: Path, cfg: DemoConfig, sessions: list) -> dict:
+def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> dict:
+    "The training sessions, and held-out sessions (other people's grasps of other cups: other seeds) for the force-reliance probe."
+    train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + k) for k in range(cfg.sessions)]
+    probe = [_capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + 900 + k) for k in range(cfg.probe_sessions)]
+    return dict(train=train, probe=probe)
+
+def stage_dataset(out: Path, cfg: DemoConfig, sessions: dict) -> dict:
     from gift.dataset import build_dataset
-    rep = build_dataset(sessions, out / "dataset", progress=False)
+    rep = build_dataset(sessions["train"], out / "dataset", progress=False)
+    if sessions["probe"]: build_dataset(sessions["probe"], out / "probe_dataset", progress=False)
     atomic_write(out / "dataset_build.json", json.dumps(rep, indent=1, default=str) + "\n")
     return rep
 
@@ -129,12 +150,19 @@ def stage_train(out: Path, cfg: DemoConfig, say=print) -> dict:
     return runs
 
 # %% ../nbs/07_demo.ipynb #ef5824f3
-def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path):
+def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path, say=print):
+    "Register the protocol, with the force-reliance probe on the held-out sessions, and say what the probe found."
     from gift.protocol import Protocol
     from gift.rollouts import register_protocol
-    p = Protocol(name=f"gift demo ({cfg.size}, seed {cfg.seed})", rollouts_per_policy=cfg.rollouts_per_policy,
-                 vision_only_rollouts=cfg.vision_only_rollouts, control_every=cfg.control_every, lift_timeout_s=cfg.lift_timeout_s)
-    return register_protocol(p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep)
+    from gift.policy import probe_line
+    world = "" if cfg.world == "default" else f", {cfg.world} world"
+    p = Protocol(name=f"gift demo ({cfg.size}, seed {cfg.seed}{world})", **cfg.protocol_fields())
+    probe = out / "probe_dataset" if (out / "probe_dataset" / "meta" / "info.json").exists() else out / "dataset"
+    frozen = register_protocol(p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe)
+    pre = json.loads((out / "evaluation" / "force_probe.json").read_text())
+    for r in pre["probes"].values(): say("  force reliance, " + probe_line(r))
+    for w in pre["warnings"]: say("  WARNING: " + w)
+    return frozen
 
 def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
     from gift.sim.lab import Lab, lab_rig, physics_outcome
@@ -142,10 +170,17 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
     from gift.arm import ArmDriver
     from gift.rollouts import RolloutSession, run_protocol
     ev = out / "evaluation"
-    with Lab(seed=cfg.seed + 7, camera_size=cfg.camera_size) as lab, HandDriver(lab.ports["hand"]) as hand, ArmDriver(lab.ports["arm"]) as arm:
-        ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm), operator="gift demo (physics labels)", device=cfg.device)
+    from gift.sim.lab import TruthLog
+    with (Lab(seed=cfg.seed + 7, camera_size=cfg.camera_size, params=cfg.world_params(cfg.seed + 7)) as lab,
+          HandDriver(lab.ports["hand"]) as hand, ArmDriver(lab.ports["arm"]) as arm):
+        truth = TruthLog(lab.world, ev / "truth")
+        ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm, truth=truth), operator="gift demo (physics labels)",
+                             device=cfg.device)
+        def label(r):                                                  # the physics labels the rollout; the truth of its steps is kept
+            truth.save(r.rollout)
+            return physics_outcome(lab.world)
         try:
-            run_protocol(ses, lambda r: physics_outcome(lab.world), on_interrupt=lambda r: True, say=lambda m: say("  " + m))
+            run_protocol(ses, label, on_interrupt=lambda r: True, say=lambda m: say("  " + m))
             if ses.next_slot is not None: raise RuntimeError(f"the session stopped before the end of its schedule: {ses}")
             return ses.tallies()
         finally: ses.close()
@@ -160,7 +195,53 @@ def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     write_report(report, out / "report.json")
     p = load_protocol(ev / "protocol.json")
     figs = write_figures(report, out / "figures", p, logs_folder=ev / "logs", reporting=reporting_calibration(p, ev / "protocol.json"))
-    return dict(report=report, figures={k: str(v) for k, v in figs.items()})
+    channel = force_channel_summary(ev, report, p)
+    figs |= force_channel_figures(out, ev, report, p, channel)
+    return dict(report=report, figures={k: str(v) for k, v in figs.items()}, channel=channel)
+
+def force_channel_summary(ev: Path, report: dict, p) -> dict:
+    "Per compared policy, over its successful rollouts: hold-phase medians of the grip pair's force input, estimate and the world's true force."
+    from gift.rollout_log import read_rollout_log, log_name
+    grip, out = [FINGERS.index(f) for f in p.grip_fingers], {}
+    for r in report["rollouts"]:
+        q = ev / "truth" / f"rollout-{r['rollout']:04d}.npz"
+        if r["excluded"] is not None or r["outcome"] != "held" or r["policy"] not in (p.policy_a, p.policy_b) or not q.exists(): continue
+        z, log = np.load(q), read_rollout_log(ev / "logs" / log_name(r["rollout"]))
+        n = min(len(z["t"]), log.n_steps)
+        true = z["true"][:n, grip].mean(1)
+        hold = np.isin(log.steps["phase"][:n], list(p.hold_phases)) & (true > p.contact_threshold_n)
+        if not hold.any(): continue
+        row = {k: float(np.median(z[k][:n, grip].mean(1)[hold])) for k in ("input", "estimate", "true")}
+        out.setdefault(r["policy"], []).append(dict(rollout=r["rollout"], **row))
+    return {k: dict(rollouts=v, **{f"median_{m}_n": float(np.median([x[m] for x in v])) for m in ("input", "estimate", "true")})
+            for k, v in out.items()}
+
+def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -> dict:
+    "The probe's curves (`force_reliance.png`) and, per rollout, the policy's force input against the world's true force (`force_channel.png`)."
+    from matplotlib.figure import Figure
+    from gift.policy import probe_figure
+    figs, fd = {}, out / "figures"
+    fd.mkdir(parents=True, exist_ok=True)
+    probe = json.loads((ev / "force_probe.json").read_text()) if (ev / "force_probe.json").exists() else None
+    if probe: probe_figure(list(probe["probes"].values()), fd / "force_reliance.png"); figs["force_reliance"] = fd / "force_reliance.png"
+    if not channel: return figs
+    fig = Figure(figsize=(8.5, 3.3), layout="constrained"); a1, a2 = fig.subplots(1, 2)
+    rep = report.get("representative", {}).get(p.policy_a)
+    if rep is not None and (ev / "truth" / f"rollout-{rep:04d}.npz").exists():
+        z, grip = np.load(ev / "truth" / f"rollout-{rep:04d}.npz"), [FINGERS.index(f) for f in p.grip_fingers]
+        t = z["t"] - z["t"][0]
+        for k, lab_ in (("true", "world's true force"), ("estimate", "estimate"), ("input", "policy's input")):
+            a1.plot(t, z[k][:, grip].mean(1), lw=1, label=lab_)
+        a1.set_title(f"rollout {rep} ({p.policy_a}): grip pair", fontsize=9); a1.set_xlabel("time (s)"); a1.set_ylabel("force (N)")
+        a1.legend(fontsize=7)
+    for name, c in channel.items():
+        a2.plot([x["true"] for x in c["rollouts"]], [x["input"] for x in c["rollouts"]], "o", ms=4, label=name)
+    hi = max(x["true"] for c in channel.values() for x in c["rollouts"]) * 1.1
+    a2.plot([0, hi], [0, hi], "k:", lw=0.8, label="input = truth")
+    a2.set_xlabel("true grip force, hold median (N)"); a2.set_ylabel("force input, hold median (N)")
+    a2.set_title("what the policy was told against what the world did", fontsize=9); a2.legend(fontsize=7)
+    fig.savefig(fd / "force_channel.png", dpi=120); figs["force_channel"] = fd / "force_channel.png"
+    return figs
 
 # %% ../nbs/07_demo.ipynb #5a278757
 def _n(x, spec=".2f"): return "n/a" if x is None else format(x, spec)
@@ -186,8 +267,66 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
     if ab:
         out.append(f"Ablation: vision-only grasped {ab['vision_only_successes']}/{ab['vision_only_n']} against "
                    f"{ab['control_successes']}/{ab['control_n']} for interleaved controls (Fisher exact p = {_n(ab['fisher_p'], '.3g')}).")
+    fr = report.get("force_reliance")
+    if fr:
+        r_a = fr["policies"].get(a)
+        if r_a: out.append(f"Force reliance of {a} (pre-flight probe on {r_a['frames']} held-out grip frames): "
+                           f"{r_a['reliance_flex_per_n'][0]:+.4f} flex/N (95 % CI {r_a['reliance_flex_per_n'][1]:+.4f} to "
+                           f"{r_a['reliance_flex_per_n'][2]:+.4f}): {r_a['verdict']}.")
+        out += [f"**Warning**: {w}." for w in fr["warnings"]]
+    ceil = report.get("ceiling", {}).get(a, {})
+    if any(v is not None for v in ceil.values()):
+        out.append(f"{a}'s force input sat at its training ceiling on a median " +
+                   ", ".join(f"{100 * v:.0f} % ({k})" for k, v in ceil.items() if v is not None) + " of hold-phase steps.")
+    tc = report.get("target_comparison")
+    if tc and tc.get("p") is not None:
+        out.append(f"Distance of the hold median from the declared target {tc['target_n']:.2f} N: {a} {_n(tc['median_deviation_a_n'])} N, "
+                   f"{b} {_n(tc['median_deviation_b_n'])} N (one-sided Mann-Whitney U = {_n(tc['u'], '.1f')}, p = {_n(tc['p'], '.3g')})"
+                   + (" (the declared primary metric)." if report.get("primary_metric") == "target_deviation" else "."))
     if report["excluded"]: out.append(f"{len(report['excluded'])} rollout(s) excluded by the declared rules (listed below).")
     return out
+
+def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, str]:
+    "The positive control passes when the with-force policy's reliance is clearly negative and its hold is significantly closer to the target."
+    fr, tc = report.get("force_reliance"), report.get("target_comparison")
+    a = report["force_comparison"]["a"]
+    rel = fr["policies"][a]["reliance_flex_per_n"] if fr and a in fr["policies"] else None
+    negative = rel is not None and rel[2] < 0
+    closer = tc is not None and tc.get("p") is not None and tc["p"] < alpha
+    why = (f"reliance {'clearly negative' if negative else 'not clearly negative'}"
+           + (f" ({rel[0]:+.4f} flex/N, CI upper {rel[2]:+.4f})" if rel else " (no probe)")
+           + f"; hold {'significantly' if closer else 'not significantly'} closer to the target"
+           + (f" (p = {tc['p']:.3g})" if tc and tc.get("p") is not None else ""))
+    return negative and closer, why
+
+# %% ../nbs/07_demo.ipynb #e6dd6e23
+def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[str]:
+    "report.md's sections on the force channel: the pre-flight probe, the ceiling, input against truth, the positive control's verdict."
+    L = []
+    fr = r.get("force_reliance")
+    if fr:
+        L += ["## Force reliance (pre-flight probe)", "",
+              f"Counterfactual probe on the grip frames of `{fr['dataset']}`: the change of the grip-pair target per newton of thumb "
+              "and index force input, image, flex and IMU as recorded (`04_train_act`). Below 0: the policy closes less when it feels more.", "",
+              "| policy | reliance (flex/N) | 95 % CI | verdict |", "|---|---|---|---|"]
+        L += [f"| {k} | {v['reliance_flex_per_n'][0]:+.4f} | {v['reliance_flex_per_n'][1]:+.4f} to {v['reliance_flex_per_n'][2]:+.4f} | {v['verdict']} |"
+              for k, v in fr["policies"].items()] + [""] + [f"> **{w}**" for w in fr["warnings"]] + ([""] if fr["warnings"] else [])
+    L += ["## The force channel", "", f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
+          "fraction of hold-phase steps whose force input sat at the training ceiling, and (emulated lab only) the hold medians of the "
+          "grip pair's force input, estimate and true fingertip force:", "",
+          "| policy | at ceiling (thumb) | at ceiling (index) | input (N) | estimate (N) | true force (N) |", "|---|---|---|---|---|---|"]
+    for k in (p.policy_a, p.policy_b):
+        c, ch = r.get("ceiling", {}).get(k, {}), channel.get(k, {})
+        pc = lambda x: "n/a" if x is None else f"{100 * x:.0f} %"
+        L.append(f"| {k} | {pc(c.get('thumb'))} | {pc(c.get('index'))} | {_n(ch.get('median_input_n'))} | {_n(ch.get('median_estimate_n'))} | "
+                 f"{_n(ch.get('median_true_n'))} |")
+    L += [""]
+    if cfg.world == "positive-control":
+        ok, why = positive_control_verdict(r, p.alpha)
+        L += ["## Positive control", "", "This run is the declared positive control (`13_world`): cup stiffness x0.4 to x2.5, per session "
+              "and per trial, invisible to the camera. It tests the pipeline, never the paper's claim.", "",
+              f"**{'PASSED' if ok else 'FAILED'}**: {why}.", ""]
+    return L
 
 # %% ../nbs/07_demo.ipynb #64c904c9
 def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dict, tallies: dict | None = None) -> Path:
@@ -205,6 +344,7 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     L += ["| setting | value |", "|---|---|"] + [f"| `{k}` | {v} |" for k, v in asdict(cfg).items()] + [""]
     L += ["## Stage times", "", "| stage | seconds |", "|---|---|"] + [f"| {k} | {v:.1f} |" for k, v in times.items()] + [""]
     p = load_protocol(out / "evaluation" / "protocol.json")
+    L += force_channel_markdown(r, p, analysis.get("channel", {}), cfg)
     L += ["## Ablation table", "", ablation_table_markdown(r, p), ""]
     L += ["## Figures", ""] + [f"![{k}]({rel(v)})" for k, v in analysis["figures"].items() if v.endswith(".png")] + [""]
     if r["excluded"]:
@@ -212,7 +352,8 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     arts = [("glove calibration", out / "glove_calibration.json"), ("capture sessions", out / "sessions"), ("LeRobot dataset", out / "dataset"),
             ("retargeting fit", out / "retarget.json"), ("deployment force calibration", out / "force_deployment.json"),
             ("reporting force calibration", out / "force_reporting.json"), ("policies (checkpoints)", out / "policies"),
-            ("frozen protocol", out / "evaluation" / "protocol.json"), ("rollout logs and probes", out / "evaluation" / "logs"),
+            ("frozen protocol", out / "evaluation" / "protocol.json"), ("force-reliance probe", out / "evaluation" / "force_probe.json"),
+            ("rollout logs and probes", out / "evaluation" / "logs"), ("true forces (simulation only)", out / "evaluation" / "truth"),
             ("JSON report", out / "report.json"), ("figures and tables", out / "figures"), ("log of this run", out / "demo.log")]
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]
     L += [f"Protocol `{p.name}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: {r['force_source']}.", ""]
@@ -232,17 +373,20 @@ def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
         raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun with the same settings")
     atomic_write(cfg_file, json.dumps(asdict(cfg), indent=1) + "\n")
     log = StageLog(out, len(STAGES), quiet)
-    log.say(f"gift demo ({cfg.size}, seed {cfg.seed}) into {out}")
+    log.say(f"gift demo ({cfg.size}, seed {cfg.seed}, {cfg.world} world) into {out}")
     cal = out / "glove_calibration.json"
     log.stage(STAGES[0], lambda: stage_glove_calibration(out, cfg), done=cal.exists())
     sessions = log.stage(STAGES[1], lambda: stage_capture(out, cfg, cal))
-    log.stage(STAGES[2], lambda: stage_dataset(out, cfg, sessions), done=(out / "dataset" / "meta" / "info.json").exists() and (out / "dataset_build.json").exists())
+    built = [out / "dataset", *([out / "probe_dataset"] if cfg.probe_sessions else [])]
+    log.stage(STAGES[2], lambda: stage_dataset(out, cfg, sessions),
+              done=all((d / "meta" / "info.json").exists() for d in built) and (out / "dataset_build.json").exists())
     log.stage(STAGES[3], lambda: stage_retarget(out, cfg), done=(out / "retarget.json").exists())
     done_force = (out / "force_deployment.json").exists() and (out / "force_reporting.json").exists()
     log.stage(STAGES[4], lambda: stage_force(out, cfg), done=done_force)
     runs = log.stage(STAGES[5], lambda: stage_train(out, cfg, log.say))
     proto = out / "evaluation" / "protocol.json"
-    log.stage(STAGES[6], lambda: stage_protocol(out, cfg, runs, out / "force_deployment.json", out / "force_reporting.json"), done=proto.exists())
+    log.stage(STAGES[6], lambda: stage_protocol(out, cfg, runs, out / "force_deployment.json", out / "force_reporting.json", log.say),
+              done=proto.exists())
     tallies = log.stage(STAGES[7], lambda: stage_rollouts(out, cfg, log.say))
     analysis = log.stage(STAGES[8], lambda: stage_analysis(out, cfg))
     md = write_markdown_report(out, cfg, analysis, log.times, tallies)

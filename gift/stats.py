@@ -15,11 +15,11 @@ from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, read_rollout_log, _NAME
 
 # %% auto #0
-__all__ = ['ROW_COLUMNS', 'SUMMARY_COLUMNS', 'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction',
-           'write_synthetic_log', 'exclusion_reason', 'summarise_log', 'reporting_forces', 'rows_from_logs',
-           'read_summary_csv', 'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline',
-           'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir', 'load_rows',
-           'reporting_calibration', 'analyse_input', 'write_report']
+__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'grip_force', 'hold_mask', 'hold_median', 'transient_peak',
+           'stale_fraction', 'write_synthetic_log', 'exclusion_reason', 'ceiling_fractions', 'summarise_log',
+           'reporting_forces', 'rows_from_logs', 'read_summary_csv', 'mann_whitney', 'fisher', 'arm_summary',
+           'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir',
+           'load_rows', 'reporting_calibration', 'analyse_input', 'force_reliance', 'write_report']
 
 # %% ../nbs/06_stats.ipynb #01b77a5d
 def grip_force(log: RolloutLog, p: Protocol) -> np.ndarray:
@@ -90,13 +90,26 @@ def exclusion_reason(log: RolloutLog, p: Protocol) -> str | None:
         return f"stale frames: {sf:.1%} of steps used a frame older than {p.stale_frame_age_s} s (limit {p.stale_frame_max_fraction:.0%})"
     return None
 
-def summarise_log(log: RolloutLog, p: Protocol) -> dict:
-    "One report row for one rollout log."
+CEILING_COLUMNS = [f"at_ceiling_{f}" for f in FINGERS]
+
+def ceiling_fractions(log: RolloutLog, p: Protocol) -> dict:
+    "Per finger, the fraction of hold-phase steps whose logged force input sat at the deployment ceiling (None: no ceiling)."
+    top = log.header.get("force_ceiling_n")
+    hold = np.isin(log.steps["phase"], list(p.hold_phases))
+    out = dict.fromkeys(CEILING_COLUMNS)
+    if top is None or not hold.any(): return out
+    f = log.steps["force"][hold]
+    for k, col in enumerate(CEILING_COLUMNS):
+        if top[k] > 0: out[col] = float((f[:, k] >= top[k] * (1 - 1e-9)).mean())
+    return out
+
+def summarise_log(log: RolloutLog, p: Protocol, ceiling: dict | None = None) -> dict:
+    "One report row for one rollout log (`ceiling`: its ceiling fractions, when the log's forces were recomputed)."
     peak, censored = transient_peak(log, p)
     return dict(rollout=log.rollout, session=log.session, policy=log.policy, outcome=log.outcome,
                 hold_median_n=hold_median(log, p), peak_n=peak, peak_censored=censored, status=log.status,
                 excluded=exclusion_reason(log, p), source=str(log.path), protocol_sha256=log.header.get("protocol_sha256"),
-                slot=log.header.get("slot"))
+                slot=log.header.get("slot"), **(ceiling if ceiling is not None else ceiling_fractions(log, p)))
 
 # %% ../nbs/06_stats.ipynb #f47f7084
 def reporting_forces(log: RolloutLog, calibration_path) -> np.ndarray:
@@ -120,9 +133,10 @@ def rows_from_logs(folder, p: Protocol, reporting=None) -> pd.DataFrame:
     rows = []
     for q in paths:
         log = read_rollout_log(q)
+        ceiling = ceiling_fractions(log, p)
         if reporting is not None and log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all():
             log.steps["force"] = reporting_forces(log, reporting)
-        rows.append(summarise_log(log, p))
+        rows.append(summarise_log(log, p, ceiling))
     return pd.DataFrame(rows).sort_values("rollout", ignore_index=True)
 
 # %% ../nbs/06_stats.ipynb #ed6ce10a
@@ -228,6 +242,21 @@ def _policies(inc, p, fs):
     return out
 
 # %% ../nbs/06_stats.ipynb #157f4bc0
+def _target_comparison(A, B, p) -> dict | None:
+    "a's |hold median - target| against b's, one-sided (a closer), when the protocol declares a target."
+    if p.force_target_n is None: return None
+    da, db = ([abs(m - p.force_target_n) for m in _medians(X)] for X in (A, B))
+    return dict(a=p.policy_a, b=p.policy_b, target_n=p.force_target_n, alternative="less", **mann_whitney(da, db, "less"),
+                median_deviation_a_n=arm_summary(da)["median_n"], median_deviation_b_n=arm_summary(db)["median_n"])
+
+def _ceiling_summary(inc) -> dict:
+    "Per policy and finger, the median over rollouts of the hold-phase fraction at the ceiling (None where none was recorded)."
+    out = {}
+    for name, df in inc.groupby("policy", sort=False):
+        out[name] = {c.removeprefix("at_ceiling_"): (float(np.median(v)) if len(v := [x for x in df[c] if x is not None and not pd.isna(x)]) else None)
+                     for c in CEILING_COLUMNS if c in df}
+    return out
+
 def _force_and_success(inc, p, fs):
     A, B = (inc[(inc.policy == k) & (inc.session == fs)] for k in (p.policy_a, p.policy_b))
     mw = mann_whitney(_medians(A), _medians(B), p.alternative)
@@ -238,7 +267,7 @@ def _force_and_success(inc, p, fs):
     diff = 100 * (ka / len(A) - kb / len(B)) if len(A) and len(B) else None
     success = dict(a=p.policy_a, b=p.policy_b, session=fs, successes_a=ka, n_a=int(len(A)), successes_b=kb, n_b=int(len(B)),
                    fisher_p=fisher(ka, len(A), kb, len(B)), difference_pp=diff)
-    return force, success
+    return force, success, _target_comparison(A, B, p)
 
 def _ablation(inc, p):
     V = inc[inc.policy == p.vision_only]
@@ -302,7 +331,8 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
     inc = rows[rows.excluded.isna()].copy()
     fs = _force_session(inc, p)
     policies = _policies(inc, p, fs)
-    force, success = _force_and_success(inc, p, fs)
+    force, success, target = _force_and_success(inc, p, fs)
+    primary_p = target["p"] if p.primary_metric == "target_deviation" else force["p"]
     cmp_rows = inc[(inc.session == fs) & inc.policy.isin([p.policy_a, p.policy_b]) & inc.hold_median_n.notna()]
     phash = protocol_hash(p)
     logged = rows.protocol_sha256.dropna() if "protocol_sha256" in rows else pd.Series([], dtype=object)
@@ -313,12 +343,13 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
                            if r.protocol_sha256 is not None and r.protocol_sha256 != phash],
         schedule_deviations=schedule_deviations(rows, p), force_source=force_source,
         policies=policies, force_comparison=force, success_comparison=success, ablation=_ablation(inc, p),
+        primary_metric=p.primary_metric, target_comparison=target, ceiling=_ceiling_summary(inc),
         drift=dict(session=fs, n=int(len(cmp_rows)), corr=drift_corr(cmp_rows.rollout.astype(float), cmp_rows.hold_median_n.astype(float))),
-        headline=decide_headline(success["fisher_p"], success["difference_pp"] or 0.0, force["p"], p),
+        headline=decide_headline(success["fisher_p"], success["difference_pp"] or 0.0, primary_p, p),
         transient_peaks=_peaks(inc), representative=_representatives(inc, p, fs, policies),
         excluded=[dict(rollout=int(r.rollout), session=r.session, policy=r.policy, reason=r.excluded, source=r.source)
                   for r in rows.itertuples() if r.excluded is not None],
-        rollouts=[{k: r[k] for k in ROW_COLUMNS} for r in rows.to_dict("records")])
+        rollouts=[{k: r.get(k) for k in ROW_COLUMNS + CEILING_COLUMNS} for r in rows.to_dict("records")])
     return _clean(report)
 
 # %% ../nbs/06_stats.ipynb #a3c25c4e
@@ -370,7 +401,22 @@ def analyse_input(path, protocol_path=None) -> dict:
     if not Path(path).is_dir(): src = "per-rollout summary values (as given)"
     elif rep is None: src = "logged deployment estimate (the protocol declares no reporting calibration)"
     else: src = f"reporting calibration {rep} (sha256 {p.artefacts.get(p.reporting_calibration, '?')[:12]})"
-    return analyse(load_rows(path, p, rep), p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src)
+    report = analyse(load_rows(path, p, rep), p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src)
+    report["force_reliance"] = force_reliance(p, protocol_path) if protocol_path else None
+    return report
+
+def force_reliance(p: Protocol, protocol_path) -> dict | None:
+    "The registration's force-reliance probe (its file checked against the frozen hash), summarised; None if none was run."
+    from gift.files import sha256_file
+    name = "force_probe.json"
+    if name not in p.artefacts: return None
+    q = Path(protocol_path).parent / name
+    if not q.exists() or sha256_file(q) != p.artefacts[name]:
+        raise FileProblem(q, "the force-reliance probe is missing or changed after the protocol was frozen", "restore the file registration wrote")
+    d = json.loads(q.read_text())
+    return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []),
+                policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"], force_range_n=v["force_range_n"])
+                          for k, v in d["probes"].items()})
 
 def write_report(report: dict, path) -> Path:
     return atomic_write(path, json.dumps(report, indent=2, allow_nan=False) + "\n")

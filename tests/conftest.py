@@ -34,9 +34,10 @@ def tiny_kit(tmp_path_factory):
     dep, rep = calibrate_force_emulated(d, rt, seed=1)
     return dict(dir=d, checkpoints=ck, retarget=rt, deployment=dep, reporting=rep)
 
-def register_args(kit, out, *sets):
+def register_args(kit, out, *sets, probe=False):
+    "`gift rollout register` over the tiny kit (`probe`: with the force-reliance pre-flight check on the kit's dataset)."
     args = ["rollout", "register", "--out", out, "--retarget", kit["retarget"], "--deployment-calibration", kit["deployment"],
-            "--reporting-calibration", kit["reporting"]]
+            "--reporting-calibration", kit["reporting"], *([] if probe else ["--no-probe"])]
     for k, v in kit["checkpoints"].items(): args += ["--checkpoint", f"{k}={v}"]
     for s in sets: args += ["--set", s]
     return args

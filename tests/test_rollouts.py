@@ -7,8 +7,9 @@ SHORT = ("rollouts_per_policy=2", "vision_only_rollouts=2", "control_every=3", "
 
 def test_register_run_status_stats(tiny_kit, tmp_path):
     proto = tmp_path / "eval" / "protocol.json"
-    r = run_gift(*register_args(tiny_kit, proto, *SHORT))
-    assert "froze" in r.stdout and "6 artefacts hashed" in r.stdout
+    r = run_gift(*register_args(tiny_kit, proto, *SHORT, probe=True))
+    assert "froze" in r.stdout and "7 artefacts hashed" in r.stdout, r.stdout          # the checkpoints, calibrations, retargeting, probe
+    assert "force reliance, without_force: +0.0000 flex/N" in r.stdout and "ignores its force input (exactly 0)" in r.stdout, r.stdout
     r = run_gift("rollout", "run", "--protocol", proto, "--logs", tmp_path / "eval" / "logs", "--emulated", "--seed", "3")
     assert "rollout 7 (slot 7/7, S2, with_force)" in r.stdout, r.stdout
     assert "none (the protocol is complete)" in r.stdout
@@ -21,6 +22,8 @@ def test_register_run_status_stats(tiny_kit, tmp_path):
     assert len(rep["rollouts"]) == 7 and rep["protocol_mismatch"] == [] and rep["schedule_deviations"] == []
     assert rep["force_source"].startswith("reporting calibration")
     assert rep["ablation"]["vision_only_n"] == 2 and rep["ablation"]["control_n"] == 1
+    assert rep["force_reliance"]["policies"]["without_force"]["reliance_flex_per_n"] == [0.0, 0.0, 0.0]
+    assert set(rep["ceiling"]["with_force"]) == {"thumb", "index", "middle", "ring", "pinky"}
 
 def test_sigkill_mid_rollout_then_resume(tiny_kit, tmp_path):
     proto = tmp_path / "protocol.json"

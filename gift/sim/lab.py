@@ -17,7 +17,7 @@ from ..arm import load_trajectory
 from .camera import Scene, SimCamera
 
 # %% auto #0
-__all__ = ['Lab', 'lab_rig', 'physics_outcome']
+__all__ = ['Lab', 'lab_rig', 'TruthLog', 'physics_outcome']
 
 # %% ../../nbs/18_lab.ipynb #965c7937
 class Lab:
@@ -89,8 +89,8 @@ def robot_scene(self: Lab) -> Scene:
     return Scene(np.array([u[2], u[3], u[4], u[5], u[6]]), height, shift, 1.0, lifted, state, w.lighting, False)
 
 # %% ../../nbs/18_lab.ipynb #126e872c
-def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0):
-    "A gift.rollouts.Rig on the emulated lab in lockstep, through the real hand and arm drivers."
+def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0, truth=None):
+    "A gift.rollouts.Rig on the emulated lab in lockstep, through the real hand and arm drivers (`truth`: a TruthLog to fill)."
     from gift.rollouts import Rig
     last = [None]
     def frames():
@@ -98,7 +98,24 @@ def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0):
         if fs: last[0] = fs[-1]
         f = last[0]
         return f, (lab.world.t - f.t) if f is not None else float("inf")
-    return Rig(hand, arm, frames, lambda: lab.world.t, lab.advance, lab.world.new_trial, rate_hz, lockstep=True)
+    return Rig(hand, arm, frames, lambda: lab.world.t, lab.advance, lab.world.new_trial, rate_hz, lockstep=True,
+               on_step=truth.on_step if truth is not None else None)
+
+class TruthLog:
+    "What only a simulation knows: per control step, the world's true fingertip forces beside the policy's force input and the estimate."
+    def __init__(self, world, folder):
+        self.world, self.folder, self.rows = world, Path(folder), []
+
+    def on_step(self, force_input, force_est):
+        self.rows.append(np.r_[self.world.t, force_input, force_est, self.world.hand.force_n])
+
+    def save(self, rollout: int) -> Path:
+        "Write the steps since the last save as `rollout-NNNN.npz` (t, input, estimate, true: per step, 5 fingers each)."
+        self.folder.mkdir(parents=True, exist_ok=True)
+        a = np.array(self.rows).reshape(-1, 16); self.rows = []
+        q = self.folder / f"rollout-{rollout:04d}.npz"
+        np.savez_compressed(q, t=a[:, 0], input=a[:, 1:6], estimate=a[:, 6:11], true=a[:, 11:16])
+        return q
 
 def physics_outcome(world, contact_n: float = 0.3) -> tuple[str, str]:
     "(outcome, note) of the current trial, from the physics."

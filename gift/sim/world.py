@@ -10,8 +10,8 @@ import numpy as np
 from ..spec import ACT_HI, ACT_LO, ACTUATORS, ARM_JOINTS, CURRENT_LSB_MA, FINGER_OF_ACTUATOR
 
 # %% auto #0
-__all__ = ['WorldParams', 'Cup', 'new_cup', 'RobotHand', 'grip_pair_n', 'update_cup', 'Arm', 'HandState', 'HumanDemonstrator',
-           'World', 'FingertipScale', 'fingertip_scale']
+__all__ = ['WORLDS', 'WorldParams', 'Cup', 'new_cup', 'stiffness_factor', 'RobotHand', 'grip_pair_n', 'update_cup', 'Arm',
+           'HandState', 'HumanDemonstrator', 'World', 'FingertipScale', 'fingertip_scale']
 
 # %% ../../nbs/13_world.ipynb #bc473795
 @dataclass
@@ -55,6 +55,21 @@ class WorldParams:
     human_contact_closure: float = 0.55
     human_stiffness_n_per_closure: float = 30.0
     human_close_rate_per_s: float = 0.6
+    human_contact_offset: tuple = (0.0, 0.0, 0.08, 0.16, 0.6)          # per finger, closure past the thumb's contact (the pinky never reaches)
+    human_close_share: tuple = (0.95, 1.0, 1.0, 1.0, 0.9)              # per finger, share of the closing rate
+    human_touching: tuple = (1, 1, 1, 1, 0)                             # fingertips that can press the cup (the pinky rests beside it)
+    human_slow_at: float = 0.9                                          # closes at full rate until the grip reaches this share of the target ...
+    human_slow_gain: float = 3.0                                        # ... then at rate x gain x (target - grip) / target
+    human_secure_n: float = 0.5                                         # the grip feels secure above this ...
+    human_secure_s: float = 1.0                                         # ... for this long, then the person lifts (the lift rule's feel)
+    human_tremor: float = 0.03                                          # physiological tremor: relative force modulation ...
+    human_tremor_hz: float = 8.0                                        # ... at this frequency
+    human_wrist_roll_deg: float = 2.0                                   # slow wrist sway: roll amplitude ...
+    human_wrist_roll_rad_s: float = 0.4                                 # ... and angular rate
+    human_wrist_pitch_deg: float = -12.0                                # the wrist's pitch over the cup
+    # a world built to test the pipeline (positive control, off in the default world): cups whose wall stiffness
+    # varies log-uniformly by x(1/spread .. spread), per demonstration session and per robot trial, invisible to the camera
+    stiffness_spread: float = 1.0
 
 # %% ../../nbs/13_world.ipynb #51f57003
 @dataclass
@@ -74,7 +89,12 @@ def new_cup(p: WorldParams, rng) -> Cup:
     shift = rng.normal(0, p.mark_offset_sd_u) + rng.normal(0, p.mark_size_sd_u)
     cu = np.array(p.contact_u_nominal, float) + shift
     cu[:2] = np.inf                                                     # the thumb's positioning actuators never press the cup
-    return Cup(cu, p.cup_stiffness_n_per_u)
+    return Cup(cu, p.cup_stiffness_n_per_u * stiffness_factor(p, rng))
+
+def stiffness_factor(p: WorldParams, rng) -> float:
+    "This cup's wall stiffness relative to the nominal: 1 in the default world (no draw), log-uniform in the positive control."
+    if p.stiffness_spread <= 1.0: return 1.0
+    return float(math.exp(rng.uniform(-math.log(p.stiffness_spread), math.log(p.stiffness_spread))))
 
 # %% ../../nbs/13_world.ipynb #aab8265d
 def _free_current(p, u):
@@ -185,33 +205,43 @@ class HumanDemonstrator:
                  release_at_s: float | None = None, lift_s: float = 1.5):
         self.p, self.rng = p, rng
         shift = (rng.normal(0, p.cup_offset_sd_u) + rng.normal(0, p.cup_size_sd_u))
-        self.contact = np.clip(p.human_contact_closure + shift + np.array([0.0, 0.0, 0.08, 0.16, 0.6]), 0, 2)
+        self.contact = np.clip(p.human_contact_closure + shift + np.array(p.human_contact_offset), 0, 2)
         self.target = max(0.4, rng.normal(target_n, target_sd_n))
+        self.stiffness = p.human_stiffness_n_per_closure * stiffness_factor(p, rng)
         self.reach_s, self.release_at, self.c, self.t_last = reach_s, release_at_s, np.zeros(5), 0.0
-        self.share = np.array([1.0, 1.0, 0.5, 0.3, 0.0])
-        self.lift_s, self.secure_s, self.lift_t = lift_s, 0.0, None          # lifts once the grip has felt secure (> 0.5 N) for 1 s
+        self.lift_s, self.secure_s, self.lift_t = lift_s, 0.0, None          # lifts once the grip has felt secure for a while
 
     def height(self, t) -> float:
         "The hand above the cup: 1 at the start of the reach, 0 at the cup, -1 lifted."
         if self.lift_t is not None and t >= self.lift_t: return -min(1.0, (t - self.lift_t) / self.lift_s)
         return max(0.0, 1.0 - t / max(self.reach_s, 1e-6))
 
-    def force(self, c):
-        return self.p.human_stiffness_n_per_closure * np.clip(c - self.contact, 0, None) * np.where(self.share > 0, 1, 0)
+    def force(self, c): return self.stiffness * np.clip(c - self.contact, 0, None) * np.array(self.p.human_touching)
 
     def __call__(self, t):
-        dt, self.t_last = max(0.0, t - self.t_last), t
+        p, (dt, self.t_last) = self.p, (max(0.0, t - self.t_last), t)
         f = self.force(self.c)
         grip = (f[0] + f[1]) / 2
         if self.release_at is not None and t >= self.release_at: rate = -2 * self.p.human_close_rate_per_s
         elif t < self.reach_s: rate = 0.0
-        else: rate = self.p.human_close_rate_per_s * (1.0 if grip < 0.9 * self.target else max(0.0, (self.target - grip) / self.target * 3))
-        self.c = np.clip(self.c + rate * dt * np.array([0.95, 1.0, 1.0, 1.0, 0.9]), 0, 1)
+        else:
+            slow = max(0.0, (self.target - grip) / self.target * p.human_slow_gain)
+            rate = p.human_close_rate_per_s * (1.0 if grip < p.human_slow_at * self.target else slow)
+        self.c = np.clip(self.c + rate * dt * np.array(p.human_close_share), 0, 1)
         f = self.force(self.c)
-        self.secure_s = self.secure_s + dt if (f[0] + f[1]) / 2 > 0.5 else 0.0
-        if self.lift_t is None and self.secure_s >= 1.0: self.lift_t = t
-        tremor = 1 + 0.03 * math.sin(2 * math.pi * 8 * t)
-        return HandState(self.c.copy(), f * tremor, np.array([2 * math.sin(0.4 * t), -12.0, 0.0]))
+        self.secure_s = self.secure_s + dt if (f[0] + f[1]) / 2 > p.human_secure_n else 0.0
+        if self.lift_t is None and self.secure_s >= p.human_secure_s: self.lift_t = t
+        tremor = 1 + p.human_tremor * math.sin(2 * math.pi * p.human_tremor_hz * t)
+        wrist = np.array([p.human_wrist_roll_deg * math.sin(p.human_wrist_roll_rad_s * t), p.human_wrist_pitch_deg, 0.0])
+        return HandState(self.c.copy(), f * tremor, wrist)
+
+# %% ../../nbs/13_world.ipynb #bea43c32
+@patch(cls_method=True)
+def positive_control(cls: WorldParams, **kw) -> WorldParams:
+    "The positive-control world: cup stiffness x0.4 .. x2.5 per session and per trial, invisible to the camera."
+    return cls(**(dict(stiffness_spread=2.5) | kw))
+
+WORLDS = {"default": WorldParams, "positive-control": WorldParams.positive_control}
 
 # %% ../../nbs/13_world.ipynb #ae1ca5ac
 class World:
