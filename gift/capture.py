@@ -12,6 +12,7 @@ from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
 from .spec import ADC_CHANNELS
 from .glove_protocol import FLAG_CUE
+from .panel import Panel
 
 # %% auto #0
 __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'VideoSegments', 'read_segment', 'SessionWriter',
@@ -322,14 +323,15 @@ def qa_figure(s: Session, calibration=None, path=None):
     return fig
 
 # %% ../nbs/01_capture.ipynb #7d26b655
-class CapturePanel:
+class CapturePanel(Panel):
     "ipywidgets procedure for recording sessions one after another."
     def __init__(self, glove, frames, out_dir, calibration_path=None, preview=None, advance=None, clock=time.monotonic, operator=""):
         import ipywidgets as W
+        super().__init__()
         self.glove, self.frames, self.out, self.cal_path, self.preview_fn = glove, frames, Path(out_dir), calibration_path, preview
         self.advance, self.clock, self.session, self.reports, self.k = advance, clock, None, [], 0
         self.operator = W.Text(value=operator, description="operator")
-        self.info, self.status, self.qa_out = W.HTML(), W.HTML(), W.HTML()
+        self.info, self.qa_out = W.HTML(), W.HTML()
         self.preview_img = W.Image(format="png")
         self.seconds = W.FloatText(value=6.0, description="record (s)")
         self.check_btn, self.preview_btn = W.Button(description="check calibration"), W.Button(description="preview")
@@ -342,16 +344,6 @@ class CapturePanel:
         self.box = W.VBox([W.HBox([self.operator, self.check_btn, self.preview_btn]), self.info, self.preview_img,
                            W.HBox([self.start_btn, self.seconds, self.record_btn, self.stop_btn, self.end_cue, self.next_btn]), self.status, self.qa_out])
         self.info.value = f"glove {glove.identity}"
-
-    def _ipython_display_(self):
-        from IPython.display import display
-        display(self.box)
-
-    def _safe(self, fn):
-        try: fn()
-        except (ValueError, RuntimeError, FileExistsError, TimeoutError) as e: self.status.value = f"<span style='color:crimson'>{e}</span>"
-
-    def say(self, msg, ok=True): self.status.value = f"<span style='color:{'green' if ok else 'crimson'}'>{msg}</span>"
 
     @property
     def folder(self) -> Path: return self.out / f"session-{self.k:03d}"

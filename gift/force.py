@@ -149,21 +149,20 @@ class ResidualFilter:
         return val
 
 # %% ../nbs/03_free_space_baseline.ipynb #a4e1c6b4
-def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8, rate_hz: float = 30.0, advance=None, baseline: Baseline | None = None):
+def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8, rate_hz: float = 30.0, advance=None):
     "Per closure step: the five tendons' mean residual over the settled part of the step, and the scale's five readings."
     import time
     flex_steps = np.linspace(0.4, 1.0, 41) if flex_steps is None else flex_steps
     rows = []
     for x in flex_steps:
         cmd = retargeter.decode([x] * 5); n = int(settle_s * rate_hz); res = []
-        filt = ResidualFilter(baseline, rate_hz) if baseline else None
         for k in range(n):
             hand.command(cmd)
             if advance: advance(1 / rate_hz)
             else: time.sleep(1 / rate_hz)
             pos, cur = hand.read_currents()
-            res.append((pos, cur, filt.update(pos, cur) if filt else None))
-        pos = np.mean([p for p, _, _ in res[n // 2:]], 0); cur = np.mean([c for _, c, _ in res[n // 2:]], 0)
+            res.append((pos, cur))
+        pos = np.mean([p for p, _ in res[n // 2:]], 0); cur = np.mean([c for _, c in res[n // 2:]], 0)
         rows.append(dict(flex=float(x), pos=pos, current=cur, scale_n=np.asarray(scale.readings(), float)))
     return rows
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, read_json
 from .spec import ADC_MAX, FINGERS, IMU_AXES
+from .panel import Panel
 
 # %% auto #0
 __all__ = ['MODELS', 'MAX_POSE_IQR', 'MIN_FLEX_SPAN', 'SCHEMA', 'VERSION', 'FLEX_COLUMNS', 'FORCE_COLUMNS', 'IMU_COLUMNS',
@@ -266,16 +267,17 @@ def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advan
     return GloveCalibration(driver.identity["glove_id"], user, fits, fit_flex(open_s.adc[:, :5], fist_s.adc[:, :5]), imu_zero(imu_s.imu_deg))
 
 # %% ../nbs/00_glove_calibration.ipynb #da1dd253
-class CalibrationPanel:
+class CalibrationPanel(Panel):
     "ipywidgets procedure for calibrating one glove (pass `advance` for an emulated glove in lockstep)."
     def __init__(self, driver, user: str = "", path="glove_calibration.json", advance=None):
         import ipywidgets as W
+        super().__init__()
         self.driver, self.advance = driver, advance
         self.points = {f: [] for f in FINGERS}
         self.open_s = self.fist_s = None
         self.fits, self.flex, self.imu = {}, None, [0.0, 0.0, 0.0]
         self.user = W.Text(value=user, description="user")
-        self.readout, self.status = W.HTML(), W.HTML()
+        self.readout = W.HTML()
         self.refresh_btn = W.Button(description="refresh readout")
         self.open_btn, self.fist_btn = W.Button(description="capture open"), W.Button(description="capture fist")
         self.finger = W.Dropdown(options=list(FINGERS), description="finger")
@@ -293,17 +295,6 @@ class CalibrationPanel:
         self.box = W.VBox([W.HBox([self.user, self.refresh_btn]), self.readout, W.HBox([self.open_btn, self.fist_btn, self.imu_btn]),
                            W.HBox([self.finger, self.scale_n, self.branch]), W.HBox([self.point_btn, self.undo_btn]), self.plot,
                            W.HBox([self.path, self.save_btn]), self.status])
-
-    def _ipython_display_(self):
-        from IPython.display import display
-        display(self.box)
-
-    def _safe(self, fn):
-        try: fn()
-        except (ValueError, TimeoutError, RuntimeError) as e: self.say(str(e), ok=False)
-
-    def say(self, msg, ok=True):
-        self.status.value = f"<span style='color:{'green' if ok else 'crimson'}'>{msg}</span>"
 
     def _collect(self, seconds): return collect(self.driver, seconds, self.advance)
 

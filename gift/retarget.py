@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, OUTPUTS_OF_FINGER, THUMB_JOINT_HI
+from .panel import Panel
 
 # %% auto #0
 __all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'RetargetError',
@@ -164,10 +165,11 @@ def load_retarget(path) -> Retargeter:
     except RetargetError as e: raise FileProblem(path, f"the anchors break a rule: {e}", "recapture the anchors in 02_retarget_fit", "anchors") from None
 
 # %% ../nbs/02_retarget_fit.ipynb #5eb88de3
-class RetargetPanel:
+class RetargetPanel(Panel):
     "ipywidgets procedure for capturing anchors on the (emulated) hand and fitting the retargeting."
     def __init__(self, hand, path="retarget.json", advance=None, anchors=None):
         import ipywidgets as W
+        super().__init__()
         self.hand, self.advance, self.anchors, self.fit = hand, advance, list(anchors or []), None
         self.sliders = [W.FloatSlider(value=float(lo), min=float(lo), max=float(hi), step=0.5, description=n.replace('_', ' ')[:14])
                         for n, lo, hi in zip(ACTUATORS, ACT_LO, ACT_HI)]
@@ -178,22 +180,12 @@ class RetargetPanel:
         self.hold = W.Text(value="", description="hold flex", placeholder="5 values or one")
         self.pin_btn, self.path = W.Button(description="pin hold"), W.Text(value=str(path), description="file")
         self.save_btn, self.load_btn = W.Button(description="save", button_style="success"), W.Button(description="load")
-        self.status, self.plot = W.HTML(), W.Output()
+        self.plot = W.Output()
         for b, fn in ((self.capture_btn, self.capture), (self.fit_btn, self.refit), (self.pin_btn, self.pin),
                       (self.save_btn, self.save), (self.load_btn, self.load)):
             b.on_click(lambda _, fn=fn: self._safe(fn))
         self.box = W.VBox([W.VBox(self.sliders), W.HBox([self.flex, self.name, self.capture_btn]), W.HBox([self.hold, self.pin_btn, self.fit_btn]),
                            self.plot, W.HBox([self.path, self.save_btn, self.load_btn]), self.status])
-
-    def _ipython_display_(self):
-        from IPython.display import display
-        display(self.box)
-
-    def _safe(self, fn):
-        try: fn()
-        except (ValueError, RuntimeError) as e: self.status.value = f"<span style='color:crimson'>{e}</span>"
-
-    def say(self, msg): self.status.value = f"<span style='color:green'>{msg}</span>"
 
 # %% ../nbs/02_retarget_fit.ipynb #0ab3341a
 from fastcore.basics import patch

@@ -12,6 +12,7 @@ from .files import FileProblem, atomic_write, sha256_file
 from .protocol import Protocol, Slot, freeze_protocol, load_protocol, protocol_hash, schedule
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, read_rollout_log, _NAME
+from .panel import Panel
 
 # %% auto #0
 __all__ = ['PROBE_FILE', 'artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight',
@@ -493,12 +494,13 @@ def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     return int(shape[1]), int(shape[2])
 
 # %% ../nbs/05_rollouts.ipynb #e019ad87
-class RolloutPanel:
+class RolloutPanel(Panel):
     "ipywidgets procedure for a rollout session."
     def __init__(self, session: RolloutSession):
         import ipywidgets as W
+        super().__init__()
         self.s, self.thread, self.last = session, None, None
-        self.info, self.status, self.tally = W.HTML(), W.HTML(), W.HTML()
+        self.info, self.tally = W.HTML(), W.HTML()
         self.run_btn = W.Button(description="run next rollout", button_style="primary")
         self.estop_btn = W.Button(description="E-STOP", button_style="danger")
         self.outcome = W.ToggleButtons(options=list(OUTCOMES), value=None, description="outcome")
@@ -511,16 +513,6 @@ class RolloutPanel:
         self.box = W.VBox([self.info, W.HBox([self.run_btn, self.estop_btn, self.probe_btn, self.resume_btn]),
                            W.HBox([self.outcome]), W.HBox([self.note, self.label_btn]), self.status, self.tally])
         self.refresh()
-
-    def _ipython_display_(self):
-        from IPython.display import display
-        display(self.box)
-
-    def _safe(self, fn):
-        try: fn()
-        except (SessionError, FileProblem, ValueError, RuntimeError) as e: self.say(str(e), ok=False)
-
-    def say(self, msg, ok=True): self.status.value = f"<span style='color:{'green' if ok else 'crimson'}'>{msg}</span>"
 
 # %% ../nbs/05_rollouts.ipynb #49532cab
 @patch

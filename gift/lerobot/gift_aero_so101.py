@@ -83,7 +83,7 @@ def calibrate_force_at_terminal(hand, retargeter, path, ask=input, say=print, st
     ask("Step 2 of 2: put the digital scale under the fingertips (tared), then press ENTER ")
     scale, rows, touched = TypedScale(ask, say), [], None
     for k, x in enumerate(np.arange(start, 1.0 + 1e-9, step)):         # close in small steps; stop `after_contact` steps past the first touch
-        rows += contact_log(hand, retargeter, scale, flex_steps=[x], rate_hz=rate_hz, advance=advance, baseline=bl)
+        rows += contact_log(hand, retargeter, scale, flex_steps=[x], rate_hz=rate_hz, advance=advance)
         if touched is None and max(rows[-1]["scale_n"]) >= 0.1: touched = k
         if touched is not None and k - touched >= after_contact: break
     hand.open_hand()

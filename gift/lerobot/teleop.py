@@ -11,6 +11,7 @@ import numpy as np
 from ..spec import ACTION_NAMES, FINGERS
 from ..spec import FORCE_NAMES
 from .gift_aero_so101 import FORCE_KEYS
+from ..panel import Panel
 
 # %% auto #0
 __all__ = ['TeleopStep', 'summary', 'format_step', 'teleoperate', 'TeleopPanel']
@@ -64,23 +65,20 @@ def teleoperate(robot, glove, seconds: float | None = None, rate_hz: float = 50.
     return steps
 
 # %% ../../nbs/19d_teleop.ipynb #e3b630ac
-class TeleopPanel:
+class TeleopPanel(Panel):
     "ipywidgets view of live teleoperation: start/stop, per finger the glove's force beside the robot's estimate."
     def __init__(self, robot, glove, rate_hz: float = 50.0, max_n: float = 5.0):
         import ipywidgets as W
+        super().__init__()
         self.robot, self.glove, self.rate_hz = robot, glove, rate_hz
         self.start_btn, self.stop_btn = W.Button(description="start", button_style="success"), W.Button(description="stop", button_style="danger")
         self.start_btn.on_click(lambda _: self.start()); self.stop_btn.on_click(lambda _: self.stop())
         self.glove_bars = [W.FloatProgress(min=0.0, max=max_n, description=f"{f} glove") for f in FINGERS]
         self.est_bars = [W.FloatProgress(min=0.0, max=max_n, description="estimate", bar_style="info") for f in FINGERS]
-        self.numbers, self.status = W.HTML(), W.HTML()
+        self.numbers = W.HTML()
         self.steps, self.error, self._thread, self._stop, self._shown = [], None, None, threading.Event(), -1.0
         self.box = W.VBox([W.HBox([self.start_btn, self.stop_btn]), *[W.HBox([g, e]) for g, e in zip(self.glove_bars, self.est_bars)],
                            self.numbers, self.status])
-
-    def _ipython_display_(self):
-        from IPython.display import display
-        display(self.box)
 
     @property
     def running(self) -> bool: return self._thread is not None and self._thread.is_alive()
@@ -93,13 +91,13 @@ def start(self: TeleopPanel):
     if self.running: return
     self._stop.clear(); self.steps, self.error, self._shown = [], None, -1.0   # a new run's clock starts at 0
     self._thread = threading.Thread(target=self._run, daemon=True, name="teleop"); self._thread.start()
-    self.status.value = "<span style='color:green'>running: close your hand slowly on the cup and compare the bars</span>"
+    self.say("running: close your hand slowly on the cup and compare the bars")
 
 @patch
 def _run(self: TeleopPanel):
     try: teleoperate(self.robot, self.glove, rate_hz=self.rate_hz, on_step=self._show, stop=self._stop)
     except Exception as e:
-        self.error = e; self.status.value = f"<span style='color:crimson'>stopped: {e}</span>"
+        self.error = e; self.say(f"stopped: {e}", ok=False)
 
 @patch
 def _show(self: TeleopPanel, s: TeleopStep):
@@ -116,5 +114,5 @@ def stop(self: TeleopPanel) -> dict:
     if self._thread: self._thread.join(timeout=5)
     sm = summary(self.steps)
     if self.error is None and sm["steps"]:
-        self.status.value = f"<span style='color:green'>stopped: {sm['steps']} steps at {sm['rate_hz']:.0f} Hz</span>"
+        self.say(f"stopped: {sm['steps']} steps at {sm['rate_hz']:.0f} Hz")
     return sm

@@ -109,11 +109,11 @@ def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: F
             sweep = free_space_sweep(hand, rt, period_s=period_s, cycles=2, advance=emu.advance)
             bl = fit_baseline(sweep)
             scale = fingertip_scale(w, contact_flex_u=0.5)
-            rows = contact_log(hand, rt, scale, flex_steps=np.linspace(0.45, 0.8, 25), advance=emu.advance, baseline=bl)
+            rows = contact_log(hand, rt, scale, flex_steps=np.linspace(0.45, 0.8, 25), advance=emu.advance)
             dep = save_force_calibration(out / "force_deployment.json", bl, fit_newtons(rows, bl, cap), cap, sweep, rows, fsr_range)
             rep = None
             if reporting:
-                rows2 = contact_log(hand, rt, scale, flex_steps=np.linspace(0.42, 0.85, 44), advance=emu.advance, baseline=bl)
+                rows2 = contact_log(hand, rt, scale, flex_steps=np.linspace(0.42, 0.85, 44), advance=emu.advance)
                 rep = save_force_calibration(out / "force_reporting.json", bl, fit_newtons(rows2, bl, cap), cap, sweep, rows2, None, role="reporting")
     finally: emu.close()
     return dep, rep
