@@ -235,7 +235,8 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
         a1.set_title(f"rollout {rep} ({p.policy_a}): grip pair", fontsize=9); a1.set_xlabel("time (s)"); a1.set_ylabel("force (N)")
         a1.legend(fontsize=7)
     for name, c in channel.items():
-        a2.plot([x["true"] for x in c["rollouts"]], [x["input"] for x in c["rollouts"]], "o", ms=4, label=name)
+        shown = name if name == p.policy_a else f"{name} (given zeros; its normalised estimate shown)"
+        a2.plot([x["true"] for x in c["rollouts"]], [x["input"] for x in c["rollouts"]], "o", ms=4, label=shown)
     hi = max(x["true"] for c in channel.values() for x in c["rollouts"]) * 1.1
     a2.plot([0, hi], [0, hi], "k:", lw=0.8, label="input = truth")
     a2.set_xlabel("true grip force, hold median (N)"); a2.set_ylabel("force input, hold median (N)")

@@ -8,8 +8,8 @@ import hashlib, json, math, os, tempfile
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['FileProblem', 'fsync_dir', 'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'read_json',
-           'require_number', 'dataset_columns']
+__all__ = ['FileProblem', 'fsync_dir', 'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'read_json_object',
+           'read_json', 'require_number', 'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
 class FileProblem(ValueError):
@@ -58,14 +58,20 @@ def canonical_json(obj) -> str:
 # %% ../nbs/000_files.ipynb #72d53886
 def _reject_constant(name): raise ValueError(f"{name} is not allowed in a GIFT file")
 
-def read_json(path, schema: str, versions=(1,), fix: str = "regenerate the file with this version of the kit") -> dict:
-    "Load a JSON artefact and check its `schema` and `version` fields."
+def read_json_object(path, fix: str = "regenerate the file with this version of the kit") -> dict:
+    "Load a file that must hold one JSON object (no NaN or Infinity)."
     path = Path(path)
     if not path.exists(): raise FileProblem(path, "file not found", "check the path, or create it with the step that writes it")
     try: d = json.loads(path.read_text(), parse_constant=_reject_constant)
     except UnicodeDecodeError: raise FileProblem(path, "not a text file", fix) from None
     except ValueError as e: raise FileProblem(path, f"not valid JSON ({e})", fix) from None
     if not isinstance(d, dict): raise FileProblem(path, "top level is not a JSON object", fix)
+    return d
+
+def read_json(path, schema: str, versions=(1,), fix: str = "regenerate the file with this version of the kit") -> dict:
+    "Load a JSON artefact and check its `schema` and `version` fields."
+    path = Path(path)
+    d = read_json_object(path, fix)
     if d.get("schema") != schema:
         raise FileProblem(path, f"schema is {d.get('schema')!r}, expected {schema!r}", f"pass a {schema} file here", "schema")
     if d.get("version") not in versions:

@@ -9,15 +9,16 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
-from .files import FileProblem, atomic_write, read_json, sha256_file
+from .files import FileProblem, atomic_write, read_json, read_json_object, sha256_file
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROBE_FINGERS', 'TrainConfig', 'fsr_baselines',
-           'grip_frames', 'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config',
-           'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train', 'pretrained_dir',
-           'read_train_meta', 'load_policy', 'compare_checkpoints', 'loss_figure', 'heldout_actions', 'heldout_figure',
-           'probe_frames', 'force_probe', 'probe_verdict', 'probe_line', 'probe_figure']
+__all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROCESSOR_STEPS', 'PROBE_FINGERS', 'TrainConfig',
+           'fsr_baselines', 'grip_frames', 'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats',
+           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train',
+           'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints', 'loss_figure',
+           'heldout_actions', 'heldout_figure', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line',
+           'probe_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
@@ -312,11 +313,45 @@ def read_train_meta(ckpt) -> dict:
     "The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, masked and constant dims."
     return read_json(pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)")
 
-def load_policy(ckpt, device: str = "cpu"):
-    "(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot."
-    torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
+PROCESSOR_STEPS = {                                                   # the steps an ACT checkpoint of this kit has, and their config keys
+    "rename_observations_processor": dict(rename_map=dict),
+    "to_batch_processor": {},
+    "device_processor": dict(device=str, float_dtype=(str, type(None))),
+    "normalizer_processor": dict(eps=float, features=dict, norm_map=dict),
+    "unnormalizer_processor": dict(eps=float, features=dict, norm_map=dict),
+}
+
+def vet_checkpoint(ckpt) -> Path:
+    "Refuse a checkpoint whose files could make LeRobot import or call anything but the known ACT processor steps (before LeRobot reads them)."
     pm = pretrained_dir(ckpt)
+    fix = "use a checkpoint written by gift's training (04_train_act); never load processor files from an untrusted source"
     if not (pm / "model.safetensors").exists(): raise FileProblem(pm, "no model.safetensors: not a policy checkpoint", "point at checkpoints/NNNNNN or checkpoints/last of a training run")
+    cfg = read_json_object(pm / "config.json", fix)
+    if cfg.get("type") != "act": raise FileProblem(pm / "config.json", f"policy type {cfg.get('type')!r} is not 'act'", fix, "type")
+    for name in ("policy_preprocessor", "policy_postprocessor"):
+        q = pm / f"{name}.json"
+        d = read_json_object(q, fix)
+        if set(d) - {"name", "steps"} or not isinstance(d.get("steps"), list): raise FileProblem(q, "not a processor pipeline (name, steps)", fix)
+        for i, st in enumerate(d["steps"]):
+            fld = f"steps[{i}]"
+            if not isinstance(st, dict) or set(st) - {"registry_name", "config", "state_file"}:
+                raise FileProblem(q, f"step {i} has keys {sorted(st) if isinstance(st, dict) else st!r}: a step may name only a registered processor", fix, fld)
+            known = PROCESSOR_STEPS.get(st.get("registry_name"))
+            if known is None: raise FileProblem(q, f"step {i} names {st.get('registry_name')!r}, not one of the kit's processor steps {sorted(PROCESSOR_STEPS)}", fix, fld)
+            conf = st.get("config", {})
+            if not isinstance(conf, dict) or set(conf) - set(known):
+                raise FileProblem(q, f"step {i} ({st['registry_name']}) has config keys {sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}", fix, fld)
+            for k, t in known.items():
+                if k in conf and not isinstance(conf[k], t): raise FileProblem(q, f"step {i} ({st['registry_name']}): {k} is {conf[k]!r}", fix, f"{fld}.config.{k}")
+            sf = st.get("state_file")
+            if sf is not None and (not isinstance(sf, str) or Path(sf).name != sf or not sf.endswith(".safetensors")):
+                raise FileProblem(q, f"step {i}: state_file {sf!r} is not a .safetensors file beside it", fix, f"{fld}.state_file")
+    return pm
+
+def load_policy(ckpt, device: str = "cpu"):
+    "(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot, once its files are vetted."
+    torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
+    pm = vet_checkpoint(ckpt)
     meta = read_train_meta(pm)
     policy = ACTPolicy.from_pretrained(str(pm)); policy.config.device = device; policy.to(device).eval()
     pre, post = make_pp(policy.config, pretrained_path=str(pm))

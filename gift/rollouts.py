@@ -40,6 +40,8 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
     missing = [k for k in needed if k not in checkpoints]
     if missing: raise ValueError(f"no checkpoint for {missing}: the protocol runs {needed}")
+    from gift.policy import vet_checkpoint
+    for k in needed: vet_checkpoint(checkpoints[k])                     # a crafted or random folder is refused here, not at rollout 1
     ck = {k: _rel(v, base) for k, v in checkpoints.items() if k in needed}
     named = dict(retarget=_rel(retarget, base), deployment_calibration=_rel(deployment_calibration, base),
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)

@@ -20,3 +20,19 @@ def test_compare_names_the_constant_dims(tiny_kit):
     ck = tiny_kit["checkpoints"]
     r = run_gift("train", "compare", ck["with_force"], ck["without_force"])
     assert "constant in training, masked in both: force_middle_n" in r.stdout, r.stdout
+
+def test_register_refuses_a_crafted_checkpoint(tiny_kit, tmp_path):
+    "A checkpoint whose processor JSON names an arbitrary class is refused at registration, and nothing of it runs."
+    import shutil
+    bad = tmp_path / "crafted"
+    shutil.copytree(tiny_kit["checkpoints"]["with_force"], bad)
+    marker = tmp_path / "created-by-checkpoint"
+    pj = bad / "pretrained_model" / "policy_preprocessor.json"
+    d = json.loads(pj.read_text())
+    d["steps"].insert(0, {"class": "subprocess.Popen", "config": {"args": ["touch", str(marker)]}})
+    pj.write_text(json.dumps(d))
+    kit = dict(tiny_kit, checkpoints=dict(tiny_kit["checkpoints"], with_force=bad))
+    from conftest import register_args
+    r = run_gift(*register_args(kit, tmp_path / "protocol.json", "rollouts_per_policy=1"), check=False)
+    assert r.returncode == 2 and "a step may name only a registered processor" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert not marker.exists() and not (tmp_path / "protocol.json").exists()
