@@ -202,19 +202,20 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
             if hand.tripped: status, note = ("watchdog" if hand.tripped.startswith("watchdog") else "limit"), hand.tripped; break
             w0 = time.perf_counter()
             r = hand.read()
-            force, _ = estimator.update(r.position_deg, r.current_ma)
-            if hand.check(r, force): status, note = "limit", hand.tripped; break
+            force, _ = estimator.update(r.position_deg, r.current_ma)        # the policy's input, by the declared normalisation
+            newtons = estimator.newtons_n                                   # the estimate itself: what the limits and the lift rule judge
+            if hand.check(r, newtons): status, note = "limit", hand.tripped; break
             frame, age = rig.frames()
             if frame is None: raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
             if video is not None: video.add(frame)
             action = runner.step(frame.image, force)
             cmd = retargeter.decode(action.tolist())
             hand.command(cmd)
-            goal, phase = player.tick(lift.update(player.phase, force))
+            goal, phase = player.tick(lift.update(player.phase, newtons))
             arm.move(goal)
             writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force, frame_t=frame.t - t0, frame_age=age,
-                        force_est=estimator.newtons_n)
-            if rig.on_step is not None: rig.on_step(force, estimator.newtons_n.copy())
+                        force_est=newtons)
+            if rig.on_step is not None: rig.on_step(force, newtons.copy())
             steps += 1; work.append(time.perf_counter() - w0)
             if work[-1] > hand.limits.watchdog_s and not rig.lockstep: status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"; break
             rig.wait(dt)

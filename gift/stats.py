@@ -136,6 +136,7 @@ def rows_from_logs(folder, p: Protocol, reporting=None) -> pd.DataFrame:
         ceiling = ceiling_fractions(log, p)
         if reporting is not None and log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all():
             log.steps["force"] = reporting_forces(log, reporting)
+        elif "force_est" in log.steps: log.steps["force"] = log.steps["force_est"]   # the estimate in N, not the policy's normalised input
         rows.append(summarise_log(log, p, ceiling))
     return pd.DataFrame(rows).sort_values("rollout", ignore_index=True)
 
