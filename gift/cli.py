@@ -87,6 +87,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="the simulated world: the documented default, or the positive control where touch is necessary (13_world)")
     dm.add_argument("--force-normalisation", default="clip", choices=["clip", "none", "affine"],
                     help="how the force estimate becomes the with-force policy's input (the protocol's force_normalisation; 03)")
+    dm.add_argument("--deploy-action-steps", type=int, default=None, metavar="N",
+                    help="actions served from each chunk before the policy reads its observation again (default: as trained)")
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
     dm.add_argument("--seed", type=int, default=0); dm.add_argument("--device", default="cpu", help="cpu or cuda")
     dm.set_defaults(func=cmd_demo)
@@ -328,7 +330,8 @@ def cmd_demo(args) -> int:
     from gift.demo import DemoConfig, run_demo
     if args.quick and args.paper: raise ValueError("choose one of --quick and --paper")
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
-    res = run_demo(make(seed=args.seed, device=args.device, world=args.world, force_normalisation=args.force_normalisation), args.out)
+    res = run_demo(make(seed=args.seed, device=args.device, world=args.world, force_normalisation=args.force_normalisation,
+                        deploy_action_steps=args.deploy_action_steps), args.out)
     print(f"wrote {res['out']}; report: {res['report_md']}")
     return 0
 

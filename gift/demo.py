@@ -38,6 +38,7 @@ class DemoConfig:
     world: str = "default"              # "default" (13_world as documented) or "positive-control" (a world built to test the pipeline)
     probe_sessions: int = 2             # held-out demonstrations the force-reliance probe runs on (never trained on)
     force_normalisation: str = "clip"   # the protocol's: how the force estimate becomes the with-force policy's input (03)
+    deploy_action_steps: int | None = None   # the protocol's n_action_steps: actions served per chunk at deployment (None: as trained)
 
     def __post_init__(self):
         from gift.sim.world import WORLDS
@@ -52,7 +53,7 @@ class DemoConfig:
         "What the demo's protocol declares beyond the paper's defaults: sizes, the demonstrators' target, the world's primary metric."
         return dict(rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
                     control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
-                    force_normalisation=self.force_normalisation,
+                    force_normalisation=self.force_normalisation, n_action_steps=self.deploy_action_steps,
                     primary_metric="target_deviation" if self.world == "positive-control" else "grip_force")
 
     @classmethod

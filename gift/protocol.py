@@ -56,6 +56,7 @@ class Protocol:
     force_normalisation: str = "clip"
     primary_metric: str = "grip_force"
     force_target_n: float | None = None
+    n_action_steps: int | None = None
     frozen_at: str | None = None
 
     def __post_init__(self):                                            # 30 and 30.0 are one protocol (and one hash)
@@ -69,7 +70,7 @@ def protocol_dict(p: Protocol) -> dict:
     d["grip_fingers"], d["hold_phases"], d["probe_roi"] = list(p.grip_fingers), list(p.hold_phases), list(p.probe_roi)
     return d
 
-LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None)   # added after version 1's first files
+LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None)   # added after version 1's first files
 
 def protocol_hash(p: Protocol) -> str:
     "SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so older files keep their hash)."
@@ -112,6 +113,9 @@ def _check_fields(d, path):
     if d.get("primary_metric", "grip_force") not in ("grip_force", "target_deviation"):
         raise FileProblem(path, f"{d['primary_metric']!r} is not 'grip_force' or 'target_deviation'", "declare the primary force metric", "primary_metric")
     if d.get("force_target_n") is not None: d["force_target_n"] = require_number(d, "force_target_n", path, 0, 100)
+    nas = d.get("n_action_steps")
+    if nas is not None and (not isinstance(nas, int) or isinstance(nas, bool) or not 1 <= nas <= 10_000):
+        raise FileProblem(path, f"expected a whole number of actions per chunk or null, got {nas!r}", "null serves each chunk as trained", "n_action_steps")
     if d.get("primary_metric") == "target_deviation" and d.get("force_target_n") is None:
         raise FileProblem(path, "primary_metric is 'target_deviation' but no force_target_n is declared", "declare the target grip force in newtons", "force_target_n")
     if d.get("alternative", "less") not in ("less", "greater"): raise FileProblem(path, f"{d['alternative']!r} is not 'less' or 'greater'", "state the pre-registered direction", "alternative")

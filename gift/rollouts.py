@@ -363,7 +363,7 @@ def runner(self: RolloutSession, policy: str):
     if policy not in self._runners:
         from gift.runner import PolicyRunner
         ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
-        self._runners[policy] = PolicyRunner(ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep)
+        self._runners[policy] = PolicyRunner(ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps)
     return self._runners[policy]
 
 def _check_image(runner, frame, policy):

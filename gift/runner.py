@@ -15,10 +15,15 @@ __all__ = ['PolicyRunner']
 # %% ../nbs/04a_policy_runner.ipynb #68c2ebd1
 class PolicyRunner:
     "Serve a trained policy at the control rate: step(image, force_n) -> 5 glove-space finger targets."
-    def __init__(self, ckpt, device: str = "cpu", rate_hz: float = 30.0, refill_margin: int | None = None, synchronous: bool = False):
+    def __init__(self, ckpt, device: str = "cpu", rate_hz: float = 30.0, refill_margin: int | None = None, synchronous: bool = False,
+                 n_action_steps: int | None = None):
         self.policy, self.pre, self.post, self.meta = load_policy(ckpt, device)
         self.variant, self.imu = self.meta["config"]["variant"], np.asarray(self.meta["imu_hold_deg"], np.float32)
-        self.n = self.meta["config"]["n_action_steps"]; self.rate, self.margin, self.synchronous = rate_hz, refill_margin, synchronous
+        trained, chunk = self.meta["config"]["n_action_steps"], self.meta["config"]["chunk_size"]
+        if n_action_steps is not None and not 1 <= n_action_steps <= chunk:
+            raise ValueError(f"n_action_steps {n_action_steps} is outside 1..{chunk} (the policy's chunk size)")
+        self.n = n_action_steps or trained                               # actions served from a chunk before the next observation is read
+        self.rate, self.margin, self.synchronous = rate_hz, refill_margin, synchronous
         self.image_shape = tuple(self.policy.config.input_features["observation.images.head"].shape)   # (C, H, W) it was trained on
         self.pool = ThreadPoolExecutor(1, thread_name_prefix="policy-refill")
         self.reset()
