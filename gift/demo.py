@@ -182,10 +182,12 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
         def label(r):                                                  # the physics labels the rollout; the truth of its steps is kept
             truth.save(r.rollout)
             return physics_outcome(lab.world)
+        said = []
+        def tell(m): said.append(m); say("  " + m)
         try:
-            run_protocol(ses, label, on_interrupt=lambda r: True, say=lambda m: say("  " + m))
-            if ses.next_slot is not None: raise RuntimeError(f"the session stopped before the end of its schedule: {ses}")
-            return ses.tallies()
+            run_protocol(ses, label, on_interrupt=lambda r: True, say=tell)
+            if ses.next_slot is None: return ses.tallies()
+            return dict(ses.tallies(), stopped=f"stopped before slot {ses.next_slot.slot} of {len(ses.slots)}: {said[-1] if said else ses}")
         finally: ses.close()
 
 # %% ../nbs/07_demo.ipynb #161e8616
@@ -342,6 +344,9 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     if cfg.size == "quick":
         L += ["> **SMOKE RUN (`--quick`)**: a handful of demonstrations, a few training steps and rollouts. It shows the pipeline runs end",
               "> to end; its statistics mean nothing.", ""]
+    stopped = (tallies or {}).get("stopped")
+    if stopped: L += [f"> **The evaluation session stopped early** ({stopped}). The run's safety rule ends a session whose slot is "
+                      "interrupted three times in a row; the statistics below cover the rollouts completed before it.", ""]
     L += ["## What the run found", ""] + [f"- {x}" for x in findings(r)] + [""]
     L += ["## Settings", "", f"- kit {__version__}, Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs, device `{cfg.device}`",
           f"- written {dt.datetime.now(dt.timezone.utc).isoformat(timespec='seconds')}", ""]
