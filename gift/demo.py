@@ -58,7 +58,8 @@ class DemoConfig:
 
     @classmethod
     def quick(cls, **kw) -> "DemoConfig":
-        return cls(**(dict(sessions=3, size="quick", steps=40, rollouts_per_policy=2, vision_only_rollouts=2, control_every=3, lift_timeout_s=6.0) | kw))
+        return cls(**(dict(sessions=3, size="quick", steps=40, rollouts_per_policy=2, vision_only_rollouts=2, control_every=3, lift_timeout_s=6.0,
+                            probe_sessions=1) | kw))
 
     @classmethod
     def paper(cls, **kw) -> "DemoConfig":

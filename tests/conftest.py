@@ -6,9 +6,9 @@ ROOT = Path(__file__).resolve().parents[1]
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-def run_gift(*args, cwd=None, check=True, python=sys.executable):
+def run_gift(*args, cwd=None, check=True, python=sys.executable, timeout=300):
     "Run the gift command line in a subprocess, as a user would."
-    r = subprocess.run([python, "-m", "gift.cli", *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=300)
+    r = subprocess.run([python, "-m", "gift.cli", *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=timeout)
     if check and r.returncode != 0: raise AssertionError(f"gift {' '.join(map(str, args))} failed ({r.returncode}):\n{r.stdout}\n{r.stderr}")
     return r
 

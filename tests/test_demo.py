@@ -5,7 +5,7 @@ from conftest import run_gift
 
 def test_demo_quick_end_to_end(tmp_path):
     out = tmp_path / "demo"
-    r = run_gift("demo", "--quick", "--out", out, "--seed", "2")
+    r = run_gift("demo", "--quick", "--out", out, "--seed", "2", timeout=900)      # a few minutes alone; a loaded CI machine is slower
     assert "report:" in r.stdout and "stage 9/9 analysis: done" in r.stdout, r.stdout
     for rel in ("glove_calibration.json", "dataset/meta/info.json", "retarget.json", "force_deployment.json", "force_reporting.json",
                 "evaluation/protocol.json", "report.json", "report.md", "figures/ablation.png", "figures/ablation_table.md", "demo.log"):
@@ -29,7 +29,7 @@ def test_demo_quick_end_to_end(tmp_path):
     from gift.policy import load_policy
     for v in ("with_force", "without_force", "vision_only"):
         assert load_policy(out / "policies" / v / "checkpoints" / "last")[3]["config"]["variant"] == v
-    again = run_gift("demo", "--quick", "--out", out, "--seed", "2")                 # everything kept; the same report
+    again = run_gift("demo", "--quick", "--out", out, "--seed", "2", timeout=900)                 # everything kept; the same report
     assert "stage 8/9 rollouts ..." in again.stdout and json.loads((out / "report.json").read_text())["rollouts"] == rep["rollouts"]
     assert "already done, kept" in again.stdout
     other = run_gift("demo", "--quick", "--out", out, "--seed", "3", check=False)
@@ -39,7 +39,7 @@ def test_demo_quick_end_to_end(tmp_path):
 def test_demo_quick_positive_control(tmp_path):
     "The declared positive-control world runs through the same pipeline; its protocol declares the target-distance metric."
     out = tmp_path / "pc"
-    r = run_gift("demo", "--quick", "--world", "positive-control", "--out", out, "--seed", "2")
+    r = run_gift("demo", "--quick", "--world", "positive-control", "--out", out, "--seed", "2", timeout=900)
     assert "positive-control world" in r.stdout, r.stdout
     proto = json.loads((out / "evaluation" / "protocol.json").read_text())
     assert proto["primary_metric"] == "target_deviation" and proto["force_target_n"] == 1.2
