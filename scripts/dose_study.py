@@ -6,7 +6,7 @@ it on the run's held-out probe dataset. Prints one Markdown table row per (K, N)
 
     .venv/bin/python scripts/dose_study.py RUN_FOLDER --sessions 6 12 --steps 400 800 1600 --out dose.json
 """
-import argparse, json, sys, time
+import argparse, dataclasses, json, sys, time
 from pathlib import Path
 
 
@@ -34,7 +34,6 @@ def main(argv=None) -> int:
             base = cfg.train_config(str(ds))
             t = time.monotonic()
             folder = work / f"with_force-{k}-{n}"
-            import dataclasses
             r = train(dataclasses.replace(base, steps=n, save_every=n), folder, resume=(folder / "checkpoints" / "last").exists(), progress=False)
             secs = time.monotonic() - t
             frames = frames or probe_frames(args.run / "probe_dataset", cfg=dataclasses.asdict(base))
