@@ -249,7 +249,8 @@ def cmd_rollout_register(args) -> int:
     print(f"froze {args.out}: sha256 {protocol_hash(p)[:12]} at {p.frozen_at}, {len(p.artefacts)} artefacts hashed")
     if probe is not None:
         from gift.policy import probe_line
-        pre = json.loads((Path(args.out).parent / "force_probe.json").read_text())
+        from gift.protocol import PROBE_FILE
+        pre = json.loads((Path(args.out).parent / PROBE_FILE).read_text())
         for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
         for w in pre["warnings"]: print("WARNING: " + w)
     return 0

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from .files import atomic_write
 from .spec import FINGERS
+from .protocol import PROBE_FILE
 
 # %% auto #0
 __all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'stage_retarget',
@@ -163,7 +164,7 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     p = Protocol(name=f"gift demo ({cfg.size}, seed {cfg.seed}{world})", **cfg.protocol_fields())
     probe = out / "probe_dataset" if (out / "probe_dataset" / "meta" / "info.json").exists() else out / "dataset"
     frozen = register_protocol(p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe)
-    pre = json.loads((out / "evaluation" / "force_probe.json").read_text())
+    pre = json.loads((out / "evaluation" / PROBE_FILE).read_text())
     for r in pre["probes"].values(): say("  force reliance, " + probe_line(r))
     for w in pre["warnings"]: say("  WARNING: " + w)
     return frozen
@@ -228,7 +229,7 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     from gift.policy import probe_figure
     figs, fd = {}, out / "figures"
     fd.mkdir(parents=True, exist_ok=True)
-    probe = json.loads((ev / "force_probe.json").read_text()) if (ev / "force_probe.json").exists() else None
+    probe = json.loads((ev / PROBE_FILE).read_text()) if (ev / PROBE_FILE).exists() else None
     if probe: probe_figure(list(probe["probes"].values()), fd / "force_reliance.png"); figs["force_reliance"] = fd / "force_reliance.png"
     if not channel: return figs
     fig = Figure(figsize=(8.5, 3.3), layout="constrained"); a1, a2 = fig.subplots(1, 2)
@@ -362,7 +363,7 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     arts = [("glove calibration", out / "glove_calibration.json"), ("capture sessions", out / "sessions"), ("LeRobot dataset", out / "dataset"),
             ("retargeting fit", out / "retarget.json"), ("deployment force calibration", out / "force_deployment.json"),
             ("reporting force calibration", out / "force_reporting.json"), ("policies (checkpoints)", out / "policies"),
-            ("frozen protocol", out / "evaluation" / "protocol.json"), ("force-reliance probe", out / "evaluation" / "force_probe.json"),
+            ("frozen protocol", out / "evaluation" / "protocol.json"), ("force-reliance probe", out / "evaluation" / PROBE_FILE),
             ("rollout logs and probes", out / "evaluation" / "logs"), ("true forces (simulation only)", out / "evaluation" / "truth"),
             ("JSON report", out / "report.json"), ("figures and tables", out / "figures"), ("log of this run", out / "demo.log")]
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
-from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, TENDON_OF_FINGER
+from .spec import ACTUATORS, FORCE_DIMS, TENDON_OF_FINGER
 
 # %% auto #0
 __all__ = ['CAP_MARGIN', 'NORMALISATIONS', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline',
@@ -231,9 +231,8 @@ class ForceEstimator:
         if mode not in NORMALISATIONS: raise ValueError(f"force normalisation {mode!r} is not one of {NORMALISATIONS}")
         self.normalisation, rng = mode, self.range
         top = list(map(float, rng.max_n)) if rng else None
-        robot = [float(v[1]) for v in self.cal.valid_n]
         self._maxl = top if (rng and mode == "clip") else None
-        self._gain = [t / r if r > 0 else 0.0 for t, r in zip(top, robot)] if (rng and mode == "affine") else None
+        self._gain = [t / r if r > 0 else 0.0 for t, r in zip(top, self.robot_max_n)] if (rng and mode == "affine") else None
         self.ceiling_n = top if (rng and mode in ("clip", "affine")) else None
 
     @property

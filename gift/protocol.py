@@ -11,12 +11,13 @@ from .files import FileProblem, atomic_write, canonical_json, read_json, require
 from .spec import FINGERS
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol', 'freeze_protocol',
-           'load_protocol', 'Slot', 'schedule']
+__all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol',
+           'freeze_protocol', 'load_protocol', 'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
 VERSION = 1
+PROBE_FILE = "force_probe.json"        # the registration's force-reliance probe, beside the protocol and hashed with it
 
 @dataclass
 class Protocol:

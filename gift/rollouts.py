@@ -9,16 +9,16 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, sha256_file
-from .protocol import Protocol, Slot, freeze_protocol, load_protocol, protocol_hash, schedule
+from .protocol import PROBE_FILE, Protocol, Slot, freeze_protocol, load_protocol, protocol_hash, schedule
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, read_rollout_log, _NAME
 from .panel import Panel
 
 # %% auto #0
-__all__ = ['PROBE_FILE', 'artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight',
-           'preflight_warnings', 'Rig', 'realtime_rig', 'LiftTrigger', 'EStop', 'RolloutVideo', 'RolloutResult',
-           'run_rollout', 'release', 'image_shift', 'ProbeResult', 'run_probe', 'SessionError', 'RolloutSession',
-           'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+__all__ = ['artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight', 'preflight_warnings',
+           'Rig', 'realtime_rig', 'LiftTrigger', 'EStop', 'RolloutVideo', 'RolloutResult', 'run_rollout', 'release',
+           'image_shift', 'ProbeResult', 'run_probe', 'SessionError', 'RolloutSession', 'run_protocol',
+           'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -65,8 +65,6 @@ def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
     return out
 
 # %% ../nbs/05_rollouts.ipynb #c9027586
-PROBE_FILE = "force_probe.json"
-
 def force_preflight(checkpoints: dict, dataset, out) -> dict:
     "The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the plain-words warnings."
     from gift.policy import force_probe, probe_frames, read_train_meta

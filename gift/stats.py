@@ -10,7 +10,7 @@ import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .files import FileProblem, atomic_write
-from .protocol import Protocol, load_protocol, protocol_hash, schedule
+from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, schedule
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, read_rollout_log, _NAME
 
@@ -409,10 +409,9 @@ def analyse_input(path, protocol_path=None) -> dict:
 def force_reliance(p: Protocol, protocol_path) -> dict | None:
     "The registration's force-reliance probe (its file checked against the frozen hash), summarised; None if none was run."
     from gift.files import sha256_file
-    name = "force_probe.json"
-    if name not in p.artefacts: return None
-    q = Path(protocol_path).parent / name
-    if not q.exists() or sha256_file(q) != p.artefacts[name]:
+    if PROBE_FILE not in p.artefacts: return None
+    q = Path(protocol_path).parent / PROBE_FILE
+    if not q.exists() or sha256_file(q) != p.artefacts[PROBE_FILE]:
         raise FileProblem(q, "the force-reliance probe is missing or changed after the protocol was frozen", "restore the file registration wrote")
     d = json.loads(q.read_text())
     return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []),

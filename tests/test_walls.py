@@ -10,14 +10,13 @@ SIM_FACES = ("gift.sim", "gift.demo", "gift.cli")           # the only modules t
 DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.runner", "gift.rollouts",
               "gift.stats", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
 
-def imported_after(stmt):
-    code = f"import sys; {stmt}; print(__import__('json').dumps(sorted({{m.split('.')[0] for m in sys.modules}})))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    return set(json.loads(out))
-
-def gift_modules_imported_after(stmt):
-    code = f"import sys; {stmt}; print(__import__('json').dumps(sorted(m for m in sys.modules if m.startswith('gift'))))"
+def modules_after(stmt) -> set:
+    "Every module a fresh interpreter holds after running `stmt`."
+    code = f"import sys; {stmt}; print(__import__('json').dumps(sorted(sys.modules)))"
     return set(json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout))
+
+def imported_after(stmt): return {m.split(".")[0] for m in modules_after(stmt)}
+def gift_modules_imported_after(stmt): return {m for m in modules_after(stmt) if m.startswith("gift")}
 
 def module_name(py: Path, root: Path = ROOT) -> str:
     parts = py.relative_to(root).with_suffix("").parts

@@ -11,10 +11,8 @@ from lerobot.robots.robot import Robot
 from lerobot.cameras.utils import make_cameras_from_configs
 from lerobot.utils.errors import DeviceAlreadyConnectedError, DeviceNotConnectedError
 from .config_gift_aero_so101 import GiftAeroSO101Config
-from ..spec import ACTUATORS
+from ..spec import ACTUATORS, ARM_MOTORS, ACTION_NAMES, FINGERS
 from ..hand import HandDriver, SafetyLimits
-from ..spec import ARM_MOTORS
-from ..spec import ACTION_NAMES, FINGERS
 
 log = logging.getLogger(__name__)
 

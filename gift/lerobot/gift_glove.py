@@ -10,7 +10,7 @@ import numpy as np
 from lerobot.teleoperators.teleoperator import Teleoperator
 from lerobot.utils.errors import DeviceAlreadyConnectedError, DeviceNotConnectedError
 from .config_gift_glove import GiftGloveConfig
-from ..spec import ACTION_NAMES, FINGERS, FORCE_NAMES, IMU_NAMES, STATE_NAMES
+from ..spec import ACTION_NAMES, FINGERS, FORCE_NAMES, IMU_NAMES
 from ..glove import GloveDriver, GloveError
 from ..glove_calibration import GloveCalibration, calibrated_arrays, load_glove_calibration, run_calibration
 from .gift_aero_so101 import seal

@@ -8,8 +8,7 @@ import threading, time
 from dataclasses import dataclass
 from pathlib import Path
 import numpy as np
-from ..spec import ACTION_NAMES, FINGERS
-from ..spec import FORCE_NAMES
+from ..spec import ACTION_NAMES, FINGERS, FORCE_NAMES
 from .gift_aero_so101 import FORCE_KEYS
 from ..panel import Panel
 
