@@ -8,6 +8,7 @@ import math
 from dataclasses import dataclass, field, asdict
 import numpy as np
 from ..spec import ACT_HI, ACT_LO, ACTUATORS, ARM_JOINTS, CURRENT_LSB_MA, FINGER_OF_ACTUATOR
+from collections import deque
 
 # %% auto #0
 __all__ = ['WORLDS', 'WorldParams', 'Cup', 'new_cup', 'stiffness_factor', 'RobotHand', 'grip_pair_n', 'update_cup', 'Arm',
@@ -60,6 +61,10 @@ class WorldParams:
     human_touching: tuple = (1, 1, 1, 1, 0)                             # fingertips that can press the cup (the pinky rests beside it)
     human_slow_at: float = 0.9                                          # closes at full rate until the grip reaches this share of the target ...
     human_slow_gain: float = 3.0                                        # ... then at rate x gain x (target - grip) / target
+    human_squeeze_margin: float = 0.0                                   # within this closure of the contact they see coming ...
+    human_squeeze_share: float = 1.0                                    # ... they close at this share of the rate (1: no slowing)
+    human_latency_s: float = 0.0                                        # they feel the grip this late (sensorimotor delay) ...
+    human_relaxes: bool = False                                         # ... and, if True, open again while it feels above the target
     human_secure_n: float = 0.5                                         # the grip feels secure above this ...
     human_secure_s: float = 1.0                                         # ... for this long, then the person lifts (the lift rule's feel)
     human_tremor: float = 0.03                                          # physiological tremor: relative force modulation ...
@@ -210,6 +215,7 @@ class HumanDemonstrator:
         self.stiffness = p.human_stiffness_n_per_closure * stiffness_factor(p, rng)
         self.reach_s, self.release_at, self.c, self.t_last = reach_s, release_at_s, np.zeros(5), 0.0
         self.lift_s, self.secure_s, self.lift_t = lift_s, 0.0, None          # lifts once the grip has felt secure for a while
+        self.felt = deque()                                                  # (t, grip) since the moment the person feels now
 
     def height(self, t) -> float:
         "The hand above the cup: 1 at the start of the reach, 0 at the cup, -1 lifted."
@@ -218,15 +224,28 @@ class HumanDemonstrator:
 
     def force(self, c): return self.stiffness * np.clip(c - self.contact, 0, None) * np.array(self.p.human_touching)
 
+    def felt_grip(self, t, grip) -> float:
+        "The grip-pair force as the person feels it at `t`: the one `human_latency_s` ago."
+        self.felt.append((t, grip))
+        while len(self.felt) > 1 and self.felt[1][0] <= t - self.p.human_latency_s: self.felt.popleft()
+        return self.felt[0][1]
+
+    def close_rate(self, grip) -> float:
+        "Closure per second while closing: full rate, a squeeze near the contact, slowing (or opening) near the target."
+        p = self.p
+        near = self.c[0] >= self.contact[0] - p.human_squeeze_margin
+        base = p.human_close_rate_per_s * (p.human_squeeze_share if near else 1.0)
+        if grip < p.human_slow_at * self.target: return base
+        slow = (self.target - grip) / self.target * p.human_slow_gain
+        return base * (slow if p.human_relaxes else max(0.0, slow))
+
     def __call__(self, t):
         p, (dt, self.t_last) = self.p, (max(0.0, t - self.t_last), t)
         f = self.force(self.c)
-        grip = (f[0] + f[1]) / 2
+        grip = self.felt_grip(t, (f[0] + f[1]) / 2)
         if self.release_at is not None and t >= self.release_at: rate = -2 * self.p.human_close_rate_per_s
         elif t < self.reach_s: rate = 0.0
-        else:
-            slow = max(0.0, (self.target - grip) / self.target * p.human_slow_gain)
-            rate = p.human_close_rate_per_s * (1.0 if grip < p.human_slow_at * self.target else slow)
+        else: rate = self.close_rate(grip)
         self.c = np.clip(self.c + rate * dt * np.array(p.human_close_share), 0, 1)
         f = self.force(self.c)
         self.secure_s = self.secure_s + dt if (f[0] + f[1]) / 2 > p.human_secure_n else 0.0
@@ -238,8 +257,9 @@ class HumanDemonstrator:
 # %% ../../nbs/13_world.ipynb #bea43c32
 @patch(cls_method=True)
 def positive_control(cls: WorldParams, **kw) -> WorldParams:
-    "The positive-control world: cup stiffness x0.4 .. x2.5 per session and per trial, invisible to the camera."
-    return cls(**(dict(stiffness_spread=2.5) | kw))
+    "The positive-control world: cup stiffness x0.4 .. x2.5 per session and per trial, a person who squeezes by feel."
+    squeeze = dict(human_squeeze_margin=0.03, human_squeeze_share=0.06, human_latency_s=0.12, human_relaxes=True)
+    return cls(**(dict(stiffness_spread=2.5) | squeeze | kw))
 
 WORLDS = {"default": WorldParams, "positive-control": WorldParams.positive_control}
 
