@@ -13,9 +13,32 @@ __all__ = ['summary_text', 'cmd_stats', 'cmd_capture_recover', 'cmd_capture_qa',
            'cmd_train_compare', 'cmd_train_probe', 'cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status',
            'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop', 'main']
 
+# %% ../nbs/09_cli.ipynb #9822bf34
+class _Parser(argparse.ArgumentParser):
+    "argparse with its errors on one line (what was wrong and where to look), exit status 2."
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+def _at_least(lo: int):
+    "An argparse type: a whole number >= lo."
+    def whole(v: str) -> int:
+        try: n = int(v)
+        except ValueError: raise argparse.ArgumentTypeError(f"{v!r} is not a whole number") from None
+        if n < lo: raise argparse.ArgumentTypeError(f"{n} is below {lo}")
+        return n
+    whole.__name__ = f"whole number >= {lo}"
+    return whole
+
+def _positive_seconds(v: str) -> float:
+    "An argparse type: a finite number of seconds > 0."
+    try: x = float(v)
+    except ValueError: raise argparse.ArgumentTypeError(f"{v!r} is not a number of seconds") from None
+    if not 0 < x < float("inf"): raise argparse.ArgumentTypeError(f"{v} is not a positive, finite number of seconds")
+    return x
+
 # %% ../nbs/09_cli.ipynb #10baef61
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="gift", description="GIFT: Glove-Inferred Force Transfer kit.")
+    ap = _Parser(prog="gift", description="GIFT: Glove-Inferred Force Transfer kit.")
     ap.add_argument("--version", action="version", version=f"gift {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     st = sub.add_parser("stats", help="analyse a rollout evaluation (06_stats): report JSON, figures, tables",
@@ -24,6 +47,8 @@ def _parser() -> argparse.ArgumentParser:
     st.add_argument("--protocol", help="the frozen protocol JSON (default: the paper's protocol)")
     st.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
     st.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
+    st.add_argument("--count-unverified", action="store_true",
+                    help="count logs whose seal cannot be checked with the protocol's session key (reported as unverified)")
     st.add_argument("--example", action="store_true", help="analyse the bundled example evaluation (a reconstruction consistent with the paper)")
     st.set_defaults(func=cmd_stats)
     cp = sub.add_parser("capture", help="capture sessions (01_capture): qa, recover", description="Work with recorded capture sessions.")
@@ -42,14 +67,14 @@ def _parser() -> argparse.ArgumentParser:
     tsub = tp.add_subparsers(dest="train_command", metavar="ACTION", required=True)
     tr = tsub.add_parser("run", help="train one variant"); tr.add_argument("--dataset", required=True); tr.add_argument("--out", required=True)
     tr.add_argument("--variant", default="with_force", choices=["with_force", "without_force", "vision_only"])
-    tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)"); tr.add_argument("--steps", type=int)
+    tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)"); tr.add_argument("--steps", type=_at_least(1))
     tr.add_argument("--device", default="cpu"); tr.add_argument("--resume", action="store_true")
     tr.set_defaults(func=cmd_train_run)
     tc = tsub.add_parser("compare", help="are two checkpoints the same except the variant?"); tc.add_argument("a"); tc.add_argument("b")
     tc.set_defaults(func=cmd_train_compare)
     tpr = tsub.add_parser("probe", help="does a policy use its force input? (the force-reliance probe)")
     tpr.add_argument("checkpoint"); tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
-    tpr.add_argument("--frames", type=int, default=48, help="grip frames to probe (default 48)")
+    tpr.add_argument("--frames", type=_at_least(1), default=48, help="grip frames to probe (default 48)")
     tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
     tpr.set_defaults(func=cmd_train_probe)
     ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
@@ -67,10 +92,10 @@ def _parser() -> argparse.ArgumentParser:
     rr = rsub.add_parser("run", help="run the next rollouts of a session (Ctrl-C is the e-stop)")
     rr.add_argument("--protocol", required=True); rr.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
     rr.add_argument("--emulated", action="store_true", help="on the emulated lab in lockstep (labels from its physics)")
-    rr.add_argument("--seed", type=int, default=0, help="the emulated lab's seed")
+    rr.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
     rr.add_argument("--hand", help="the Aero Hand's serial port"); rr.add_argument("--arm", help="the SO-101's serial port")
     rr.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
-    rr.add_argument("--count", type=int, help="run at most this many rollouts (default: the rest of the schedule)")
+    rr.add_argument("--count", type=_at_least(1), help="run at most this many rollouts (default: the rest of the schedule)")
     rr.add_argument("--label", choices=["ask", "physics"], help="who labels: ask the operator (default on hardware) or the emulated physics (default when --emulated)")
     rr.add_argument("--resume-after-interrupt", action="store_true", help="resume automatically after an e-stop, a limit or a crash")
     rr.add_argument("--operator", default=""); rr.add_argument("--device", default="cpu")
@@ -87,10 +112,10 @@ def _parser() -> argparse.ArgumentParser:
                     help="the simulated world: the documented default, or the positive control where touch is necessary (13_world)")
     dm.add_argument("--force-normalisation", default="clip", choices=["clip", "none", "affine"],
                     help="how the force estimate becomes the with-force policy's input (the protocol's force_normalisation; 03)")
-    dm.add_argument("--deploy-action-steps", type=int, default=None, metavar="N",
+    dm.add_argument("--deploy-action-steps", type=_at_least(1), default=None, metavar="N",
                     help="actions served from each chunk before the policy reads its observation again (default: as trained)")
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
-    dm.add_argument("--seed", type=int, default=0); dm.add_argument("--device", default="cpu", help="cpu or cuda")
+    dm.add_argument("--seed", type=_at_least(0), default=0); dm.add_argument("--device", default="cpu", help="cpu or cuda")
     dm.set_defaults(func=cmd_demo)
     bp = sub.add_parser("bench", help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
                         description="Run benchmarks/*.py one after another and print one table; --quick is the smoke size (CI).")
@@ -101,23 +126,23 @@ def _parser() -> argparse.ArgumentParser:
                         description="Start an emulated device; prints one `name=port` line per serial device first, then runs until Ctrl-C.")
     em.add_argument("device", choices=["glove", "hand", "arm", "lab"], help="glove, hand (Aero Hand Open), arm (SO-101 bus), or lab (all of them on one world, with the head camera)")
     em.add_argument("--cup", action="store_true", help="hand: put a cup between the fingers (default: free space)")
-    em.add_argument("--seed", type=int, default=0, help="seed of the emulated glove and hand (default 0)")
-    em.add_argument("--rate", type=int, default=500, help="glove sample rate, Hz (default 500)")
+    em.add_argument("--seed", type=_at_least(0), default=0, help="seed of the emulated glove and hand (default 0)")
+    em.add_argument("--rate", type=_at_least(1), default=500, help="glove sample rate, Hz (default 500)")
     em.add_argument("--camera-port", type=int, default=0, help="lab: TCP port of the head camera's stream (default: any free one)")
     em.set_defaults(func=cmd_emulate)
     tl = sub.add_parser("teleop", help="live teleoperation: the glove drives the hand through the retargeting, force estimate beside the glove's",
                         description="The glove drives the (emulated or real) hand through the retargeting decoder at the glove's rate, and prints "
                                     "per finger the glove's force beside the robot's force estimate: check retargeting and force calibration by feel.")
     tl.add_argument("--emulated", action="store_true", help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
-    tl.add_argument("--seed", type=int, default=0, help="the emulated lab's seed")
+    tl.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
     tl.add_argument("--kit", help="--emulated: folder for its calibrations (reused when there; default: a temporary folder)")
     tl.add_argument("--glove", help="the glove's serial port"); tl.add_argument("--hand", help="the hand's serial port"); tl.add_argument("--arm", help="the arm's serial port")
     tl.add_argument("--glove-calibration", help="00's glove calibration JSON"); tl.add_argument("--retarget", help="02's retargeting fit JSON")
     tl.add_argument("--force-calibration", help="03's deployment force calibration JSON")
     tl.add_argument("--arm-pose", choices=["hold", "start", "grasp"], default="grasp", help="where the arm goes first (default: grasp, the hand at the cup)")
-    tl.add_argument("--rate", type=int, default=50, help="loop and glove stream rate, Hz (default 50)")
-    tl.add_argument("--seconds", type=float, help="stop after this long (default: until Ctrl-C)")
-    tl.add_argument("--print-every", type=float, default=0.5, help="seconds between printed lines (default 0.5)")
+    tl.add_argument("--rate", type=_at_least(1), default=50, help="loop and glove stream rate, Hz (default 50)")
+    tl.add_argument("--seconds", type=_positive_seconds, help="stop after this long (default: until Ctrl-C)")
+    tl.add_argument("--print-every", type=_positive_seconds, default=0.5, help="seconds between printed lines (default 0.5)")
     tl.set_defaults(func=cmd_teleop)
     return ap
 
@@ -154,7 +179,7 @@ def cmd_stats(args) -> int:
         proto = proto or example_dir() / "protocol.json"
         out = out or "runs/example"
     if inp is None: raise SystemExit("gift stats: give INPUT (a folder of rollout logs or a summary CSV), or --example")
-    report = analyse_input(inp, proto)
+    report = analyse_input(inp, proto, count_unverified=args.count_unverified)
     json_out = args.json_out or (Path(out) / "report.json" if out else None)
     written = []
     if json_out: written.append(write_report(report, json_out))
@@ -233,15 +258,8 @@ def cmd_train_probe(args) -> int:
 def cmd_rollout_register(args) -> int:
     from gift.protocol import Protocol
     from gift.rollouts import register_protocol
-    ck = dict(kv.split("=", 1) for kv in args.checkpoint)
-    fields = {}
-    for kv in args.set:
-        k, _, v = kv.partition("=")
-        try: fields[k] = json.loads(v)
-        except ValueError: fields[k] = v
-    for k in ("grip_fingers", "hold_phases", "probe_roi"):
-        if k in fields: fields[k] = tuple(fields[k])
-    proto = Protocol(**fields)
+    ck = dict(_pair(kv, "--checkpoint", "POLICY=PATH") for kv in args.checkpoint)
+    proto = Protocol(**_protocol_fields(args.set))
     probe = None if args.no_probe else (args.probe_dataset or _training_dataset(ck.get(proto.policy_a)))
     if probe is None and not args.no_probe: print("no dataset to probe the force reliance on: pass --probe-dataset DIR (or --no-probe)")
     p = register_protocol(proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe)
@@ -254,6 +272,26 @@ def cmd_rollout_register(args) -> int:
         for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
         for w in pre["warnings"]: print("WARNING: " + w)
     return 0
+
+def _pair(kv: str, flag: str, form: str) -> tuple[str, str]:
+    k, eq, v = kv.partition("=")
+    if not eq or not k: raise ValueError(f"{flag} {kv!r} is not {form}")
+    return k, v
+
+def _protocol_fields(pairs) -> dict:
+    "Protocol fields from `--set FIELD=VALUE` (a JSON value, else a string); an unknown field is refused by name."
+    import dataclasses
+    from gift.protocol import Protocol
+    known, fields = {f.name for f in dataclasses.fields(Protocol)} - {"frozen_at", "checkpoints", "artefacts"}, {}
+    for kv in pairs:
+        k, v = _pair(kv, "--set", "FIELD=VALUE")
+        if k not in known: raise ValueError(f"--set {k}: not a protocol field (known: {', '.join(sorted(known))})")
+        try: fields[k] = json.loads(v)
+        except ValueError: fields[k] = v
+        if k in ("grip_fingers", "hold_phases", "probe_roi"):
+            if not isinstance(fields[k], list): raise ValueError(f"--set {k}: expected a JSON list, e.g. {k}='[...]'")
+            fields[k] = tuple(fields[k])
+    return fields
 
 def _training_dataset(ckpt) -> str | None:
     "The dataset a checkpoint was trained on, if it is still where training found it."
@@ -313,18 +351,29 @@ def cmd_rollout_run(args) -> int:
         stack.callback(ses.close)
         print(ses, flush=True)
         signal.signal(signal.SIGINT, lambda *a: ses.estop.press("Ctrl-C (e-stop) from the terminal"))
-        run_protocol(ses, labeller, args.count, on_interrupt=lambda r: args.resume_after_interrupt, say=lambda m: print(m, flush=True))
+        res = run_protocol(ses, labeller, args.count, on_interrupt=lambda r: args.resume_after_interrupt, say=lambda m: print(m, flush=True))
         print(ses, flush=True)
-    return 0
+        return _run_status(res, ses)
+
+def _run_status(results, ses) -> int:
+    "0 when the session stopped cleanly; 1 after a crash, or when the rig may be unsafe (said loudly on stderr)."
+    unsafe = [why for r in results for why in r.unsafe]
+    for why in unsafe: print(f"gift rollout run: WARNING: {why}", file=sys.stderr)
+    crashed = [r.rollout for r in results if r.status == "crashed"]
+    if crashed: print(f"gift rollout run: rollout(s) {crashed} crashed; the session stopped there (see their logs)", file=sys.stderr)
+    return 1 if unsafe or crashed or (ses.interrupted and "MAY STILL BE CLOSED" in ses.interrupted) else 0
 
 def cmd_rollout_status(args) -> int:
     from gift.rollouts import RolloutSession
+    from gift.rollouts import verify_artefacts
     ses = RolloutSession.for_reading(args.protocol, args.logs); t = ses.tallies()
+    bad = verify_artefacts(ses.p, args.protocol)
     print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout {t['next_rollout']}"
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
     for k, v in t["policies"].items(): print(f"  {k}: run {v['run']}, completed {v['completed']}, held {v['held']}, excluded {v['excluded']}")
     for x in t["excluded"]: print(f"  excluded rollout {x['rollout']} ({x['policy']}): {x['reason']}")
-    return 0
+    for b in bad: print(f"gift rollout status: error: {b}. Fix: restore the registered file; the session cannot run with it", file=sys.stderr)
+    return 2 if bad else 0
 
 # %% ../nbs/09_cli.ipynb #da60e412
 def cmd_demo(args) -> int:
@@ -439,8 +488,12 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if not getattr(args, "func", None): ap.print_help(); return 0
     try: return args.func(args)
-    except (FileProblem, ValueError, FileExistsError, FileNotFoundError) as e:
+    except (FileProblem, ValueError) as e:
         print(f"gift {args.command}: error: {e}", file=sys.stderr); return 2
+    except OSError as e:                                               # an unwritable or unreadable path: the one the user gave
+        what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if e.filename and e.strerror else str(e)
+        print(f"gift {args.command}: error: {what}", file=sys.stderr)
+        return 2
     except RuntimeError as e:                                          # a device or session that cannot go on: its message has the fix
         if type(e).__name__ not in _DEVICE_ERRORS: raise
         print(f"gift {args.command}: error: {e}", file=sys.stderr); return 2

@@ -59,6 +59,7 @@ class HandDriver:
         self.sign, self.retries, self.gap = TENSION_SIGN[side], retries, retry_gap_s
         self.sdk, self.lock = None, threading.RLock()
         self.tripped: str | None = None
+        self.open_error: str | None = None                                 # the last open that failed: the hand may still be closed
         self.counts = dict(read_retries=0, read_failures=0, write_retries=0, frozen=0)
         self._same, self._last_key = 0, None                               # identical readings in a row (frozen telemetry)
         self._last_cmd, self._watchdog = time.monotonic(), None
@@ -164,11 +165,24 @@ def open_hand(self: HandDriver):
     self._send(ACT_LO.tolist())
 
 @patch
-def trip(self: HandDriver, reason: str):
-    "Stop: open the hand and refuse commands until reset_trip()."
+def open_safely(self: HandDriver, tries: int = 3) -> str | None:
+    "Open the hand, retrying; None once it is sent, else what failed (kept in `open_error`: the hand may still be closed)."
+    err = None
+    for attempt in range(tries):
+        try:
+            self.open_hand()
+            self.open_error = None
+            return None
+        except Exception as e: err = f"{type(e).__name__}: {e}"
+        time.sleep(self.gap * (attempt + 1))
+    self.open_error = f"THE HAND MAY STILL BE CLOSED: opening it failed {tries} times (last: {err})"
+    return self.open_error
+
+@patch
+def trip(self: HandDriver, reason: str) -> str | None:
+    "Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed if it did not open."
     if not self.tripped: self.tripped = reason
-    try: self.open_hand()
-    except Exception: pass
+    return self.open_safely()
 
 @patch
 def reset_trip(self: HandDriver): self.tripped = None; self._last_cmd = time.monotonic()

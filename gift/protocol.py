@@ -4,7 +4,7 @@
 
 # %% ../nbs/05a_protocol.ipynb #72b6ad64
 from __future__ import annotations
-import dataclasses, datetime as dt, json
+import dataclasses, datetime as dt, json, os, re, secrets
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 from .files import FileProblem, atomic_write, canonical_json, read_json, require_number, sha256_bytes
@@ -12,7 +12,7 @@ from .spec import FINGERS
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol',
-           'freeze_protocol', 'load_protocol', 'Slot', 'schedule']
+           'freeze_protocol', 'load_protocol', 'key_path', 'create_session_key', 'read_session_key', 'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
@@ -91,8 +91,13 @@ def save_protocol(p: Protocol, path) -> Path:
     d = {"schema": SCHEMA, "version": VERSION, "sha256": protocol_hash(p), **protocol_dict(p)}
     return atomic_write(path, json.dumps(d, indent=2) + "\n")
 
-def freeze_protocol(p: Protocol, path) -> Protocol:
-    "Stamp `p` as frozen now and write it to `path`; returns the frozen protocol."
+def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
+    "Check every field, stamp `p` as frozen now and write it to `path` (never over a frozen one); returns the frozen protocol."
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise FileProblem(path, "a protocol is already frozen here (rollouts may have been scored under it)",
+                          "register the new evaluation at a new path; a frozen protocol is never replaced")
+    _check_fields(protocol_dict(p), path)                              # alpha=2 or 0 rollouts are refused now, not at rollout 1
     frozen = dataclasses.replace(p, frozen_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))
     save_protocol(frozen, path)
     return frozen
@@ -139,14 +144,48 @@ def load_protocol(path) -> Protocol:
     "Read and validate a protocol file; a stored `sha256` that does not match the content is an error."
     d = read_json(path, SCHEMA, (VERSION,), fix="write the protocol with gift.protocol.save_protocol")
     _check_fields(d, path)
-    stored = d.pop("sha256", None); d.pop("schema"); d.pop("version")
+    if "sha256" not in d:
+        raise FileProblem(path, "no recorded sha256: the protocol was not written by the kit, or its hash was removed",
+                          "restore the registered file, or register the protocol (gift rollout register)", "sha256")
+    stored = d.pop("sha256"); d.pop("schema"); d.pop("version")
     for k in ("grip_fingers", "hold_phases", "probe_roi"):
         if k in d: d[k] = tuple(d[k])
     p = Protocol(**d)
-    if stored is not None and stored != protocol_hash(p):
+    if stored != protocol_hash(p):
         raise FileProblem(path, "content does not match its recorded sha256: the protocol was edited after it was written",
                           "restore the pre-registered file; a changed protocol must be registered again before scoring", "sha256")
     return p
+
+# %% ../nbs/05a_protocol.ipynb #39f87d0b
+def key_path(protocol_path) -> Path:
+    "Where the session key of a protocol lives: `protocol.json` -> `protocol.key`."
+    return Path(protocol_path).with_suffix(".key")
+
+def create_session_key(protocol_path) -> Path:
+    "A new secret beside the protocol, readable by its owner only (an existing valid key is kept)."
+    q = key_path(protocol_path)
+    if q.exists():
+        read_session_key(protocol_path)
+        return q
+    fd = os.open(q, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    with os.fdopen(fd, "w") as f:
+        f.write(secrets.token_hex(32) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+    return q
+
+# %% ../nbs/05a_protocol.ipynb #502d26ae
+def read_session_key(protocol_path) -> bytes | None:
+    "The protocol's session key, or None when there is none (its logs then read as unverified)."
+    q = key_path(protocol_path)
+    if not q.exists(): return None
+    mode = q.stat().st_mode & 0o777
+    if os.name == "posix" and mode & 0o077:
+        raise FileProblem(q, f"the session key is readable by others (mode {mode:o})", f"chmod 600 {q}")
+    txt = q.read_text(errors="replace").strip()
+    if not re.fullmatch("[0-9a-f]{64}", txt):
+        raise FileProblem(q, "not a session key (64 hex digits)", "restore the key registration wrote; without it the logs are unverified")
+    return bytes.fromhex(txt)
 
 # %% ../nbs/05a_protocol.ipynb #35783f8e
 @dataclass(frozen=True)

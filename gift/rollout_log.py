@@ -4,7 +4,7 @@
 
 # %% ../nbs/05b_rollout_log.ipynb #dfb27d8d
 from __future__ import annotations
-import datetime as dt, hashlib, json, math, os, re, time
+import datetime as dt, hashlib, hmac, json, math, os, re, time
 from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
@@ -12,8 +12,9 @@ from .files import FileProblem, fsync_dir
 from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'is_success',
-           'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog', 'read_rollout_log']
+__all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'SEAL_PLAIN',
+           'SEAL_KEYED', 'is_success', 'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog', 'read_rollout_log',
+           'one_recording_once']
 
 # %% ../nbs/05b_rollout_log.ipynb #f77b908a
 SCHEMA, VERSION = "gift.rollout_log", 1
@@ -37,7 +38,7 @@ def _finite(x):
 class RolloutLogWriter:
     "Append one rollout's records to `folder/rollout-NNNN.jsonl.part`; `label()` finalises it atomically."
     def __init__(self, folder, rollout: int, session: str, policy: str, protocol_sha256: str | None = None,
-                 fps: float = 30.0, sync_every_s: float = 1.0, **meta):
+                 fps: float = 30.0, sync_every_s: float = 1.0, key: bytes | None = None, **meta):
         self.folder = Path(folder); self.folder.mkdir(parents=True, exist_ok=True)
         self.path = self.folder / log_name(rollout)
         self.part = self.path.with_name(self.path.name + ".part")
@@ -47,14 +48,15 @@ class RolloutLogWriter:
         self._f = open(self.part, "xb")
         fsync_dir(self.folder)
         self._h, self._last_sync, self.sync_every_s, self.n_steps = hashlib.sha256(), time.monotonic(), sync_every_s, 0
+        self._key = key
         self.state = "running"
         self.header = dict(kind="header", schema=SCHEMA, version=VERSION, rollout=int(rollout), session=str(session),
                            policy=str(policy), protocol_sha256=protocol_sha256, fps=float(fps), fingers=list(FINGERS),
-                           actuators=list(ACTUATORS), started_at=_now(), **meta)
+                           actuators=list(ACTUATORS), started_at=_now(), seal=SEAL_KEYED if key else SEAL_PLAIN, **meta)
         self._write(self.header)
 
     def _write(self, rec: dict, seal: bool = False):
-        if seal: rec["sha256"] = _seal(self._h, rec)
+        if seal: rec["sha256"] = _seal(self._h, rec, self._key)
         line = (json.dumps(rec, separators=(",", ":"), allow_nan=False) + "\n").encode()
         self._f.write(line); self._f.flush(); self._h.update(line)
         if time.monotonic() - self._last_sync >= self.sync_every_s: self.sync()
@@ -65,10 +67,14 @@ class RolloutLogWriter:
 
 def _now(): return dt.datetime.now(dt.timezone.utc).isoformat(timespec="milliseconds")
 
-def _seal(h, rec: dict) -> str:
-    "Hash of every byte before this record plus the record itself (without its `sha256`)."
-    h = h.copy(); h.update(json.dumps({k: v for k, v in rec.items() if k != "sha256"}, separators=(",", ":")).encode())
-    return h.hexdigest()
+SEAL_PLAIN, SEAL_KEYED = "sha256", "hmac-sha256"
+
+def _seal(h, rec: dict, key: bytes | None = None) -> str:
+    "Hash of every byte before this record plus the record itself (without its `sha256`); keyed: its HMAC."
+    h = h.copy()
+    h.update(json.dumps({k: v for k, v in rec.items() if k != "sha256"}, separators=(",", ":")).encode())
+    if key is None: return h.hexdigest()
+    return hmac.new(key, h.digest(), hashlib.sha256).hexdigest()
 
 # %% ../nbs/05b_rollout_log.ipynb #9347ac54
 from fastcore.basics import patch
@@ -124,6 +130,9 @@ class RolloutLog:
     truncated: bool = False
     tampered: bool = False
     problems: list = field(default_factory=list)
+    unverified: str | None = None       # why its seal could not be checked with a session key (None: verified)
+    misfiled: str | None = None         # its header names another rollout than its file name
+    content_sha256: str = ""            # hash of its step records: the same recording under two names is one rollout
 
     @property
     def rollout(self) -> int: return self.header["rollout"]
@@ -160,8 +169,13 @@ def _valid_step(r):
             and all(isinstance(r.get(k), list) and len(r[k]) == n for k, n in VECTORS.items())
             and all(isinstance(r[k], list) and len(r[k]) == n for k, n in OPTIONAL_VECTORS.items() if k in r))
 
-def read_rollout_log(path) -> RolloutLog:
-    "Read a rollout log (final or `.part`), recovering everything before any damage."
+def _unverified(seal, key) -> str | None:
+    if seal == SEAL_KEYED and key is not None: return None
+    if seal == SEAL_KEYED: return "unverified: sealed with the session key, which was not given (protocol.key beside the protocol)"
+    return "unverified: sealed without a session key"
+
+def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
+    "Read a rollout log (final or `.part`), recovering everything before any damage; `key` verifies a keyed seal."
     path = Path(path)
     m = _NAME.match(path.name)
     if not m: raise FileProblem(path, "not a rollout log name (rollout-NNNN.jsonl)", "point at a folder of rollout logs written by gift")
@@ -169,7 +183,7 @@ def read_rollout_log(path) -> RolloutLog:
     header = dict(rollout=int(m.group(1)), session="", policy="")
     log = RolloutLog(path, header, _empty_steps(), truncated=bool(m.group(2)))
     if m.group(2): log.problems.append("not finalised (.part): the recording stopped before the label was written")
-    h, recs, lines = hashlib.sha256(), [], data.split(b"\n")
+    h, content, recs, lines = hashlib.sha256(), hashlib.sha256(), [], data.split(b"\n")
     if lines and lines[-1] != b"":
         log.truncated = True; log.problems.append("last line cut off mid-write")
     for i, raw in enumerate(lines[:-1]):
@@ -184,11 +198,17 @@ def read_rollout_log(path) -> RolloutLog:
             if r.get("version") != VERSION:
                 raise FileProblem(path, f"rollout log version {r.get('version')!r} is not supported (this kit reads {VERSION})", "analyse it with the kit version that wrote it", "version")
             log.header = {**header, **r}
+            seal = r.get("seal", SEAL_PLAIN)
+            log.unverified = _unverified(seal, key)
+            if r.get("rollout") != header["rollout"]:
+                log.misfiled = f"its header says rollout {r.get('rollout')!r} but its file name says {header['rollout']}"
         elif kind == "step" and log.end is None:
             if not _valid_step(r): log.truncated = True; log.problems.append(f"line {i+1}: malformed step record"); break
             recs.append(r)
+            content.update(raw)
         elif kind in ("end", "label"):
-            if r.get("sha256") != _seal(h, r):
+            if seal == SEAL_KEYED and key is None: pass                # cannot be checked without the key: unverified, above
+            elif r.get("sha256") != _seal(h, r, key if seal == SEAL_KEYED else None):
                 log.tampered = True; log.problems.append(f"line {i+1}: hash chain broken: the log was edited after it was recorded")
             setattr(log, kind, r)
         else:
@@ -196,5 +216,16 @@ def read_rollout_log(path) -> RolloutLog:
         h.update(raw + b"\n")
     if log.end is None and not log.truncated:
         log.truncated = True; log.problems.append("no end record: the rollout did not finish")
-    log.steps = _stack(recs)
+    log.steps, log.content_sha256 = _stack(recs), content.hexdigest()
     return log
+
+# %% ../nbs/05b_rollout_log.ipynb #f538c7ab
+def one_recording_once(logs):
+    "Refuse two logs of one recording (a copy under another rollout number): a rollout is counted once."
+    seen = {}
+    for log in logs:
+        if not log.n_steps: continue
+        if log.content_sha256 in seen:
+            raise FileProblem(log.path, f"the same recording as {seen[log.content_sha256].name}",
+                              "a rollout is counted once: move the copy out of the folder and report it")
+        seen[log.content_sha256] = log.path

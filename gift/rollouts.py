@@ -9,9 +9,10 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, sha256_file
-from .protocol import PROBE_FILE, Protocol, Slot, freeze_protocol, load_protocol, protocol_hash, schedule
+from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_protocol, key_path, load_protocol, protocol_hash,
+                           read_session_key, schedule)
 from .spec import FINGERS
-from .rollout_log import OUTCOMES, RolloutLogWriter, read_rollout_log, _NAME
+from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
 from .panel import Panel
 
 # %% auto #0
@@ -50,7 +51,9 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
         force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, base / PROBE_FILE)
         files.append(PROBE_FILE)
     arts = {f: artefact_sha256(base / f) for f in files}
-    return freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
+    frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
+    create_session_key(path)                                           # seals the session's logs (05a: the session key)
+    return frozen
 
 def artefact_path(protocol_path, rel) -> Path: return Path(protocol_path).parent / rel
 
@@ -177,13 +180,19 @@ class RolloutResult:
     work_ms_p99: float | None
     path: Path | None = None
     outcome: str | None = None
+    unsafe: list = field(default_factory=list)   # what failed while making the rig safe (the hand may still be closed)
 
-def _hold_still(rig: Rig, reason: str):
-    "Open the hand (latched) and hold the arm where it is, whatever still answers."
-    try: rig.hand.trip(reason)
-    except Exception: pass
+def _open(hand, reason: str | None = None) -> str | None:
+    "Open the hand (tripped, if `reason`), retried by the driver: None once it opened, else what failed."
+    try: return hand.trip(reason) if reason else hand.open_safely()
+    except Exception as e: return f"THE HAND MAY STILL BE CLOSED: opening it failed ({type(e).__name__}: {e})"
+
+def _hold_still(rig: Rig, reason: str) -> list[str]:
+    "Open the hand (latched) and hold the arm where it is, whatever still answers; what failed (empty: safe)."
+    failed = [why for why in [_open(rig.hand, reason)] if why]
     try: rig.arm.move(rig.arm.pose())
-    except Exception: pass
+    except Exception as e: failed.append(f"the arm did not hold still ({type(e).__name__}: {e})")
+    return failed
 
 def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol, writer: RolloutLogWriter, estop: EStop,
                 video: RolloutVideo | None = None) -> RolloutResult:
@@ -220,18 +229,18 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     except KeyboardInterrupt: status, note = "estop", "interrupted from the keyboard"
     except Exception as e: status, note = "crashed", f"{type(e).__name__}: {e}"
     finally: hand.disarm_watchdog()
-    if status != "completed": _hold_still(rig, note)
+    unsafe = _hold_still(rig, note) if status != "completed" else []
     p99 = float(np.percentile(np.array(work) * 1000, 99)) if work else None
     vid = dict(video_frames=video.close(), video_error=video.error) if video is not None else {}
-    writer.end(status, note, lift=lift.fired, lift_at_s=lift.fired_at_s, missed=runner.missed, work_ms_p99=p99, **vid)
+    writer.end(status, note, lift=lift.fired, lift_at_s=lift.fired_at_s, missed=runner.missed, work_ms_p99=p99, unsafe=unsafe, **vid)
     return RolloutResult(writer.header["rollout"], writer.header.get("slot", 0), writer.header["policy"], status, note, steps,
-                         lift.fired, lift.fired_at_s, runner.missed, p99, writer.part)
+                         lift.fired, lift.fired_at_s, runner.missed, p99, writer.part, unsafe=unsafe)
 
 # %% ../nbs/05_rollouts.ipynb #1f69a489
-def release(rig: Rig, trajectory, seconds: float = 2.0):
-    "Open the hand and return the arm to the start pose."
-    try: rig.hand.open_hand()
-    except Exception: pass
+def release(rig: Rig, trajectory, seconds: float = 2.0) -> str | None:
+    "Open the hand and return the arm to the start pose; what failed if the hand did not open (the arm then stays)."
+    failed = _open(rig.hand)
+    if failed: return failed
     q0 = np.asarray(rig.arm.pose(), float); n = max(1, int(seconds * rig.rate_hz))
     for k in range(1, n + 1):
         rig.arm.move(q0 + (trajectory.start - q0) * k / n)
@@ -266,8 +275,9 @@ class ProbeResult:
 def run_probe(rig: Rig, trajectory, p: Protocol, before_rollout: int, reference: np.ndarray | None, settle_s: float = 2.5) -> tuple[ProbeResult, np.ndarray]:
     "Bring the rig to its probe pose, measure it against the reference; (result, the probe image)."
     import datetime as dt
-    try: rig.hand.open_hand()
-    except Exception: pass
+    failed = _open(rig.hand)
+    if failed: return ProbeResult(before_rollout, dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), None, (0, 0),
+                                  False, [failed], reference is None), None
     q0 = np.asarray(rig.arm.pose(), float); n = max(1, int(settle_s * rig.rate_hz))
     for k in range(1, n + 1):
         rig.arm.move(q0 + (trajectory.start - q0) * min(1.0, 1.25 * k / n))
@@ -297,6 +307,10 @@ class RolloutSession:
         bad = verify_artefacts(self.p, self.protocol_path)
         if bad: raise FileProblem(self.protocol_path, "; ".join(bad), "restore the registered files, or register a new protocol before scoring anything with other files", "artefacts")
         self.hash, self.slots = protocol_hash(self.p), schedule(self.p)
+        self.key = read_session_key(self.protocol_path)
+        if self.key is None:
+            raise FileProblem(key_path(self.protocol_path), "no session key beside the protocol: its logs could not be sealed",
+                              "restore protocol.key from where the protocol was registered, or register the protocol again")
         self.folder = Path(folder); self.folder.mkdir(parents=True, exist_ok=True)
         self.rig, self.operator, self.device, self.estop = rig, operator, device, EStop()
         self.retargeter = load_retarget(artefact_path(self.protocol_path, self.p.retarget))
@@ -313,6 +327,7 @@ class RolloutSession:
         self = cls.__new__(cls)
         self.protocol_path, self.p = Path(protocol_path), load_protocol(protocol_path)
         self.hash, self.slots, self.folder = protocol_hash(self.p), schedule(self.p), Path(folder)
+        self.key = read_session_key(self.protocol_path)                 # None: the logs read as unverified
         if not self.folder.is_dir(): raise FileProblem(self.folder, "no such log folder", "run the session first (gift rollout run)")
         self.pending = self.paused = self.interrupted = None; self._runners, self.results = {}, []
         return self.scan()
@@ -325,17 +340,25 @@ class RolloutSession:
 # %% ../nbs/05_rollouts.ipynb #60076027
 from fastcore.basics import patch
 
+def _check_identity(log, verify: bool):
+    "A log in a session's folder is the session's own: not edited, not a copy under another number, sealed with its key."
+    fix = "restore the log as it was recorded (a backup), or move it out and report it"
+    if log.tampered: raise FileProblem(log.path, "; ".join(log.problems), fix)
+    if log.misfiled: raise FileProblem(log.path, log.misfiled, fix, "rollout")
+    if verify and log.unverified: raise FileProblem(log.path, f"{log.unverified}: not sealed by this session", fix, "seal")
+
 @patch
 def scan(self: RolloutSession):
     "Read the folder: which slots are done, which rollout number and slot come next."
-    logs = [read_rollout_log(q) for q in sorted(self.folder.iterdir()) if _NAME.match(q.name)]
+    logs = [read_rollout_log(q, key=self.key) for q in sorted(self.folder.iterdir()) if _NAME.match(q.name)]
+    one_recording_once(logs)
     done, interrupted, numbers = {}, [], []
     for log in logs:
         numbers.append(log.rollout)
         if log.header.get("protocol_sha256") != self.hash:
             raise FileProblem(log.path, f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this session's protocol is {self.hash[:12]}",
                               "a changed protocol is a new evaluation: use a new folder, or restore the protocol the logs were recorded under", "protocol_sha256")
-        if log.tampered: raise FileProblem(log.path, "; ".join(log.problems), "restore the log as it was recorded (a backup), or move it out and report it")
+        _check_identity(log, self.key is not None)
         slot = log.header.get("slot")
         if not isinstance(slot, int) or not 1 <= slot <= len(self.slots) or self.slots[slot - 1].policy != log.policy:
             raise FileProblem(log.path, f"slot {slot!r} with policy {log.policy!r} is not in this protocol's schedule", "move logs from another evaluation out of this folder", "slot")
@@ -405,7 +428,7 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     runner = self.runner(slot.policy)
     _check_image(runner, self.rig.frames()[0], slot.policy)
     ck = self.p.checkpoints[slot.policy]
-    w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash, fps=self.rig.rate_hz,
+    w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash, fps=self.rig.rate_hz, key=self.key,
                          slot=slot.slot, role=slot.role, checkpoint=ck, checkpoint_sha256=self.p.artefacts.get(ck),
                          n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw), operator=self.operator,
                          lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
@@ -425,7 +448,8 @@ def label(self: RolloutSession, outcome: str, note: str = "") -> RolloutResult:
     res.path, res.outcome = w.label(outcome, note), outcome
     self.pending = None; self.results.append(res)
     if res.status != "completed": self.interrupted = f"rollout {res.rollout}: {res.status}: {res.note}"
-    else: release(self.rig, self.trajectory)
+    failed = "; ".join(res.unsafe) if res.unsafe else (release(self.rig, self.trajectory) if res.status == "completed" else None)
+    if failed: self.interrupted = f"rollout {res.rollout}: {failed}"
     self.scan()
     return res
 
@@ -433,8 +457,9 @@ def label(self: RolloutSession, outcome: str, note: str = "") -> RolloutResult:
 def resume(self: RolloutSession, note: str = "") -> RolloutSession:
     "After an e-stop, a limit, the watchdog or a crash: clear the stop; after a failed probe: probe again."
     if self.interrupted or self.rig.hand.tripped or self.estop.pressed:
+        failed = release(self.rig, self.trajectory)
+        if failed: raise SessionError(f"{failed}. Open it by hand (power off the servos), then resume")
         self.estop.clear(); self.rig.hand.reset_trip(); self.interrupted = None
-        release(self.rig, self.trajectory)
     if self.paused:
         res = self.probe()
         if not res.passed: raise SessionError(f"the probe still fails: {'; '.join(res.reasons)}")
@@ -454,7 +479,7 @@ def tallies(self: RolloutSession) -> dict:
     out, excluded = {}, []
     for q in sorted(self.folder.iterdir()):
         if not _NAME.match(q.name): continue
-        log = read_rollout_log(q)
+        log = read_rollout_log(q, key=self.key)
         t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0))
         t["run"] += 1
         why = exclusion_reason(log, self.p)

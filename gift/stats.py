@@ -10,16 +10,16 @@ import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .files import FileProblem, atomic_write
-from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, schedule
+from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
 from .spec import FINGERS
-from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, read_rollout_log, _NAME
+from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
 # %% auto #0
 __all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'grip_force', 'hold_mask', 'hold_median', 'transient_peak',
            'stale_fraction', 'write_synthetic_log', 'exclusion_reason', 'ceiling_fractions', 'summarise_log',
            'reporting_forces', 'rows_from_logs', 'read_summary_csv', 'mann_whitney', 'fisher', 'arm_summary',
            'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir',
-           'load_rows', 'reporting_calibration', 'analyse_input', 'force_reliance', 'write_report']
+           'load_rows', 'reporting_calibration', 'analyse_input', 'verification', 'force_reliance', 'write_report']
 
 # %% ../nbs/06_stats.ipynb #01b77a5d
 def grip_force(log: RolloutLog, p: Protocol) -> np.ndarray:
@@ -57,10 +57,10 @@ def stale_fraction(log: RolloutLog, p: Protocol) -> float:
 from .rollout_log import RolloutLogWriter
 
 def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held", peak_n=None, seconds=(1.0, 2.0, 1.0, 3.0),
-                        fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True):
+                        fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None):
     "A plausible rollout log with a given hold force (for tests, examples and benchmarks; not a simulation)."
     rng = np.random.default_rng(seed)
-    w = RolloutLogWriter(folder, rollout, session, policy, protocol_sha256=protocol_sha256, fps=fps, sync_every_s=1e9)
+    w = RolloutLogWriter(folder, rollout, session, policy, protocol_sha256=protocol_sha256, fps=fps, sync_every_s=1e9, key=key)
     h = hold_n or 0.0
     t, peak = 0.0, 2 * h if peak_n is None else peak_n
     for phase, secs in zip(("approach", "grasp", "lift", "settle"), seconds):
@@ -79,10 +79,12 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
 # %% ../nbs/06_stats.ipynb #8838e53b
 ROW_COLUMNS = ["rollout", "session", "policy", "outcome", "hold_median_n", "peak_n", "peak_censored", "status", "excluded", "source"]
 
-def exclusion_reason(log: RolloutLog, p: Protocol) -> str | None:
-    "The declared rule that excludes this rollout, with its evidence, or None."
+def exclusion_reason(log: RolloutLog, p: Protocol, count_unverified: bool = False) -> str | None:
+    "The declared rule that excludes this rollout, with its evidence, or None (an unverified log only if `count_unverified`)."
     if log.truncated: return "truncated log: " + "; ".join(log.problems)
     if log.tampered: return "log edited after recording: " + "; ".join(log.problems)
+    if log.misfiled: return "misfiled: " + log.misfiled
+    if log.unverified and not count_unverified: return log.unverified + " (counted only with --count-unverified)"
     if log.status != "completed": return f"interrupted ({log.status}): {log.end.get('note', '')}".rstrip(": ")
     if log.label is None: return "unlabelled: no operator label"
     sf = stale_fraction(log, p)
@@ -103,13 +105,13 @@ def ceiling_fractions(log: RolloutLog, p: Protocol) -> dict:
         if top[k] > 0: out[col] = float((f[:, k] >= top[k] * (1 - 1e-9)).mean())
     return out
 
-def summarise_log(log: RolloutLog, p: Protocol, ceiling: dict | None = None) -> dict:
+def summarise_log(log: RolloutLog, p: Protocol, ceiling: dict | None = None, count_unverified: bool = False) -> dict:
     "One report row for one rollout log (`ceiling`: its ceiling fractions, when the log's forces were recomputed)."
     peak, censored = transient_peak(log, p)
     return dict(rollout=log.rollout, session=log.session, policy=log.policy, outcome=log.outcome,
                 hold_median_n=hold_median(log, p), peak_n=peak, peak_censored=censored, status=log.status,
-                excluded=exclusion_reason(log, p), source=str(log.path), protocol_sha256=log.header.get("protocol_sha256"),
-                slot=log.header.get("slot"), **(ceiling if ceiling is not None else ceiling_fractions(log, p)))
+                excluded=exclusion_reason(log, p, count_unverified), source=str(log.path),
+                protocol_sha256=log.header.get("protocol_sha256"), slot=log.header.get("slot"), verified=log.unverified is None, **(ceiling if ceiling is not None else ceiling_fractions(log, p)))
 
 # %% ../nbs/06_stats.ipynb #f47f7084
 def reporting_forces(log: RolloutLog, calibration_path) -> np.ndarray:
@@ -120,8 +122,19 @@ def reporting_forces(log: RolloutLog, calibration_path) -> np.ndarray:
     return estimate_batch(log.steps["pos"], log.steps["current"], est)[0]
 
 # %% ../nbs/06_stats.ipynb #884f26e5
-def rows_from_logs(folder, p: Protocol, reporting=None) -> pd.DataFrame:
-    "One row per rollout log in `folder`."
+def _run_order(logs) -> dict:
+    "Rollouts whose start time comes before an earlier-numbered rollout's: {rollout: reason}."
+    out, last = {}, None
+    for log in sorted(logs, key=lambda g: g.rollout):
+        t = log.header.get("started_at")
+        if not isinstance(t, str): continue
+        if last is not None and t < last[1]:
+            out[log.rollout] = f"out of run order: started {t}, before rollout {last[0]} ({last[1]})"
+        else: last = (log.rollout, t)
+    return out
+
+def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None, count_unverified: bool = False) -> pd.DataFrame:
+    "One row per rollout log in `folder` (`key`: the session key that verifies their seals)."
     folder = Path(folder)
     paths = sorted(q for q in folder.iterdir() if _NAME.match(q.name))
     if not paths: raise FileProblem(folder, "no rollout logs (rollout-NNNN.jsonl) in this folder", "point at the folder 05_rollouts wrote, or at a summary CSV")
@@ -130,14 +143,16 @@ def rows_from_logs(folder, p: Protocol, reporting=None) -> pd.DataFrame:
         k = int(_NAME.match(q.name).group(1))
         if k in seen: raise FileProblem(q, f"rollout {k} has two logs ({seen[k].name} and {q.name})", "keep one log per rollout: move the other out of the folder")
         seen[k] = q
-    rows = []
-    for q in paths:
-        log = read_rollout_log(q)
+    logs = [read_rollout_log(q, key=key) for q in paths]
+    one_recording_once(logs)
+    order, rows = _run_order(logs), []
+    for log in logs:
         ceiling = ceiling_fractions(log, p)
         if reporting is not None and log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all():
             log.steps["force"] = reporting_forces(log, reporting)
         elif "force_est" in log.steps: log.steps["force"] = log.steps["force_est"]   # the estimate in N, not the policy's normalised input
-        rows.append(summarise_log(log, p, ceiling))
+        row = summarise_log(log, p, ceiling, count_unverified)
+        rows.append(row | dict(excluded=row["excluded"] or order.get(log.rollout)))
     return pd.DataFrame(rows).sort_values("rollout", ignore_index=True)
 
 # %% ../nbs/06_stats.ipynb #ed6ce10a
@@ -376,10 +391,10 @@ def example_dir() -> Path:
     return Path(str(files("gift"))) / "data" / "example_evaluation"
 
 # %% ../nbs/06_stats.ipynb #09b52838
-def load_rows(path, p: Protocol, reporting=None) -> pd.DataFrame:
+def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None, count_unverified: bool = False) -> pd.DataFrame:
     "Per-rollout rows from a folder of rollout logs or a summary CSV."
     path = Path(path)
-    if path.is_dir(): return rows_from_logs(path, p, reporting)
+    if path.is_dir(): return rows_from_logs(path, p, reporting, key, count_unverified)
     if path.suffix.lower() == ".csv": return read_summary_csv(path)
     if not path.exists(): raise FileProblem(path, "not found", "pass a folder of rollout logs or a per-rollout summary CSV")
     raise FileProblem(path, "neither a folder of rollout logs nor a .csv summary", "pass a folder of rollout logs or a per-rollout summary CSV")
@@ -395,16 +410,24 @@ def reporting_calibration(p: Protocol, protocol_path) -> Path | None:
         raise FileProblem(q, "the reporting calibration changed after the protocol was frozen", "restore the declared file: reported forces use only the pre-declared calibration", "reporting_calibration")
     return q
 
-def analyse_input(path, protocol_path=None) -> dict:
-    "Load `path` (logs folder or summary CSV) and analyse it under the protocol file, if given."
+def analyse_input(path, protocol_path=None, count_unverified: bool = False) -> dict:
+    "Load `path` (logs folder or summary CSV) under the protocol file, if given; its session key verifies the logs."
     p = load_protocol(protocol_path) if protocol_path else Protocol()
+    key = read_session_key(protocol_path) if protocol_path else None
     rep = reporting_calibration(p, protocol_path) if protocol_path else None
     if not Path(path).is_dir(): src = "per-rollout summary values (as given)"
     elif rep is None: src = "logged deployment estimate (the protocol declares no reporting calibration)"
     else: src = f"reporting calibration {rep} (sha256 {p.artefacts.get(p.reporting_calibration, '?')[:12]})"
-    report = analyse(load_rows(path, p, rep), p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src)
+    rows = load_rows(path, p, rep, key, count_unverified)
+    report = analyse(rows, p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src)
     report["force_reliance"] = force_reliance(p, protocol_path) if protocol_path else None
+    report["verification"] = verification(rows, key, count_unverified)
     return report
+
+def verification(rows: pd.DataFrame, key, count_unverified: bool) -> dict:
+    "Whether the logs' seals were checked with the session key, and which rollouts could not be."
+    unverified = [int(r.rollout) for r in rows.itertuples() if getattr(r, "verified", True) is False]
+    return dict(session_key=key is not None, unverified=unverified, unverified_counted=bool(count_unverified and unverified))
 
 def force_reliance(p: Protocol, protocol_path) -> dict | None:
     "The registration's force-reliance probe (its file checked against the frozen hash), summarised; None if none was run."

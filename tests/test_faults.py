@@ -230,30 +230,63 @@ def test_bad_files_name_the_file_field_and_fix(tiny_kit, tmp_path):
            "every one a FileProblem naming the file, the field and the fix")
 
 # ---------------------------------------------------------------- protocol integrity
-def test_tampered_and_out_of_order_logs_are_reported(tmp_path):
-    from gift.protocol import Protocol, save_protocol, load_protocol, protocol_hash
+def _reseal(path, edit, out=None):
+    "What a forger without the session key does: edit the records, then recompute the plain hash chain."
+    from gift.rollout_log import _seal
+    import hashlib
+    h, lines = hashlib.sha256(), []
+    for raw in path.read_text().splitlines():
+        r = edit(json.loads(raw))
+        if "sha256" in r: r["sha256"] = _seal(h, r)
+        line = json.dumps(r, separators=(",", ":")); lines.append(line); h.update((line + "\n").encode())
+    (out or path).write_text("\n".join(lines) + "\n")
+    return out or path
+
+def test_tampered_forged_copied_and_out_of_order_logs(tmp_path):
+    from gift.files import FileProblem
+    from gift.protocol import Protocol, create_session_key, freeze_protocol, load_protocol, protocol_hash, read_session_key
     from gift.stats import write_synthetic_log, analyse_input
-    save_protocol(Protocol(rollouts_per_policy=2, vision_only_rollouts=0), tmp_path / "p.json")
-    p = load_protocol(tmp_path / "p.json"); h = protocol_hash(p)
-    logs = tmp_path / "logs"
+    freeze_protocol(Protocol(rollouts_per_policy=2, vision_only_rollouts=0), tmp_path / "p.json")
+    create_session_key(tmp_path / "p.json")
+    p, key = load_protocol(tmp_path / "p.json"), read_session_key(tmp_path / "p.json"); h = protocol_hash(p)
+    logs, n = tmp_path / "logs", 0
     order = [(1, 1, "with_force"), (2, 3, "with_force"), (3, 2, "without_force")]          # slot 3 run before slot 2
     for k, slot, pol in order:
-        path = write_synthetic_log(logs, k, "S1", pol, hold_n=1.5, protocol_sha256=h, seed=k)
+        path = write_synthetic_log(logs, k, "S1", pol, hold_n=1.5, protocol_sha256=h, seed=k, key=key)
         raw = path.read_text().splitlines(); hd = json.loads(raw[0]); hd["slot"] = slot; raw[0] = json.dumps(hd, separators=(",", ":"))
         path.write_text("\n".join(raw) + "\n")
-    rep = analyse_input(logs, tmp_path / "p.json")
+    rep = analyse_input(logs, tmp_path / "p.json"); n += 3
     assert len(rep["excluded"]) == 3 and all("edited after recording" in x["reason"] for x in rep["excluded"])   # the header edit broke the seals
-    path = write_synthetic_log(tmp_path / "logs2", 1, "S1", "without_force", hold_n=1.5, protocol_sha256=h)
+    path = write_synthetic_log(tmp_path / "logs2", 1, "S1", "without_force", hold_n=1.5, protocol_sha256=h, key=key)
     rep2 = analyse_input(tmp_path / "logs2", tmp_path / "p.json")
-    assert rep2["schedule_deviations"] == []                                          # no slot recorded: nothing to check
-    lines = path.read_text().splitlines(); rec = json.loads(lines[40]); rec["force"][0] = 0.5; lines[40] = json.dumps(rec, separators=(",", ":"))
-    path.write_text("\n".join(lines) + "\n")
+    assert rep2["schedule_deviations"] == [] and rep2["excluded"] == [] and rep2["verification"]["unverified"] == []
+    def lower_force(r):
+        if r.get("kind") == "step" and r["force"][0] > 1: r["force"][0] = 0.5
+        return r
+    _reseal(path, lower_force); n += 1                                                # edited and re-hashed without the key
     rep3 = analyse_input(tmp_path / "logs2", tmp_path / "p.json")
     assert "edited after recording" in rep3["excluded"][0]["reason"]
-    other = Protocol(rollouts_per_policy=3, vision_only_rollouts=0); save_protocol(other, tmp_path / "p2.json")
-    rep4 = analyse_input(logs, tmp_path / "p2.json")
+    path = write_synthetic_log(tmp_path / "logs3", 1, "S1", "without_force", hold_n=1.5, protocol_sha256=h, key=key)
+    (tmp_path / "logs3" / "rollout-0002.jsonl").write_bytes(path.read_bytes()); n += 1    # one rollout counted twice
+    with pytest.raises(FileProblem, match="the same recording as rollout-0001.jsonl"): analyse_input(tmp_path / "logs3", tmp_path / "p.json")
+    (tmp_path / "logs3" / "rollout-0002.jsonl").unlink()
+    _reseal(path, lambda r: dict(r, rollout=2) if r.get("kind") == "header" else r, tmp_path / "logs3" / "rollout-0002.jsonl")
+    path.unlink(); n += 1                                                             # renumbered and re-hashed
+    assert "edited after recording" in analyse_input(tmp_path / "logs3", tmp_path / "p.json")["excluded"][0]["reason"]
+    unkeyed = write_synthetic_log(tmp_path / "logs4", 1, "S1", "with_force", hold_n=1.5, protocol_sha256=h); n += 1
+    rep5 = analyse_input(tmp_path / "logs4", tmp_path / "p.json")
+    assert "unverified" in rep5["excluded"][0]["reason"] and rep5["verification"]["unverified"] == [1]
+    assert analyse_input(tmp_path / "logs4", tmp_path / "p.json", count_unverified=True)["excluded"] == []
+    other = Protocol(rollouts_per_policy=3, vision_only_rollouts=0); freeze_protocol(other, tmp_path / "p2.json")
+    rep4 = analyse_input(logs, tmp_path / "p2.json"); n += 3
     assert len(rep4["protocol_mismatch"]) == 3
-    record("protocol integrity", "logs edited after the fact; logs under another protocol", 5, 5, 0, "sealed hashes and the protocol hash flag every one")
+    raw = json.loads((tmp_path / "p.json").read_text()); raw.pop("sha256"); (tmp_path / "nohash.json").write_text(json.dumps(raw))
+    r = run_gift("stats", logs, "--protocol", tmp_path / "nohash.json", check=False); n += 1
+    assert r.returncode == 2 and "no recorded sha256" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert unkeyed.exists()
+    record("protocol integrity", "logs edited, edited and re-hashed without the key, copied, renumbered, unsealed; "
+           "logs under another protocol; a protocol without its hash", n, n, 0,
+           "HMAC seals (session key), one recording counted once, the protocol hash required")
 
 def test_out_of_order_slot_is_a_schedule_deviation():
     import pandas as pd

@@ -2,19 +2,20 @@
 import json
 import numpy as np
 from gift.stats import write_synthetic_log
-from gift.protocol import Protocol, freeze_protocol, protocol_hash
+from gift.protocol import Protocol, create_session_key, freeze_protocol, protocol_hash, read_session_key
 from gift.rollout_log import RolloutLogWriter
 
-def make_session(folder, protocol_sha, n=16, seed=0):
+def make_session(folder, protocol_sha, n=16, seed=0, key=None):
     rng = np.random.default_rng(seed)
     for k in range(1, n + 1):
         pol = ("with_force", "without_force")[(k - 1) % 2]
         hold = float(rng.normal(1.2 if pol == "with_force" else 2.5, 0.2))
-        write_synthetic_log(folder, k, "S1", pol, hold, peak_n=5.0, seed=k, protocol_sha256=protocol_sha, finalise=(k != 7))
+        write_synthetic_log(folder, k, "S1", pol, hold, peak_n=5.0, seed=k, protocol_sha256=protocol_sha, finalise=(k != 7), key=key)
 
 def test_stats_on_logs_with_a_crash(tmp_path, gift):
     p = freeze_protocol(Protocol(rollouts_per_policy=8), tmp_path / "protocol.json")
-    logs = tmp_path / "logs"; make_session(logs, protocol_hash(p))
+    create_session_key(tmp_path / "protocol.json")
+    logs = tmp_path / "logs"; make_session(logs, protocol_hash(p), key=read_session_key(tmp_path / "protocol.json"))
     r = gift("stats", logs, "--protocol", tmp_path / "protocol.json", "--json", tmp_path / "r.json", "--out", tmp_path / "fig")
     rep = json.loads((tmp_path / "r.json").read_text())
     assert [x["rollout"] for x in rep["excluded"]] == [7] and rep["excluded"][0]["reason"].startswith("truncated log")
@@ -50,5 +51,8 @@ def test_interrupted_and_edited_logs_are_reported(tmp_path, gift):
     w = RolloutLogWriter(logs, 7, "S1", "with_force"); w.end("watchdog", "control loop stalled"); w.label("no_grasp")
     f = logs / "rollout-0002.jsonl"; f.write_text(f.read_text().replace('"outcome":"held"', '"outcome":"dropped"'))
     rep = json.loads(gift("stats", logs, "--json", tmp_path / "r.json").stdout and (tmp_path / "r.json").read_text())
+    assert len(rep["excluded"]) == 7 and rep["verification"]["unverified"] == [1, 2, 3, 4, 5, 6, 7]   # no key: none counted
+    rep = json.loads(gift("stats", logs, "--count-unverified", "--json", tmp_path / "r.json").stdout and (tmp_path / "r.json").read_text())
     reasons = {x["rollout"]: x["reason"] for x in rep["excluded"]}
     assert reasons[7].startswith("interrupted (watchdog)") and reasons[2].startswith("log edited after recording")
+    assert rep["verification"]["unverified_counted"] is True
