@@ -207,8 +207,7 @@ def cmd_capture_qa(args) -> int:
     reps = []
     for d in args.sessions:
         s = load_session(d); imgs = session_images(s)
-        try: c = session_calibration(s, cal)
-        except Exception: c = None
+        c = session_calibration(s, cal) if (cal is not None or s.meta.get("calibration")) else None   # another glove's: refused
         reps.append(session_qa(s, imgs, c))
     import pandas as pd
     with pd.option_context("display.width", 200, "display.max_columns", 20): print(qa_table(reps).to_string(index=False))

@@ -26,6 +26,10 @@ def dataset_features(image_shape) -> dict:
 def session_calibration(s: Session, calibration=None):
     "The session's glove calibration: the given one, or the file it names (its hash checked)."
     from gift.glove_calibration import load_glove_calibration
+    glove = s.meta.get("glove_id")
+    if calibration is not None and glove is not None and calibration.glove_id != glove:
+        raise FileProblem(s.folder / "session.json", f"recorded with glove {glove!r}, but the calibration is for {calibration.glove_id!r}",
+                          "pass that glove's own calibration (or none: the session names the one it was recorded with)", "glove_id")
     if calibration is not None: return calibration
     path = s.meta.get("calibration")
     if not path: raise FileProblem(s.folder / "session.json", "the session names no glove calibration", "pass --calibration FILE, or record with a calibration loaded", "calibration")

@@ -15,11 +15,12 @@ from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
 # %% auto #0
-__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'grip_force', 'hold_mask', 'hold_median', 'transient_peak',
-           'stale_fraction', 'write_synthetic_log', 'exclusion_reason', 'ceiling_fractions', 'summarise_log',
-           'reporting_forces', 'rows_from_logs', 'read_summary_csv', 'mann_whitney', 'fisher', 'arm_summary',
-           'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir',
-           'load_rows', 'reporting_calibration', 'analyse_input', 'verification', 'force_reliance', 'write_report']
+__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'grip_force', 'hold_mask', 'hold_median',
+           'transient_peak', 'stale_fraction', 'write_synthetic_log', 'exclusion_reason', 'ceiling_fractions',
+           'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv', 'mann_whitney', 'fisher',
+           'arm_summary', 'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse', 'paper_consistent_rows',
+           'example_dir', 'load_rows', 'reporting_calibration', 'analyse_input', 'verification', 'force_reliance',
+           'write_report']
 
 # %% ../nbs/06_stats.ipynb #01b77a5d
 def grip_force(log: RolloutLog, p: Protocol) -> np.ndarray:
@@ -165,8 +166,19 @@ def _num(v, path, line, col, fix):
     if not math.isfinite(x) or x < 0: raise FileProblem(path, f"line {line}: {v!r} is not a finite non-negative number", fix, col)
     return x
 
-def read_summary_csv(path) -> pd.DataFrame:
-    "Validated per-rollout rows from a summary CSV."
+EXCLUSION_RULES = ("truncated log", "log edited after recording", "misfiled", "unverified", "interrupted", "unlabelled",
+                   "stale frames", "out of run order")   # the declared rules (exclusion_reason); a CSV may name only these
+
+def _csv_excluded(v: str, path, line) -> str | None:
+    v = (v or "").strip()
+    if not v: return None
+    if not v.lower().startswith(EXCLUSION_RULES):
+        raise FileProblem(path, f"line {line}: excluded {v!r} does not name a declared exclusion rule",
+                          f"leave it empty, or start it with one of {list(EXCLUSION_RULES)}", "excluded")
+    return v
+
+def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
+    "Validated per-rollout rows from a summary CSV (its policies must be the protocol's, if one is given)."
     path = Path(path)
     if not path.exists(): raise FileProblem(path, "file not found", "check the path")
     if path.stat().st_size == 0: raise FileProblem(path, "the file is empty", "export the per-rollout summary with a header line and one line per rollout")
@@ -181,11 +193,15 @@ def read_summary_csv(path) -> pd.DataFrame:
         except ValueError: raise FileProblem(path, f"line {i}: rollout {r['rollout']!r} is not a whole number", "number rollouts 1, 2, ... in run order", "rollout") from None
         if r["outcome"] not in OUTCOMES: raise FileProblem(path, f"line {i}: unknown outcome {r['outcome']!r}", f"use one of {list(OUTCOMES)}", "outcome")
         if not r["policy"]: raise FileProblem(path, f"line {i}: empty policy", "name the policy of every rollout", "policy")
+        named = (p.policy_a, p.policy_b, p.vision_only) if p is not None else None
+        if named and r["policy"] not in named:
+            raise FileProblem(path, f"line {i}: policy {r['policy']!r} is not one of the protocol's {list(named)}",
+                              "name each rollout's policy as the protocol does, or analyse it under its own protocol", "policy")
         med = _num(r["hold_median_n"], path, i, "hold_median_n", "write the median in newtons, or leave it empty where there was no hold")
         peak = _num(r.get("peak_n", ""), path, i, "peak_n", "write the peak in newtons, or leave it empty")
         cens = str(r.get("peak_censored", "")).strip().lower() in ("1", "true", "yes")
         rows.append(dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med, peak_n=peak,
-                         peak_censored=cens, status="completed", excluded=(r.get("excluded") or None), source=f"{path}:{i}", protocol_sha256=None))
+                         peak_censored=cens, status="completed", excluded=_csv_excluded(r.get("excluded"), path, i), source=f"{path}:{i}", protocol_sha256=None))
     out = pd.DataFrame(rows)
     dup = out.rollout[out.rollout.duplicated()].tolist()
     if dup: raise FileProblem(path, f"rollout number(s) {dup} appear more than once", "give every rollout its own run-order number", "rollout")
@@ -395,7 +411,7 @@ def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None, count
     "Per-rollout rows from a folder of rollout logs or a summary CSV."
     path = Path(path)
     if path.is_dir(): return rows_from_logs(path, p, reporting, key, count_unverified)
-    if path.suffix.lower() == ".csv": return read_summary_csv(path)
+    if path.suffix.lower() == ".csv": return read_summary_csv(path, p)
     if not path.exists(): raise FileProblem(path, "not found", "pass a folder of rollout logs or a per-rollout summary CSV")
     raise FileProblem(path, "neither a folder of rollout logs nor a .csv summary", "pass a folder of rollout logs or a per-rollout summary CSV")
 
