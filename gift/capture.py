@@ -227,7 +227,12 @@ def recover_session(folder) -> dict:
     from mcap.writer import Writer
     folder = Path(folder)
     meta = read_json(folder / "session.json", SESSION_SCHEMA, (1,), fix="point at a folder written by gift capture")
-    if meta.get("complete"): return dict(recovered=False, reason="the session is complete")
+    if meta.get("complete"):
+        _, whole = _messages(folder / "streams.mcap") if (folder / "streams.mcap").exists() else ([], False)
+        if not whole:
+            raise FileProblem(folder / "streams.mcap", "missing or unreadable although session.json says the session is complete",
+                              "restore streams.mcap from a backup; recover repairs only sessions that were interrupted")
+        return dict(recovered=False, reason="the session is complete")
     msgs, _ = _messages(folder / "streams.mcap")
     s = load_session(folder); n_img = len(session_images(s))
     kept_frames = set(s.frames["index"].tolist())                          # frames whose video survived
