@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, read_json
+from .schemas import TrajectoryFile, validate
 from .spec import ARM_MOTORS
 
 # %% auto #0
@@ -54,6 +55,7 @@ def load_trajectory(path=None) -> Trajectory:
         from importlib.resources import files
         path = Path(str(files("gift"))) / "data" / "so101_wrist_trajectory.json"
     d = read_json(path, TRAJ_SCHEMA, (1,), fix="write the trajectory with the kit's schema (see 16_arm)")
+    validate(TrajectoryFile, d, path, "write the trajectory with the kit's schema (see 16_arm)")
     def pose(v, fld):
         if not isinstance(v, list) or len(v) != 5 or not all(isinstance(x, (int, float)) for x in v):
             raise FileProblem(path, f"expected 5 joint angles in degrees, got {v!r}", "list one angle per joint: " + ", ".join(ARM_MOTORS), fld)

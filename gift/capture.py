@@ -10,14 +10,16 @@ from pathlib import Path
 import numpy as np
 from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
+from .schemas import SessionFile, validate
 from .spec import ADC_CHANNELS
 from .glove_protocol import FLAG_CUE
 from .panel import Panel
 
 # %% auto #0
 __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'VideoSegments', 'read_segment', 'SessionWriter',
-           'CaptureSession', 'Session', 'refit_host_times', 'load_session', 'session_images', 'recover_session',
-           'glove_cue_times', 'video_cue_times', 'session_qa', 'qa_table', 'qa_figure', 'CapturePanel']
+           'CaptureSession', 'Session', 'refit_host_times', 'read_session_json', 'load_session', 'session_images',
+           'recover_session', 'glove_cue_times', 'video_cue_times', 'session_qa', 'qa_table', 'qa_figure',
+           'CapturePanel']
 
 # %% ../nbs/01_capture.ipynb #1ad6231c
 SESSION_SCHEMA = "gift.capture_session"
@@ -189,10 +191,17 @@ def refit_host_times(t_device, t_rx) -> np.ndarray:
         out[a:b] = cm.to_host(seg_td)
     return out
 
+def read_session_json(folder) -> dict:
+    "A session's `session.json`, validated (`gift.schemas.SessionFile`)."
+    path = Path(folder) / "session.json"
+    meta = read_json(path, SESSION_SCHEMA, (1,), fix="point at a folder written by gift capture")
+    validate(SessionFile, meta, path, "restore session.json as the capture wrote it (gift capture recover rewrites an interrupted one)")
+    return meta
+
 def load_session(folder) -> Session:
     "Read a session folder (complete, or interrupted: what survived)."
     folder = Path(folder)
-    meta = read_json(folder / "session.json", SESSION_SCHEMA, (1,), fix="point at a folder written by gift capture")
+    meta = read_session_json(folder)
     if not (folder / "streams.mcap").exists(): raise FileProblem(folder / "streams.mcap", "missing", "the session never started recording; record it again")
     msgs, complete = _messages(folder / "streams.mcap")
     g = {k: [] for k in GLOVE_SCHEMA["properties"]}; fr = {k: [] for k in FRAME_SCHEMA["properties"]}; ev = []
@@ -226,7 +235,7 @@ def recover_session(folder) -> dict:
     "Repair an interrupted capture session in place; returns what was recovered."
     from mcap.writer import Writer
     folder = Path(folder)
-    meta = read_json(folder / "session.json", SESSION_SCHEMA, (1,), fix="point at a folder written by gift capture")
+    meta = read_session_json(folder)
     if meta.get("complete"):
         _, whole = _messages(folder / "streams.mcap") if (folder / "streams.mcap").exists() else ([], False)
         if not whole:

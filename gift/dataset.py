@@ -8,11 +8,12 @@ import math, shutil
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, sha256_file
-from .capture import Session, load_session, session_images, session_qa, glove_cue_times
+from .capture import Session, glove_cue_times, load_session, read_session_json, session_images, session_qa
 from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['IMAGE_KEY', 'TASK', 'dataset_features', 'session_calibration', 'episode_arrays', 'video_encoder', 'build_dataset']
+__all__ = ['IMAGE_KEY', 'TASK', 'dataset_features', 'check_session_files', 'session_calibration', 'episode_arrays',
+           'video_encoder', 'build_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
 IMAGE_KEY, TASK = "observation.images.head", "grasp and hold the cup"
@@ -23,6 +24,11 @@ def dataset_features(image_shape) -> dict:
             "action": {"dtype": "float32", "shape": (5,), "names": ACTION_NAMES}}
 
 # %% ../nbs/01a_dataset.ipynb #9d3294c5
+def check_session_files(folder, calibration=None):
+    "Validate a session's `session.json` and its calibration (the glove it names, the file's hash) without reading its streams."
+    from types import SimpleNamespace
+    session_calibration(SimpleNamespace(folder=Path(folder), meta=read_session_json(folder)), calibration)
+
 def session_calibration(s: Session, calibration=None):
     "The session's glove calibration: the given one, or the file it names (its hash checked)."
     from gift.glove_calibration import load_glove_calibration
@@ -72,10 +78,11 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
     if final.exists():
         if (final / "meta" / "info.json").exists(): raise FileExistsError(f"{final}: a dataset already exists here; choose a new --out")
         raise FileExistsError(f"{final}: exists and is not a dataset; choose a new --out (nothing there was touched)")
+    dirs = list(session_dirs)
+    for d in dirs: check_session_files(d, calibration)                    # a bad session.json or another glove's calibration: refused before anything is written
     out = final.with_name(final.name + ".building")                       # built aside, renamed when complete: a killed build is never taken for a dataset
     if out.exists(): shutil.rmtree(out)                                    # an earlier build that did not finish
     report, ds = dict(episodes=0, frames=0, excluded=[], sessions=[]), None
-    dirs = list(session_dirs)
     def prepare(d):
         "Read, decode, check and resample one session (runs one session ahead, while LeRobot writes the previous one)."
         s = load_session(d); imgs = session_images(s); cal = session_calibration(s, calibration)

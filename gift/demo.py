@@ -8,7 +8,8 @@ import dataclasses, datetime as dt, json, os, platform, sys, time
 from dataclasses import dataclass, asdict
 from pathlib import Path
 import numpy as np
-from .files import atomic_write
+from .files import atomic_write, read_json_object
+from .schemas import DemoConfigFile, validate
 from .spec import FINGERS
 from .protocol import PROBE_FILE
 
@@ -376,11 +377,17 @@ STAGES = ("glove calibration", "demonstrations", "dataset", "retargeting", "forc
 def default_out(cfg: DemoConfig) -> Path:
     return Path("runs") / f"demo-{cfg.size}-seed{cfg.seed}-{dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
 
+def _read_config(path) -> dict:
+    "The settings an earlier run in this folder was made with (validated: `gift.schemas.DemoConfigFile`)."
+    d = read_json_object(path, fix="choose a new --out (this file belongs to the earlier run)")
+    validate(DemoConfigFile, d, path, "choose a new --out (this file belongs to the earlier run)")
+    return d
+
 def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
     "Run the whole pipeline into `out`; returns dict(out, report, report_md, times)."
     out = Path(out or default_out(cfg)); out.mkdir(parents=True, exist_ok=True)
     cfg_file = out / "demo_config.json"
-    if cfg_file.exists() and json.loads(cfg_file.read_text()) != json.loads(json.dumps(asdict(cfg))):
+    if cfg_file.exists() and _read_config(cfg_file) != json.loads(json.dumps(asdict(cfg))):
         raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun with the same settings")
     atomic_write(cfg_file, json.dumps(asdict(cfg), indent=1) + "\n")
     log = StageLog(out, len(STAGES), quiet)

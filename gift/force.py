@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
+from .schemas import ForceCalibrationFile, validate
 from .spec import ACTUATORS, FORCE_DIMS, TENDON_OF_FINGER
 
 # %% auto #0
@@ -300,20 +301,16 @@ def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma,
 def load_force_calibration(path, rate_hz: float = 30.0, normalisation: str = "clip") -> ForceEstimator:
     "A ForceEstimator from a saved calibration (validated)."
     d = read_json(path, SCHEMA, (1,), fix="record the sweep and contact log again with 03_free_space_baseline")
-    if d.get("role") not in ("deployment", "reporting"):
-        raise FileProblem(path, f"role {d.get('role')!r} is not 'deployment' or 'reporting'", "record the calibration again with 03_free_space_baseline", "role")
-    try:
-        b, n = d["baseline"], d["newtons"]
-        if len(b["model"]) != 7 or any(m not in ("linear", "directional") for m in b["model"]): raise ValueError("baseline.model")
-        if len(n["a"]) != 5: raise ValueError("newtons.a")
-        bl = Baseline(b["model"], b["linear"], b["bins"], b["closing"], b["opening"], b["residual_sd_ma"])
-        nc = NewtonCal(n["a"], n["r0"], n["deadband_ma"], [x if x is not None else float("nan") for x in n["r2"]], n["valid_n"], n["ceiling_n"])
-        for arr in (nc.a, nc.r0, nc.deadband_ma, d["cap_ma"]):
-            if not all(isinstance(x, (int, float)) and math.isfinite(x) for x in arr): raise ValueError("a non-finite number")
-    except (KeyError, TypeError, ValueError) as e:
-        raise FileProblem(path, f"malformed calibration ({e})", "record the sweep and contact log again with 03_free_space_baseline") from None
-    fr = FSRRange(**d["fsr_range"]) if d.get("fsr_range") else None
-    return ForceEstimator(bl, nc, d["cap_ma"], rate_hz, fsr_range=fr, normalisation=normalisation)
+    c = validate(ForceCalibrationFile, d, path, "record the sweep and contact log again with 03_free_space_baseline")
+    b, n = c.baseline, c.newtons
+    for i, row in enumerate(zip(b.bins, b.closing, b.opening)):
+        if len({len(x) for x in row}) != 1 or len(row[0]) < 2:
+            raise FileProblem(path, "an actuator's bins, closing and opening rows differ in length (or have under 2 bins)",
+                              "record the sweep again", f"baseline.bins.{i}")
+    bl = Baseline(b.model, b.linear, b.bins, b.closing, b.opening, b.residual_sd_ma)
+    nc = NewtonCal(n.a, n.r0, n.deadband_ma, [x if x is not None else float("nan") for x in n.r2], n.valid_n, n.ceiling_n)
+    fr = FSRRange(c.fsr_range.max_n) if c.fsr_range else None
+    return ForceEstimator(bl, nc, c.cap_ma, rate_hz, fsr_range=fr, normalisation=normalisation)
 
 # %% ../nbs/03_free_space_baseline.ipynb #e5639bb4
 def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:

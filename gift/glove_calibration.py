@@ -4,11 +4,12 @@
 
 # %% ../nbs/00_glove_calibration.ipynb #30310b61
 from __future__ import annotations
-import datetime as dt, json, math, time
+import datetime as dt, json, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, read_json
+from .schemas import GloveCalibrationFile, validate
 from .spec import ADC_MAX, FINGERS, IMU_AXES
 from .panel import Panel
 
@@ -169,40 +170,18 @@ class GloveCalibration:
     def save(self, path) -> Path: return atomic_write(path, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
 
 # %% ../nbs/00_glove_calibration.ipynb #cd669009
-def _finite_list(v, n, path, fld):
-    if not isinstance(v, list) or len(v) != n or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
-        raise FileProblem(path, f"expected a list of {n} numbers, got {v!r}"[:200], "recalibrate this glove", fld)
-    if not all(math.isfinite(x) for x in v): raise FileProblem(path, "contains NaN or infinity", "recalibrate this glove", fld)
-    return [float(x) for x in v]
-
 def load_glove_calibration(path, glove_id: str | None = None) -> GloveCalibration:
-    "Read and validate a glove calibration; with `glove_id`, refuse one made for another glove."
+    "Read and validate a glove calibration (`gift.schemas.GloveCalibrationFile`); with `glove_id`, refuse another glove's."
     d = read_json(path, SCHEMA, (VERSION,), fix="recalibrate the glove with 00_glove_calibration")
-    for k in ("glove_id", "user", "fsr", "flex", "imu_zero_deg", "divider"):
-        if k not in d: raise FileProblem(path, "missing", "recalibrate the glove with 00_glove_calibration", k)
-    for k in ("glove_id", "user"):
-        if not isinstance(d[k], str) or (k == "glove_id" and not d[k]):
-            raise FileProblem(path, f"expected a {'non-empty ' if k == 'glove_id' else ''}string, got {d[k]!r}", "recalibrate the glove with 00_glove_calibration", k)
-    if not isinstance(d["fsr"], dict): raise FileProblem(path, f"expected an object finger -> fit, got {type(d['fsr']).__name__}", "recalibrate the glove", "fsr")
-    if glove_id is not None and d["glove_id"] != glove_id:
-        raise FileProblem(path, f"made for glove {d['glove_id']!r}, but the connected glove is {glove_id!r}",
+    c = validate(GloveCalibrationFile, d, path, "recalibrate the glove with 00_glove_calibration")
+    if glove_id is not None and c.glove_id != glove_id:
+        raise FileProblem(path, f"made for glove {c.glove_id!r}, but the connected glove is {glove_id!r}",
                           "use this glove's own calibration file, or calibrate it", "glove_id")
-    missing = [f for f in FINGERS if f not in d["fsr"]]
-    if missing: raise FileProblem(path, f"no FSR fit for {missing}", "calibrate those fingers' FSRs", f"fsr.{missing[0]}")
-    fsr = {}
-    for f in FINGERS:
-        x = d["fsr"][f]
-        if x.get("model") not in MODELS: raise FileProblem(path, f"unknown model {x.get('model')!r}", "recalibrate this finger", f"fsr.{f}.model")
-        for k, n in (("params", 2), ("valid_n", 2), ("valid_us", 2)): _finite_list(x.get(k), n, path, f"fsr.{f}.{k}")
-        try: fsr[f] = FSRFit(**x)
-        except TypeError as e: raise FileProblem(path, f"malformed fit ({e})", "recalibrate this finger", f"fsr.{f}") from None
-    for k in ("open", "fist", "open_iqr", "fist_iqr"): _finite_list(d["flex"].get(k), 5, path, f"flex.{k}")
-    flex = FlexCal(**{k: d["flex"][k] for k in ("open", "fist", "open_iqr", "fist_iqr")})
+    fsr = {f: FSRFit(**getattr(c.fsr, f).model_dump()) for f in FINGERS}
+    flex = FlexCal(**c.flex.model_dump(include={"open", "fist", "open_iqr", "fist_iqr"}))
     if min(abs(a - b) for a, b in zip(flex.open, flex.fist)) < MIN_FLEX_SPAN:
         raise FileProblem(path, "open and fist readings are too close on some finger", "capture the flex poses again", "flex")
-    imu = _finite_list(d["imu_zero_deg"], 3, path, "imu_zero_deg")
-    div = Divider(**d["divider"])
-    return GloveCalibration(d["glove_id"], d["user"], fsr, flex, imu, div, d.get("date", ""))
+    return GloveCalibration(c.glove_id, c.user, fsr, flex, c.imu_zero_deg, Divider(**c.divider.model_dump()), c.date)
 
 # %% ../nbs/00_glove_calibration.ipynb #228178ea
 FLEX_COLUMNS = tuple(f"flex_{f}" for f in FINGERS)

@@ -7,8 +7,8 @@ from __future__ import annotations
 import dataclasses, datetime as dt, json, os, re, secrets
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
-from .files import FileProblem, atomic_write, canonical_json, read_json, require_number, sha256_bytes
-from .spec import FINGERS
+from .files import FileProblem, atomic_write, canonical_json, read_json, sha256_bytes
+from .schemas import ProtocolFields, ProtocolFile, validate
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol',
@@ -81,12 +81,6 @@ def protocol_hash(p: Protocol) -> str:
     return sha256_bytes(canonical_json(d).encode())
 
 # %% ../nbs/05a_protocol.ipynb #5a986ee1
-_NUMBERS = dict(alpha=(0, 1), fisher_alpha=(0, 1), min_difference_pp=(0, 100), contact_threshold_n=(0, 100),
-                estimator_ceiling_n=(0, 1000), censor_fraction=(0, 1), stale_frame_age_s=(0, 60),
-                stale_frame_max_fraction=(0, 1), lift_force_n=(0, 100), lift_hold_s=(0, 600), lift_timeout_s=(0, 3600),
-                probe_max_shift_px=(0, 1000), probe_max_pose_error_deg=(0, 180))
-_INTS = dict(rollouts_per_policy=(1, 10_000), probe_every=(1, 10_000), vision_only_rollouts=(0, 10_000), control_every=(2, 10_000))
-
 def save_protocol(p: Protocol, path) -> Path:
     d = {"schema": SCHEMA, "version": VERSION, "sha256": protocol_hash(p), **protocol_dict(p)}
     return atomic_write(path, json.dumps(d, indent=2) + "\n")
@@ -97,56 +91,29 @@ def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
     if path.exists() and not overwrite:
         raise FileProblem(path, "a protocol is already frozen here (rollouts may have been scored under it)",
                           "register the new evaluation at a new path; a frozen protocol is never replaced")
-    _check_fields(protocol_dict(p), path)                              # alpha=2 or 0 rollouts are refused now, not at rollout 1
+    _check_fields(protocol_dict(p), path, ProtocolFields)             # alpha=2 or 0 rollouts are refused now, not at rollout 1
     frozen = dataclasses.replace(p, frozen_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))
     save_protocol(frozen, path)
     return frozen
 
 # %% ../nbs/05a_protocol.ipynb #22309d63
-def _check_fields(d, path):
-    known = {f.name for f in dataclasses.fields(Protocol)} | {"schema", "version", "sha256"}
-    unknown = sorted(set(d) - known)
-    if unknown: raise FileProblem(path, f"unknown field(s) {unknown}", f"remove them or correct the spelling (known: {sorted(known)})", unknown[0])
-    for k, (lo, hi) in _NUMBERS.items():
-        if k in d: d[k] = require_number(d, k, path, lo, hi)
-    for k, (lo, hi) in _INTS.items():
-        if k in d and (not isinstance(d[k], int) or isinstance(d[k], bool) or not lo <= d[k] <= hi):
-            raise FileProblem(path, f"expected a whole number in [{lo}, {hi}], got {d[k]!r}", "correct the value", k)
-    for k in ("name", "policy_a", "policy_b", "vision_only"):
-        if k in d and (not isinstance(d[k], str) or not d[k]): raise FileProblem(path, f"expected a non-empty string, got {d[k]!r}", "correct the value", k)
-    if d.get("force_normalisation", "clip") not in ("clip", "none", "affine"):
-        raise FileProblem(path, f"{d['force_normalisation']!r} is not 'clip', 'none' or 'affine'", "declare how the force estimate is normalised", "force_normalisation")
-    if d.get("primary_metric", "grip_force") not in ("grip_force", "target_deviation"):
-        raise FileProblem(path, f"{d['primary_metric']!r} is not 'grip_force' or 'target_deviation'", "declare the primary force metric", "primary_metric")
-    if d.get("force_target_n") is not None: d["force_target_n"] = require_number(d, "force_target_n", path, 0, 100)
-    nas = d.get("n_action_steps")
-    if nas is not None and (not isinstance(nas, int) or isinstance(nas, bool) or not 1 <= nas <= 10_000):
-        raise FileProblem(path, f"expected a whole number of actions per chunk or null, got {nas!r}", "null serves each chunk as trained", "n_action_steps")
+def _check_fields(d, path, model=ProtocolFile):
+    "Every field by its declared schema (`gift.schemas.ProtocolFields`), then the rules that tie two fields together."
+    validate(model, d, path, "correct the value (see gift.schemas.ProtocolFields for every field's type and range)")
     if d.get("primary_metric") == "target_deviation" and d.get("force_target_n") is None:
         raise FileProblem(path, "primary_metric is 'target_deviation' but no force_target_n is declared", "declare the target grip force in newtons", "force_target_n")
-    if d.get("alternative", "less") not in ("less", "greater"): raise FileProblem(path, f"{d['alternative']!r} is not 'less' or 'greater'", "state the pre-registered direction", "alternative")
     if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"): raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
-    gf = d.get("grip_fingers", ["thumb", "index"])
-    if not isinstance(gf, list) or not gf or any(f not in FINGERS for f in gf): raise FileProblem(path, f"{gf!r} is not a list of fingers from {FINGERS}", "list the grip pair, e.g. [\"thumb\", \"index\"]", "grip_fingers")
-    hp = d.get("hold_phases", ["lift", "settle"])
-    if not isinstance(hp, list) or not hp or not all(isinstance(x, str) for x in hp): raise FileProblem(path, f"{hp!r} is not a list of phase names", "list the hold phases, e.g. [\"lift\", \"settle\"]", "hold_phases")
-    if not isinstance(d.get("checkpoints", {}), dict): raise FileProblem(path, "expected an object policy -> checkpoint path", "correct the value", "checkpoints")
-    if not isinstance(d.get("rerun_interrupted", True), bool): raise FileProblem(path, f"expected true or false, got {d['rerun_interrupted']!r}", "correct the value", "rerun_interrupted")
     roi = d.get("probe_roi", [0.0, 0.25, 0.0, 1.0])
-    if (not isinstance(roi, list) or len(roi) != 4 or not all(isinstance(x, (int, float)) and 0 <= x <= 1 for x in roi)
-            or roi[0] >= roi[1] or roi[2] >= roi[3]):
+    if roi[0] >= roi[1] or roi[2] >= roi[3]:
         raise FileProblem(path, f"{roi!r} is not [top, bottom, left, right] as fractions of the image with top < bottom, left < right", "e.g. [0, 0.25, 0, 1]: the top quarter", "probe_roi")
-    arts = d.get("artefacts", {})
-    if not isinstance(arts, dict) or not all(isinstance(v, str) and len(v) == 64 for v in arts.values()):
-        raise FileProblem(path, "expected an object path -> SHA-256 (64 hex digits)", "register the protocol again (gift.rollouts.register_protocol)", "artefacts")
 
 def load_protocol(path) -> Protocol:
     "Read and validate a protocol file; a stored `sha256` that does not match the content is an error."
     d = read_json(path, SCHEMA, (VERSION,), fix="write the protocol with gift.protocol.save_protocol")
-    _check_fields(d, path)
     if "sha256" not in d:
         raise FileProblem(path, "no recorded sha256: the protocol was not written by the kit, or its hash was removed",
                           "restore the registered file, or register the protocol (gift rollout register)", "sha256")
+    _check_fields(d, path)
     stored = d.pop("sha256"); d.pop("schema"); d.pop("version")
     for k in ("grip_fingers", "hold_phases", "probe_roi"):
         if k in d: d[k] = tuple(d[k])

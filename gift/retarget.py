@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
+from .schemas import RetargetFile, validate
 from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, OUTPUTS_OF_FINGER, THUMB_JOINT_HI
 from .panel import Panel
 
@@ -158,9 +159,8 @@ def save_retarget(rt: Retargeter, path, hold_source: str = "") -> Path:
 
 def load_retarget(path) -> Retargeter:
     d = read_json(path, SCHEMA, (1,), fix="refit with 02_retarget_fit")
-    try: anchors = [Anchor(a["name"], list(map(float, a["flex"])), list(map(float, a["actuations"]))) for a in d["anchors"]]
-    except (KeyError, TypeError, ValueError) as e: raise FileProblem(path, f"malformed anchors ({e})", "refit with 02_retarget_fit", "anchors") from None
-    if any(len(a.flex) != 5 or len(a.actuations) != 7 for a in anchors): raise FileProblem(path, "an anchor needs 5 flex values and 7 actuations", "refit", "anchors")
+    fit = validate(RetargetFile, d, path, "refit with 02_retarget_fit")
+    anchors = [Anchor(a.name, a.flex, a.actuations) for a in fit.anchors]
     try: return Retargeter(anchors)
     except RetargetError as e: raise FileProblem(path, f"the anchors break a rule: {e}", "recapture the anchors in 02_retarget_fit", "anchors") from None
 

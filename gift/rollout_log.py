@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, fsync_dir
+from .schemas import LogHeaderFile, validate
 from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
@@ -197,6 +198,7 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
                 raise FileProblem(path, "first line is not a gift.rollout_log header", "point at a folder of rollout logs written by gift")
             if r.get("version") != VERSION:
                 raise FileProblem(path, f"rollout log version {r.get('version')!r} is not supported (this kit reads {VERSION})", "analyse it with the kit version that wrote it", "version")
+            validate(LogHeaderFile, r, path, "point at a folder of rollout logs written by gift")
             log.header = {**header, **r}
             seal = r.get("seal", SEAL_PLAIN)
             log.unverified = _unverified(seal, key)

@@ -10,6 +10,7 @@ import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .files import FileProblem, atomic_write
+from .schemas import SummaryRowFile, validate
 from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
@@ -200,6 +201,8 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
         med = _num(r["hold_median_n"], path, i, "hold_median_n", "write the median in newtons, or leave it empty where there was no hold")
         peak = _num(r.get("peak_n", ""), path, i, "peak_n", "write the peak in newtons, or leave it empty")
         cens = str(r.get("peak_censored", "")).strip().lower() in ("1", "true", "yes")
+        validate(SummaryRowFile, dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med, peak_n=peak),
+                 f"{path}, line {i}", "one rollout per line: its run-order number (1, 2, ...), session, policy, outcome, hold median in N")
         rows.append(dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med, peak_n=peak,
                          peak_censored=cens, status="completed", excluded=_csv_excluded(r.get("excluded"), path, i), source=f"{path}:{i}", protocol_sha256=None))
     out = pd.DataFrame(rows)

@@ -58,6 +58,11 @@ def test_refuses_an_edited_protocol_and_unplugged_devices(tiny_kit, tmp_path):
     unfrozen = dict(raw, contact_threshold_n=0.3, frozen_at=None); unfrozen.pop("sha256")
     (tmp_path / "unfrozen.json").write_text(json.dumps(unfrozen))
     r = run_gift("rollout", "run", "--protocol", tmp_path / "unfrozen.json", "--logs", tmp_path / "logs", "--emulated", check=False)
+    assert r.returncode == 2 and "no recorded sha256" in r.stderr, r.stderr                # a protocol without its hash is refused
+    from gift.protocol import load_protocol, save_protocol
+    import dataclasses
+    save_protocol(dataclasses.replace(load_protocol(proto), frozen_at=None), tmp_path / "unfrozen.json")   # hashed, never frozen
+    r = run_gift("rollout", "run", "--protocol", tmp_path / "unfrozen.json", "--logs", tmp_path / "logs", "--emulated", check=False)
     assert r.returncode == 2 and "not frozen" in r.stderr, r.stderr
     r = run_gift("rollout", "run", "--protocol", proto, "--logs", tmp_path / "logs", "--hand", "/dev/gift-no-hand", "--arm", "/dev/gift-no-arm",
                  "--camera", str(tmp_path / "no-camera.mp4"), check=False)
