@@ -13,7 +13,7 @@ from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_
 
 # %% auto #0
 __all__ = ['IMAGE_KEY', 'TASK', 'dataset_features', 'check_session_files', 'session_calibration', 'episode_arrays',
-           'video_encoder', 'build_dataset']
+           'video_encoder', 'quiet_datasets', 'build_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
 IMAGE_KEY, TASK = "observation.images.head", "grasp and hold the cup"
@@ -70,6 +70,17 @@ def video_encoder():
     return RGBEncoderConfig(vcodec="h264", crf=23, g=2, extra_options={"x264-params": "mbtree=0"})
 
 # %% ../nbs/01a_dataset.ipynb #acd7cb3f
+def _quiet_libav():
+    "libx264's per-episode statistics (a dozen lines at INFO) are not for the operator: libav logs errors only."
+    import av
+    av.logging.set_level(av.logging.ERROR)                                 # PyAV's Python-side threshold ...
+    av.logging.set_libav_level(av.logging.ERROR)                           # ... and libav's own, which its default callback obeys
+
+def quiet_datasets():
+    "The datasets library's `Map` progress bars (one per dataset load) are not the kit's progress: off in its runs."
+    from datasets.utils.logging import disable_progress_bar
+    disable_progress_bar()
+
 def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibration=None, include_flagged: bool = False,
                   fps: int = 30, task: str = TASK, progress: bool = True) -> dict:
     "Write the LeRobot dataset; returns a report (episodes, frames, excluded sessions with reasons)."
@@ -79,6 +90,7 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
         if (final / "meta" / "info.json").exists(): raise FileExistsError(f"{final}: a dataset already exists here; choose a new --out")
         raise FileExistsError(f"{final}: exists and is not a dataset; choose a new --out (nothing there was touched)")
     dirs = list(session_dirs)
+    quiet_datasets()
     for d in dirs: check_session_files(d, calibration)                    # a bad session.json or another glove's calibration: refused before anything is written
     out = final.with_name(final.name + ".building")                       # built aside, renamed when complete: a killed build is never taken for a dataset
     if out.exists(): shutil.rmtree(out)                                    # an earlier build that did not finish
@@ -107,8 +119,9 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
                                        image_writer_threads=2, rgb_encoder=video_encoder())
         for st, ac, im in zip(ep["state"], ep["action"], ep["images"]):
             ds.add_frame({IMAGE_KEY: im, "observation.state": st, "action": ac, "task": task})
+        _quiet_libav()
         ds.save_episode()
-        import av; av.logging.set_level(av.logging.ERROR)                  # LeRobot's encoder restores libav's chatty default log
+        _quiet_libav()                                                     # LeRobot's encoder restores libav's chatty default log
         report["episodes"] += 1; report["frames"] += len(ep["state"]); report["sessions"].append(dict(session=str(d), frames=len(ep["state"]), qa=qa["verdict"]))
     pool.shutdown(wait=True)
     if ds is None: raise ValueError("no session could be used: " + "; ".join(f"{x['session']}: {x['reason']}" for x in report["excluded"]))

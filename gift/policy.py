@@ -4,11 +4,12 @@
 
 # %% ../nbs/04_train_act.ipynb #69a73b11
 from __future__ import annotations
-import dataclasses, hashlib, json, math, os, time
+import contextlib, dataclasses, hashlib, io, json, math, os, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
+from .dataset import quiet_datasets
 from .files import FileProblem, atomic_write, read_json, read_json_object, sha256_file
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
@@ -161,6 +162,7 @@ class TrainingSet:
         self.meta = LeRobotDatasetMetadata(cfg.repo_id, root=root)
         fps = self.meta.fps
         aug = cfg.image_augmentation if augment is None else augment
+        quiet_datasets()
         self.ds = LeRobotDataset(cfg.repo_id, root=root, video_backend="pyav", delta_timestamps={"action": [i / fps for i in range(cfg.chunk_size)]},
                                  image_transforms=ImageTransforms(ImageTransformsConfig(enable=True)) if aug else None)
         states = np.stack(self.ds.hf_dataset["observation.state"]).astype(np.float32)
@@ -353,7 +355,9 @@ def load_policy(ckpt, device: str = "cpu"):
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     pm = vet_checkpoint(ckpt)
     meta = read_train_meta(pm)
-    policy = ACTPolicy.from_pretrained(str(pm)); policy.config.device = device; policy.to(device).eval()
+    with contextlib.redirect_stdout(io.StringIO()): policy = ACTPolicy.from_pretrained(str(pm))   # its "Loading weights" print
+    policy.config.device = device
+    policy.to(device).eval()
     pre, post = make_pp(policy.config, pretrained_path=str(pm))
     return policy, pre, post, meta
 
