@@ -486,7 +486,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                              'gift.policy.TrainingSet.__init__': ('train_act.html#trainingset.__init__', 'gift/policy.py'),
                              'gift.policy.TrainingSet.__len__': ('train_act.html#trainingset.__len__', 'gift/policy.py'),
                              'gift.policy.TrainingSet._cache_frames': ('train_act.html#trainingset._cache_frames', 'gift/policy.py'),
-                             'gift.policy._first_actions': ('train_act.html#_first_actions', 'gift/policy.py'),
+                             'gift.policy._chunk_actions': ('train_act.html#_chunk_actions', 'gift/policy.py'),
                              'gift.policy._lerobot': ('train_act.html#_lerobot', 'gift/policy.py'),
                              'gift.policy._load_optimizer_state': ('train_act.html#_load_optimizer_state', 'gift/policy.py'),
                              'gift.policy._mean_ci': ('train_act.html#_mean_ci', 'gift/policy.py'),

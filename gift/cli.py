@@ -75,6 +75,8 @@ def _parser() -> argparse.ArgumentParser:
     tpr = tsub.add_parser("probe", help="does a policy use its force input? (the force-reliance probe)")
     tpr.add_argument("checkpoint"); tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
     tpr.add_argument("--frames", type=_at_least(1), default=48, help="grip frames to probe (default 48)")
+    tpr.add_argument("--step", type=_at_least(0), default=0,
+                     help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 the last one served")
     tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
     tpr.set_defaults(func=cmd_train_probe)
     ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
@@ -243,7 +245,7 @@ def cmd_train_compare(args) -> int:
 
 def cmd_train_probe(args) -> int:
     from gift.policy import force_probe, probe_line
-    r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames)
+    r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames, step=args.step)
     print(probe_line(r))
     for name, pr in r["probes"].items():
         m, lo, hi = pr["slope_flex_per_n"]["grip pair target"]

@@ -434,14 +434,14 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     return dict(states=pre[idx], index=idx, images=images, force_hi_n=hi, frames=len(idx), dataset=str(dataset_root))
 
 # %% ../nbs/04_train_act.ipynb #6f3030e7
-def _first_actions(policy, pre, post, obs: dict, frame: np.ndarray) -> np.ndarray:
-    "The first action of each observation's chunk; observations that normalise to the same input are computed once (same input, same output)."
+def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0) -> np.ndarray:
+    "Action `step` of each observation's chunk; observations that normalise to the same input are computed once (same input, same output)."
     import torch
     b = pre(obs)
     key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in b.items()}
-    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, 0].cpu().numpy()
+    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, step].cpu().numpy()
     return a[inv.ravel()]
 
 def _slopes(levels, y) -> np.ndarray:
@@ -454,10 +454,13 @@ def _mean_ci(v, n_boot: int, rng) -> tuple:
     boot = v[rng.integers(0, len(v), (n_boot, len(v)))].mean(1)
     return float(v.mean()), float(np.percentile(boot, 2.5)), float(np.percentile(boot, 97.5))
 
-def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000, seed: int = 0, **frame_kw) -> dict:
+def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000, seed: int = 0,
+                step: int = 0, **frame_kw) -> dict:
     "The force-reliance probe of one checkpoint: per probed input, the change of each finger target per newton (mean, 95 % CI)."
     import torch
     policy, pre, post, meta = load_policy(ckpt)
+    chunk = meta["config"]["chunk_size"]
+    if not 0 <= step < chunk: raise ValueError(f"step {step} is outside the policy's chunk (0..{chunk - 1}): 0 is the next target")
     fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)
     levels = np.linspace(0.0, fr["force_hi_n"], n_levels)
     n, rng, probes = fr["frames"], np.random.default_rng(seed), {}
@@ -466,14 +469,14 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
         for f in fingers: st[:, :, FORCE_DIMS.start + f] = levels         # ... but the probed force inputs
         obs = {"observation.images.head": fr["images"].repeat_interleave(n_levels, 0),
                "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
-        a = _first_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels)).reshape(n, n_levels, -1)
+        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step).reshape(n, n_levels, -1)
         grip = a[:, :, list(GRIP_FINGERS)].mean(2)
         s = {"grip pair target": _slopes(levels, grip), **{FINGERS[k]: _slopes(levels, a[:, :, k]) for k in range(len(FINGERS))}}
         probes[name] = dict(slope_flex_per_n={k: _mean_ci(v, n_boot, rng) for k, v in s.items()},
                             curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
     return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"], dataset=fr["dataset"],
-                frames=n, force_range_n=[0.0, fr["force_hi_n"]], reliance=head, verdict=probe_verdict(head), probes=probes)
+                frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, reliance=head, verdict=probe_verdict(head), probes=probes)
 
 def probe_verdict(ci) -> str:
     "What the grip-pair reliance (mean, lo, hi) says, in words."
