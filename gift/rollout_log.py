@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, fsync_dir
-from .schemas import LogHeaderFile, validate
+from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, validate
 from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
@@ -212,6 +212,9 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
             if seal == SEAL_KEYED and key is None: pass                # cannot be checked without the key: unverified, above
             elif r.get("sha256") != _seal(h, r, key if seal == SEAL_KEYED else None):
                 log.tampered = True; log.problems.append(f"line {i+1}: hash chain broken: the log was edited after it was recorded")
+            try: validate(LogEndFile if kind == "end" else LogLabelFile, r, path, "")
+            except FileProblem as e:
+                log.truncated = True; log.problems.append(f"line {i+1}: malformed {kind} record ({e.problem}, field {e.field})"); break
             setattr(log, kind, r)
         else:
             log.truncated = True; log.problems.append(f"line {i+1}: unexpected {kind!r} record"); break

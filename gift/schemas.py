@@ -14,7 +14,7 @@ __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'P
            'Range', 'Pose', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile', 'FlexFile', 'DividerFile',
            'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile', 'RetargetFile', 'BaselineFile',
            'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'ProtocolFields', 'ProtocolFile', 'LogHeaderFile',
-           'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'DemoConfigFile']
+           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -210,6 +210,19 @@ class LogHeaderFile(Schema):
     started_at: str
     seal: Literal["sha256", "hmac-sha256"] = "sha256"
     slot: Annotated[int, Field(ge=1)] | None = None
+
+class LogEndFile(Schema):
+    kind: Literal["end"]
+    status: Literal["completed", "estop", "watchdog", "limit", "crashed"]
+    note: str
+    n_steps: Annotated[int, Field(ge=0)]
+    sha256: Annotated[str, Field(pattern="^[0-9a-f]{64}$")]
+
+class LogLabelFile(Schema):
+    kind: Literal["label"]
+    outcome: Literal["no_grasp", "grasped", "crushed", "dropped", "held"]
+    note: str
+    sha256: Annotated[str, Field(pattern="^[0-9a-f]{64}$")]
 
 class SummaryRowFile(Schema):
     rollout: Annotated[int, Field(ge=1)]
