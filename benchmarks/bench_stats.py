@@ -24,7 +24,7 @@ def main(argv=None):
     with ProcessPoolExecutor(os.cpu_count() or 1) as pool:                        # writing the corpus is not what is measured
         list(pool.map(_write, [(d, k) for k in range(1, n + 1)], chunksize=200))
     files = sorted(d.glob("rollout-*.jsonl"))
-    t = time.perf_counter(); rep = analyse_input(d); ours = time.perf_counter() - t
+    t = time.perf_counter(); rep = analyse_input(d, count_unverified=True); ours = time.perf_counter() - t   # synthetic logs carry no session key
     t = time.perf_counter()
     for f in files: pd.read_json(f, lines=True)
     ref = time.perf_counter() - t

@@ -656,6 +656,8 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                              'gift.runner.PolicyRunner.step': ('policy_runner.html#policyrunner.step', 'gift/runner.py')},
             'gift.schemas': { 'gift.schemas.AnchorFile': ('schemas.html#anchorfile', 'gift/schemas.py'),
                               'gift.schemas.BaselineFile': ('schemas.html#baselinefile', 'gift/schemas.py'),
+                              'gift.schemas.BenchRowFile': ('schemas.html#benchrowfile', 'gift/schemas.py'),
+                              'gift.schemas.BenchTableFile': ('schemas.html#benchtablefile', 'gift/schemas.py'),
                               'gift.schemas.Closed': ('schemas.html#closed', 'gift/schemas.py'),
                               'gift.schemas.DemoConfigFile': ('schemas.html#democonfigfile', 'gift/schemas.py'),
                               'gift.schemas.DividerFile': ('schemas.html#dividerfile', 'gift/schemas.py'),

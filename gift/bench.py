@@ -6,7 +6,8 @@
 from __future__ import annotations
 import json, os, platform, subprocess, sys, tempfile, time
 from pathlib import Path
-from .files import FileProblem, atomic_write
+from .files import FileProblem, atomic_write, read_json_object
+from .schemas import BenchRowFile, validate
 
 # %% auto #0
 __all__ = ['SUITE', 'benchmarks_dir', 'run_benchmark', 'format_table', 'machine', 'run_suite']
@@ -49,7 +50,9 @@ def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) ->
         if r.returncode != 0 or not out.exists():
             tail = (r.stderr or r.stdout).strip().splitlines()[-3:]
             return dict(name=name, figure=name, ours=None, reference=None, ratio=None, target=None, met=False, seconds=secs, error=" | ".join(tail))
-        row = json.loads(out.read_text())
+        try: row = validate(BenchRowFile, read_json_object(out), out, "fix the benchmark script's --json output").model_dump(exclude_unset=True)
+        except FileProblem as e:
+            return dict(name=name, figure=name, ours=None, reference=None, ratio=None, target=None, met=False, seconds=secs, error=str(e))
     return _table_row(name, row) | dict(seconds=secs, raw=row)
 
 def format_table(rows: list) -> str:

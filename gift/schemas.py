@@ -11,10 +11,11 @@ from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
-           'Range', 'Pose', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile', 'FlexFile', 'DividerFile',
+           'Range', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile', 'FlexFile', 'DividerFile',
            'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile', 'RetargetFile', 'BaselineFile',
            'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'ProtocolFields', 'ProtocolFile', 'LogHeaderFile',
-           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'DemoConfigFile']
+           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'BenchTableFile',
+           'BenchRowFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -245,6 +246,26 @@ class TrajectoryFile(Schema):
     start: Pose
     segments: Annotated[list[SegmentFile], Field(min_length=4, max_length=4)]
     rate_hz: Positive = 30.0
+
+# %% ../nbs/000a_schemas.ipynb #a48f1e03
+Figure = Finite | str | None
+
+class BenchTableFile(Closed):
+    figure: str
+    ours: Figure = None
+    reference: Figure = None
+    ratio: Finite | None = None
+    target: Figure = None
+    met: bool | None = None
+
+class BenchRowFile(Schema):
+    figure: str | None = None
+    ours: Figure = None
+    reference: Figure = None
+    ratio: Finite | None = None
+    target: Figure = None
+    met: bool | None = None
+    table: BenchTableFile | None = None
 
 # %% ../nbs/000a_schemas.ipynb #f5b47c9b
 class DemoConfigFile(Closed):

@@ -138,3 +138,15 @@ def test_malformed_summary_csvs_are_refused_or_read(files, tmp_path, data):
     q = tmp_path / "summary.csv"
     q.write_text("\n".join(",".join(r) for r in rows) + "\n")
     refused_or_loaded(lambda p: read_summary_csv(p, Protocol()), q)
+
+@RUNS
+@given(data=st.data())
+def test_malformed_benchmark_rows_are_refused_or_read(tmp_path, data):
+    "What `gift bench` reads back from each benchmark script (`08_bench`): refused as an error row, or read."
+    from gift.files import read_json_object
+    from gift.schemas import BenchRowFile, validate
+    row = dict(figure="x per s", ours=1.0, reference=2.0, ratio=0.5, target=">= 0.4", met=True,
+               table=dict(figure="x", ours="1 s", reference="2 s", ratio=0.5, target=">= 0.4", met=True))
+    q = tmp_path / "row.json"
+    q.write_text(json.dumps(data.draw(mutated(row, keep=()))))
+    refused_or_loaded(lambda p: validate(BenchRowFile, read_json_object(p), p, "fix the script"), q)
