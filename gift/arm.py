@@ -102,8 +102,11 @@ class ArmDriver:
     def __exit__(self, *a): self.close()
 
     def connect(self, attempts: int = 3):
-        for k in range(attempts):                                       # a reply lost on a busy host is not a missing motor: try again
-            try: self.bus.connect(); break
+        # a reply lost on a busy host is not a missing motor: try again
+        for k in range(attempts):
+            try:
+                self.bus.connect()
+                break
             except (ConnectionError, RuntimeError) as e:
                 err = e
                 try: self.bus.port_handler.closePort()
@@ -120,7 +123,9 @@ class ArmDriver:
             self.bus.configure_motors()
             for m in self.bus.motors:
                 self.bus.write("Operating_Mode", m, OperatingMode.POSITION.value)
-                self.bus.write("P_Coefficient", m, self.gains[0]); self.bus.write("I_Coefficient", m, self.gains[1]); self.bus.write("D_Coefficient", m, self.gains[2])
+                self.bus.write("P_Coefficient", m, self.gains[0])
+                self.bus.write("I_Coefficient", m, self.gains[1])
+                self.bus.write("D_Coefficient", m, self.gains[2])
         self.bus.enable_torque()
         return self
 
@@ -134,7 +139,8 @@ class ArmDriver:
     def _drop_stale(self):
         "Discard replies that came after the SDK stopped waiting: its clearPort flushes only output, so they would answer the next read."
         try: self.bus.port_handler.ser.reset_input_buffer()
-        except (AttributeError, OSError, ValueError): pass               # not open yet, or gone: the read itself says so
+        # not open yet, or gone: the read itself says so
+        except (AttributeError, OSError, ValueError): pass
 
     def move(self, pose_deg):
         try: self.bus.sync_write("Goal_Position", {m: float(x) for m, x in zip(ARM_MOTORS, pose_deg)})

@@ -77,7 +77,9 @@ def run_suite(quick: bool = False, only=None, json_out=None, say=print) -> dict:
     rows, t0 = [], time.monotonic()
     for name, args in SUITE:
         if only and name not in only: continue
-        say(f"{name} ..."); r = run_benchmark(name, args, quick); rows.append(r)
+        say(f"{name} ...")
+        r = run_benchmark(name, args, quick)
+        rows.append(r)
         say(f"{name}: {'ERROR ' + r['error'] if r.get('error') else _fmt(r['ours'])} ({r['seconds']:.0f} s)")
     res = dict(schema="gift.bench", version=1, quick=quick, machine=machine(), seconds=time.monotonic() - t0,
                at=time.strftime("%Y-%m-%dT%H:%M:%S%z"), rows=rows)

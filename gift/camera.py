@@ -49,15 +49,21 @@ class FrameGrabber:
     def __init__(self, camera):
         self.camera, self.frame, self.error, self._stop = camera, None, None, threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True, name="frame-grabber")
-    def start(self): self._thread.start(); return self
+    def start(self):
+        self._thread.start()
+        return self
     def _run(self):
         while not self._stop.is_set():
             try: self.frame = self.camera.read()
-            except CameraError as e: self.error = str(e); return
+            except CameraError as e:
+                self.error = str(e)
+                return
     def latest(self) -> tuple[Frame | None, float]:
         f = self.frame
         return f, (time.monotonic() - f.t) if f else float("inf")
-    def stop(self): self._stop.set(); self._thread.join(timeout=2)
+    def stop(self):
+        self._stop.set()
+        self._thread.join(timeout=2)
 
 # %% ../nbs/17_camera.ipynb #4f99e89a
 LED_ROI = (slice(2, 10), slice(2, 10))

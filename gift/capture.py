@@ -36,8 +36,11 @@ class VideoSegments:
 
     def _open(self, shape):
         import av
-        av.logging.set_level(av.logging.ERROR)                            # libx264's statistics are not for the operator
-        self.close(); self.seg += 1; self.k = 0
+        # libx264's statistics are not for the operator
+        av.logging.set_level(av.logging.ERROR)
+        self.close()
+        self.seg += 1
+        self.k = 0
         self.container = av.open(str(self.folder / f"seg-{self.seg:05d}.ts"), "w", format="mpegts")
         st = self.container.add_stream("libx264", rate=int(round(self.fps)))
         st.height, st.width, st.pix_fmt = shape[0], shape[1], "yuv420p"
@@ -55,7 +58,8 @@ class VideoSegments:
     def close(self):
         if self.container is not None:
             for pkt in self.stream.encode(): self.container.mux(pkt)
-            self.container.close(); self.container = None
+            self.container.close()
+            self.container = None
 
 def read_segment(path) -> list:
     "Decode a video segment to RGB frames (a cut-off segment: the frames before the cut)."
@@ -101,18 +105,26 @@ class SessionWriter:
 
     def frame(self, f):
         seg, k = self.video.write(f.image)
-        self._msg("frames", f.t, dict(index=f.index, t=f.t, segment=seg, k=k)); self.counts["frames"] += 1
+        self._msg("frames", f.t, dict(index=f.index, t=f.t, segment=seg, k=k))
+        self.counts["frames"] += 1
 
     def event(self, kind: str, t: float, **kw):
-        self._msg("events", t, dict(kind=kind, t=t, **kw)); self.counts["events"] += 1
+        self._msg("events", t, dict(kind=kind, t=t, **kw))
+        self.counts["events"] += 1
 
     def flush(self):
         self._f.flush()
-        if time.monotonic() - self._last_sync >= self.sync_every: os.fsync(self._f.fileno()); self._last_sync = time.monotonic()
+        if time.monotonic() - self._last_sync >= self.sync_every:
+            os.fsync(self._f.fileno())
+            self._last_sync = time.monotonic()
 
     def close(self, **summary):
         "Finish the MCAP (summary and index), close the video, complete session.json."
-        self.video.close(); self.mcap.finish(); self._f.flush(); os.fsync(self._f.fileno()); self._f.close()
+        self.video.close()
+        self.mcap.finish()
+        self._f.flush()
+        os.fsync(self._f.fileno())
+        self._f.close()
         self.meta.update(complete=True, stopped_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), counts=self.counts, **summary)
         atomic_write(self.folder / "session.json", json.dumps(self.meta, indent=1) + "\n")
 
@@ -131,7 +143,8 @@ class CaptureSession:
     def start(self):
         self.writer = SessionWriter(self.folder, self.meta, fps=self.meta["camera_fps"])
         self.glove.read()                                                   # drop anything from before the session
-        t = self.glove.cue(self.cue_ms); self.writer.event("start_cue", t, duration_ms=self.cue_ms)
+        t = self.glove.cue(self.cue_ms)
+        self.writer.event("start_cue", t, duration_ms=self.cue_ms)
         return self
 
     def poll(self):
@@ -148,7 +161,8 @@ class CaptureSession:
 
     def stop(self, end_cue: bool = False):
         if end_cue:
-            t = self.glove.cue(self.cue_ms); self.writer.event("end_cue", t, duration_ms=self.cue_ms)
+            t = self.glove.cue(self.cue_ms)
+            self.writer.event("end_cue", t, duration_ms=self.cue_ms)
             self.record(0.5)
         self.poll()
         self.writer.close(glove_faults=self.glove.faults)
@@ -183,7 +197,8 @@ def refit_host_times(t_device, t_rx) -> np.ndarray:
     td, tr = np.asarray(t_device, float), np.asarray(t_rx, float)
     out = np.empty_like(td)
     if not len(td): return out
-    cuts = np.r_[0, np.flatnonzero(np.diff(td) < -1.0) + 1, len(td)]          # a glove reboot starts a new device-time epoch
+    # a glove reboot starts a new device-time epoch
+    cuts = np.r_[0, np.flatnonzero(np.diff(td) < -1.0) + 1, len(td)]
     for a, b in zip(cuts[:-1], cuts[1:]):
         cm, seg_td, seg_tr = ClockMap(), td[a:b], tr[a:b]
         last = np.r_[np.flatnonzero(np.diff(seg_tr) != 0), len(seg_tr) - 1]       # the newest sample of each read
@@ -204,7 +219,9 @@ def load_session(folder) -> Session:
     meta = read_session_json(folder)
     if not (folder / "streams.mcap").exists(): raise FileProblem(folder / "streams.mcap", "missing", "the session never started recording; record it again")
     msgs, complete = _messages(folder / "streams.mcap")
-    g = {k: [] for k in GLOVE_SCHEMA["properties"]}; fr = {k: [] for k in FRAME_SCHEMA["properties"]}; ev = []
+    g = {k: [] for k in GLOVE_SCHEMA["properties"]}
+    fr = {k: [] for k in FRAME_SCHEMA["properties"]}
+    ev = []
     for topic, _, data in msgs:
         try: d = json.loads(data)
         except ValueError: continue
@@ -226,7 +243,9 @@ def session_images(s: Session) -> np.ndarray:
     for i, (seg, k) in enumerate(zip(s.frames.get("segment", []), s.frames.get("k", []))):
         seg = int(seg)
         if seg not in segs: segs[seg] = read_segment(s.folder / "video" / f"seg-{seg:05d}.ts")
-        if int(k) < len(segs[seg]): keep.append(i); imgs.append(segs[seg][int(k)])
+        if int(k) < len(segs[seg]):
+            keep.append(i)
+            imgs.append(segs[seg][int(k)])
     s.frames = {key: v[keep] for key, v in s.frames.items()}
     return np.array(imgs)
 
@@ -243,11 +262,13 @@ def recover_session(folder) -> dict:
                               "restore streams.mcap from a backup; recover repairs only sessions that were interrupted")
         return dict(recovered=False, reason="the session is complete")
     msgs, _ = _messages(folder / "streams.mcap")
-    s = load_session(folder); n_img = len(session_images(s))
+    s = load_session(folder)
+    n_img = len(session_images(s))
     kept_frames = set(s.frames["index"].tolist())                          # frames whose video survived
     (folder / "streams.mcap").replace(folder / "streams.mcap.interrupted")
     with open(folder / "streams.mcap", "wb") as f:
-        w = Writer(f); w.start(profile="", library=f"gift {__version__} (recovered)")
+        w = Writer(f)
+        w.start(profile="", library=f"gift {__version__} (recovered)")
         sch = {t: w.register_schema(n, "jsonschema", json.dumps(sc).encode()) for t, n, sc in
                (("/glove/samples", "gift.GloveBatch", GLOVE_SCHEMA), ("/camera/frames", "gift.Frame", FRAME_SCHEMA), ("/events", "gift.Event", EVENT_SCHEMA))}
         ch = {t: w.register_channel(t, "json", sid) for t, sid in sch.items()}
@@ -283,20 +304,29 @@ def video_cue_times(images: np.ndarray, times: np.ndarray, roi=LED_ROI) -> list:
 def session_qa(s: Session, images=None, calibration=None, max_align_error_s: float | None = None) -> dict:
     "Dropped samples and frames, rates and jitter, cue alignment, calibrated force range; `flags` lists what is wrong."
     g, fr = s.glove, s.frames
-    fps = s.meta.get("camera_fps", 30.0); thr = max_align_error_s if max_align_error_s is not None else 1.0 / fps
+    fps = s.meta.get("camera_fps", 30.0)
+    thr = max_align_error_s if max_align_error_s is not None else 1.0 / fps
     q = dict(session=s.folder.name, glove_samples=int(len(g["seq"])), frames=int(len(fr.get("t", []))), recovered=bool(s.recovered))
     if len(g["seq"]) > 1:
-        d = np.diff(g["seq"]); q["glove_lost"] = int((d[d > 0] - 1).sum())
-        dt_ = np.diff(g["t_host"]); q["glove_rate_hz"] = float(1 / np.median(dt_)); q["glove_jitter_ms"] = float(1000 * np.std(dt_))
+        d = np.diff(g["seq"])
+        q["glove_lost"] = int((d[d > 0] - 1).sum())
+        dt_ = np.diff(g["t_host"])
+        q["glove_rate_hz"] = float(1 / np.median(dt_))
+        q["glove_jitter_ms"] = float(1000 * np.std(dt_))
     if len(fr.get("t", [])) > 1:
-        dtf = np.diff(fr["t"]); q["camera_rate_hz"] = float(1 / np.median(dtf)); q["camera_jitter_ms"] = float(1000 * np.std(dtf))
+        dtf = np.diff(fr["t"])
+        q["camera_rate_hz"] = float(1 / np.median(dtf))
+        q["camera_jitter_ms"] = float(1000 * np.std(dtf))
         q["frames_dropped"] = int(np.maximum(0, np.round(dtf * fps) - 1).sum())
     q["glove_faults"] = s.meta.get("glove_faults")
-    gc = glove_cue_times(s); vc = video_cue_times(images, fr["t"]) if images is not None and len(images) else []
+    gc = glove_cue_times(s)
+    vc = video_cue_times(images, fr["t"]) if images is not None and len(images) else []
     q["cue_glove_t"], q["cue_video_t"] = gc, vc
     offs = [v - c for c, v in zip(gc, vc)]
-    q["cue_offset_s"] = offs                                               # the LED is seen in the first frame exposed after it lit:
-    q["alignment_error_s"] = float(max(abs(o - 0.5 / fps) for o in offs)) if offs else None   # measured from that frame's middle
+    # the LED is seen in the first frame exposed after it lit:
+    q["cue_offset_s"] = offs
+    # measured from that frame's middle
+    q["alignment_error_s"] = float(max(abs(o - 0.5 / fps) for o in offs)) if offs else None
     flags = []
     if not gc: flags.append("no start cue in the sensor log")
     if images is not None and not vc: flags.append("no start cue found in the video (is the LED in the camera's view?)")
@@ -323,16 +353,22 @@ def qa_table(reports: list):
 def qa_figure(s: Session, calibration=None, path=None):
     "Per session: the grip force (or raw FSR) over time with the cue marked, and the inter-sample intervals."
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(7, 3.5), layout="constrained"); ax, ax2 = fig.subplots(1, 2)
+    fig = Figure(figsize=(7, 3.5), layout="constrained")
+    ax, ax2 = fig.subplots(1, 2)
     t = s.glove["t_host"]
     if calibration is not None and len(t):
         from gift.glove_calibration import calibrated_arrays
         f = calibrated_arrays(calibration, s.glove["adc"], s.glove["imu_deg"])["force"]
-        ax.plot(t - t[0], f[:, :2].mean(1), lw=1); ax.set_ylabel("grip force, thumb-index (N)")
-    elif len(t): ax.plot(t - t[0], s.glove["adc"][:, 5:7].mean(1), lw=1); ax.set_ylabel("FSR counts")
+        ax.plot(t - t[0], f[:, :2].mean(1), lw=1)
+        ax.set_ylabel("grip force, thumb-index (N)")
+    elif len(t):
+        ax.plot(t - t[0], s.glove["adc"][:, 5:7].mean(1), lw=1)
+        ax.set_ylabel("FSR counts")
     for c in glove_cue_times(s): ax.axvline(c - t[0], color="C3", ls="--", lw=1)
     ax.set_xlabel("time (s)")
-    if len(t) > 1: ax2.hist(np.diff(t) * 1000, bins=50); ax2.set_xlabel("glove inter-sample interval (ms)")
+    if len(t) > 1:
+        ax2.hist(np.diff(t) * 1000, bins=50)
+        ax2.set_xlabel("glove inter-sample interval (ms)")
     if path: fig.savefig(path, dpi=120)
     return fig
 
@@ -390,14 +426,17 @@ def start(self: CapturePanel):
 @patch
 def record(self: CapturePanel):
     if self.session is None: raise RuntimeError("press start first")
-    self.session.record(self.seconds.value); self.say(f"recorded {self.seconds.value} s")
+    self.session.record(self.seconds.value)
+    self.say(f"recorded {self.seconds.value} s")
 
 @patch
 def stop(self: CapturePanel):
     from gift.glove_calibration import load_glove_calibration
     if self.session is None: raise RuntimeError("nothing is recording")
-    folder = self.session.stop(end_cue=self.end_cue.value); self.session = None
-    s = load_session(folder); q = session_qa(s, session_images(s), load_glove_calibration(self.cal_path))
+    folder = self.session.stop(end_cue=self.end_cue.value)
+    self.session = None
+    s = load_session(folder)
+    q = session_qa(s, session_images(s), load_glove_calibration(self.cal_path))
     self.reports.append(q)
     self.qa_out.value = qa_table(self.reports).to_html(index=False)
     self.say(f"{folder.name}: {q['verdict']}" + (f" ({'; '.join(q['flags'])})" if q["flags"] else ""), ok=q["verdict"] == "ok")
@@ -405,4 +444,5 @@ def stop(self: CapturePanel):
 @patch
 def next_session(self: CapturePanel):
     if self.session is not None: raise RuntimeError("stop the current session first")
-    self.k += 1; self.say(f"ready for {self.folder.name}")
+    self.k += 1
+    self.say(f"ready for {self.folder.name}")

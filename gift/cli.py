@@ -53,27 +53,40 @@ def _parser() -> argparse.ArgumentParser:
     st.set_defaults(func=cmd_stats)
     cp = sub.add_parser("capture", help="capture sessions (01_capture): qa, recover", description="Work with recorded capture sessions.")
     csub = cp.add_subparsers(dest="capture_command", metavar="ACTION", required=True)
-    rc = csub.add_parser("recover", help="repair an interrupted session in place"); rc.add_argument("session")
+    rc = csub.add_parser("recover", help="repair an interrupted session in place")
+    rc.add_argument("session")
     rc.set_defaults(func=cmd_capture_recover)
-    qa = csub.add_parser("qa", help="the QA table of one or more sessions"); qa.add_argument("sessions", nargs="+")
+    qa = csub.add_parser("qa", help="the QA table of one or more sessions")
+    qa.add_argument("sessions", nargs="+")
     qa.add_argument("--calibration", help="glove calibration (default: the one each session names)")
     qa.set_defaults(func=cmd_capture_qa)
     dp = sub.add_parser("dataset", help="LeRobot datasets (01a_dataset): build", description="Build a LeRobot dataset from capture sessions.")
     dsub = dp.add_subparsers(dest="dataset_command", metavar="ACTION", required=True)
-    b = dsub.add_parser("build", help="one episode per session"); b.add_argument("sessions", nargs="+"); b.add_argument("--out", required=True)
-    b.add_argument("--repo-id", default="local/gift_cup"); b.add_argument("--calibration"); b.add_argument("--include-flagged", action="store_true")
+    b = dsub.add_parser("build", help="one episode per session")
+    b.add_argument("sessions", nargs="+")
+    b.add_argument("--out", required=True)
+    b.add_argument("--repo-id", default="local/gift_cup")
+    b.add_argument("--calibration")
+    b.add_argument("--include-flagged", action="store_true")
     b.set_defaults(func=cmd_dataset_build)
     tp = sub.add_parser("train", help="ACT policies (04_train_act): run, compare", description="Train and compare the policy variants.")
     tsub = tp.add_subparsers(dest="train_command", metavar="ACTION", required=True)
-    tr = tsub.add_parser("run", help="train one variant"); tr.add_argument("--dataset", required=True); tr.add_argument("--out", required=True)
+    tr = tsub.add_parser("run", help="train one variant")
+    tr.add_argument("--dataset", required=True)
+    tr.add_argument("--out", required=True)
     tr.add_argument("--variant", default="with_force", choices=["with_force", "without_force", "vision_only"])
-    tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)"); tr.add_argument("--steps", type=_at_least(1))
-    tr.add_argument("--device", default="cpu"); tr.add_argument("--resume", action="store_true")
+    tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)")
+    tr.add_argument("--steps", type=_at_least(1))
+    tr.add_argument("--device", default="cpu")
+    tr.add_argument("--resume", action="store_true")
     tr.set_defaults(func=cmd_train_run)
-    tc = tsub.add_parser("compare", help="are two checkpoints the same except the variant?"); tc.add_argument("a"); tc.add_argument("b")
+    tc = tsub.add_parser("compare", help="are two checkpoints the same except the variant?")
+    tc.add_argument("a")
+    tc.add_argument("b")
     tc.set_defaults(func=cmd_train_compare)
     tpr = tsub.add_parser("probe", help="does a policy use its force input? (the force-reliance probe)")
-    tpr.add_argument("checkpoint"); tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
+    tpr.add_argument("checkpoint")
+    tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
     tpr.add_argument("--frames", type=_at_least(1), default=48, help="grip frames to probe (default 48)")
     tpr.add_argument("--step", type=_at_least(0), default=0,
                      help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 the last one served")
@@ -85,25 +98,30 @@ def _parser() -> argparse.ArgumentParser:
     rg = rsub.add_parser("register", help="freeze a protocol that names and hashes every artefact")
     rg.add_argument("--out", required=True, help="the protocol file to write")
     rg.add_argument("--checkpoint", action="append", required=True, metavar="POLICY=PATH", help="one per policy the protocol runs")
-    rg.add_argument("--retarget", required=True); rg.add_argument("--deployment-calibration", required=True)
+    rg.add_argument("--retarget", required=True)
+    rg.add_argument("--deployment-calibration", required=True)
     rg.add_argument("--reporting-calibration", help="the digital-scale calibration the reported forces are recomputed with")
     rg.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="a protocol field other than the paper's (a JSON value), e.g. rollouts_per_policy=5")
     rg.add_argument("--probe-dataset", help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)")
     rg.add_argument("--no-probe", action="store_true", help="register without the force-reliance pre-flight check")
     rg.set_defaults(func=cmd_rollout_register)
     rr = rsub.add_parser("run", help="run the next rollouts of a session (Ctrl-C is the e-stop)")
-    rr.add_argument("--protocol", required=True); rr.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
+    rr.add_argument("--protocol", required=True)
+    rr.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
     rr.add_argument("--emulated", action="store_true", help="on the emulated lab in lockstep (labels from its physics)")
     rr.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
-    rr.add_argument("--hand", help="the Aero Hand's serial port"); rr.add_argument("--arm", help="the SO-101's serial port")
+    rr.add_argument("--hand", help="the Aero Hand's serial port")
+    rr.add_argument("--arm", help="the SO-101's serial port")
     rr.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
     rr.add_argument("--count", type=_at_least(1), help="run at most this many rollouts (default: the rest of the schedule)")
     rr.add_argument("--label", choices=["ask", "physics"], help="who labels: ask the operator (default on hardware) or the emulated physics (default when --emulated)")
     rr.add_argument("--resume-after-interrupt", action="store_true", help="resume automatically after an e-stop, a limit or a crash")
-    rr.add_argument("--operator", default=""); rr.add_argument("--device", default="cpu")
+    rr.add_argument("--operator", default="")
+    rr.add_argument("--device", default="cpu")
     rr.set_defaults(func=cmd_rollout_run)
     rs = rsub.add_parser("status", help="where a session stands: tallies, exclusions, what comes next")
-    rs.add_argument("--protocol", required=True); rs.add_argument("--logs", required=True)
+    rs.add_argument("--protocol", required=True)
+    rs.add_argument("--logs", required=True)
     rs.set_defaults(func=cmd_rollout_status)
     dm = sub.add_parser("demo", help="the whole pipeline end to end on the emulated lab (07_demo)",
                         description="Calibrate, capture, build the dataset, fit the adapters, train the three policies, run the pre-registered "
@@ -117,11 +135,13 @@ def _parser() -> argparse.ArgumentParser:
     dm.add_argument("--deploy-action-steps", type=_at_least(1), default=None, metavar="N",
                     help="actions served from each chunk before the policy reads its observation again (default: as trained)")
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
-    dm.add_argument("--seed", type=_at_least(0), default=0); dm.add_argument("--device", default="cpu", help="cpu or cuda")
+    dm.add_argument("--seed", type=_at_least(0), default=0)
+    dm.add_argument("--device", default="cpu", help="cpu or cuda")
     dm.set_defaults(func=cmd_demo)
     bp = sub.add_parser("bench", help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
                         description="Run benchmarks/*.py one after another and print one table; --quick is the smoke size (CI).")
-    bp.add_argument("--quick", action="store_true"); bp.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
+    bp.add_argument("--quick", action="store_true")
+    bp.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
     bp.add_argument("--only", nargs="+", metavar="NAME", help="just these benchmarks (e.g. bench_adapters)")
     bp.set_defaults(func=cmd_bench)
     em = sub.add_parser("emulate", help="start emulated devices behind serial ports (wall clock) until interrupted",
@@ -138,8 +158,11 @@ def _parser() -> argparse.ArgumentParser:
     tl.add_argument("--emulated", action="store_true", help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
     tl.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
     tl.add_argument("--kit", help="--emulated: folder for its calibrations (reused when there; default: a temporary folder)")
-    tl.add_argument("--glove", help="the glove's serial port"); tl.add_argument("--hand", help="the hand's serial port"); tl.add_argument("--arm", help="the arm's serial port")
-    tl.add_argument("--glove-calibration", help="00's glove calibration JSON"); tl.add_argument("--retarget", help="02's retargeting fit JSON")
+    tl.add_argument("--glove", help="the glove's serial port")
+    tl.add_argument("--hand", help="the hand's serial port")
+    tl.add_argument("--arm", help="the arm's serial port")
+    tl.add_argument("--glove-calibration", help="00's glove calibration JSON")
+    tl.add_argument("--retarget", help="02's retargeting fit JSON")
     tl.add_argument("--force-calibration", help="03's deployment force calibration JSON")
     tl.add_argument("--arm-pose", choices=["hold", "start", "grasp"], default="grasp", help="where the arm goes first (default: grasp, the hand at the cup)")
     tl.add_argument("--rate", type=_at_least(1), default=50, help="loop and glove stream rate, Hz (default 50)")
@@ -208,8 +231,10 @@ def cmd_capture_qa(args) -> int:
     cal = load_glove_calibration(args.calibration) if args.calibration else None
     reps = []
     for d in args.sessions:
-        s = load_session(d); imgs = session_images(s)
-        c = session_calibration(s, cal) if (cal is not None or s.meta.get("calibration")) else None   # another glove's: refused
+        s = load_session(d)
+        imgs = session_images(s)
+        # another glove's: refused
+        c = session_calibration(s, cal) if (cal is not None or s.meta.get("calibration")) else None
         reps.append(session_qa(s, imgs, c))
     import pandas as pd
     with pd.option_context("display.width", 200, "display.max_columns", 20): print(qa_table(reps).to_string(index=False))
@@ -239,7 +264,9 @@ def cmd_train_compare(args) -> int:
     c = compare_checkpoints(args.a, args.b)
     print(f"variants: {c['variants'][0]} / {c['variants'][1]}")
     if c["constant_dims"]: print(f"constant in training, masked in both: {', '.join(c['constant_dims'])}")
-    if c["same_except_variant"]: print("same except the variant: config, dataset and code are identical"); return 0
+    if c["same_except_variant"]:
+        print("same except the variant: config, dataset and code are identical")
+        return 0
     for k, (x, y) in c["differences"].items(): print(f"  {k}: {x!r} != {y!r}")
     return 1
 
@@ -252,7 +279,8 @@ def cmd_train_probe(args) -> int:
         print(f"  {name:>9} force input: grip-pair target {m:+.4f} flex/N ({lo:+.4f} to {hi:+.4f})")
     if args.json_out:
         from gift.files import atomic_write
-        atomic_write(args.json_out, json.dumps(r, indent=1) + "\n"); print(f"wrote {args.json_out}")
+        atomic_write(args.json_out, json.dumps(r, indent=1) + "\n")
+        print(f"wrote {args.json_out}")
     return 0
 
 # %% ../nbs/09_cli.ipynb #cb5efdd0
@@ -332,7 +360,8 @@ def _hardware_rig(args, p, stack):
     size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
     cam = Camera(int(args.camera) if args.camera.isdigit() else args.camera, size=size)
     stack.callback(cam.close)
-    grab = FrameGrabber(cam).start(); stack.callback(grab.stop)
+    grab = FrameGrabber(cam).start()
+    stack.callback(grab.stop)
     hand, arm = stack.enter_context(HandDriver(args.hand)), stack.enter_context(ArmDriver(args.arm))
     return realtime_rig(hand, arm, grab)
 
@@ -347,7 +376,8 @@ def cmd_rollout_run(args) -> int:
             from gift.sim.lab import physics_outcome
             labeller = (lambda r: physics_outcome(lab.world)) if args.label != "ask" else _ask_label
         else:
-            rig = _hardware_rig(args, p, stack); labeller = _ask_label
+            rig = _hardware_rig(args, p, stack)
+            labeller = _ask_label
         ses = RolloutSession(args.protocol, args.logs, rig, operator=args.operator, device=args.device)
         stack.callback(ses.close)
         print(ses, flush=True)
@@ -367,7 +397,8 @@ def _run_status(results, ses) -> int:
 def cmd_rollout_status(args) -> int:
     from gift.rollouts import RolloutSession
     from gift.rollouts import verify_artefacts
-    ses = RolloutSession.for_reading(args.protocol, args.logs); t = ses.tallies()
+    ses = RolloutSession.for_reading(args.protocol, args.logs)
+    t = ses.tallies()
     bad = verify_artefacts(ses.p, args.protocol)
     print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout {t['next_rollout']}"
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
@@ -413,7 +444,8 @@ def _start_emulator(args):
     from gift.sim.lab import Lab
     from gift.sim.glove_emulator import GraspCycle
     from gift.sim.camera import FrameServer
-    lab = Lab(seed=args.seed, realtime=True, glove_hand=GraspCycle(args.seed)).start(); lab.world.new_trial()
+    lab = Lab(seed=args.seed, realtime=True, glove_hand=GraspCycle(args.seed)).start()
+    lab.world.new_trial()
     lab.frame_server = FrameServer(lambda: lab.camera._render(lab.world.t).image, port=args.camera_port).start()
     return lab, list(lab.ports.items()) + [("camera", str(lab.dir / "camera.png")), ("camera_stream", lab.frame_server.address)], lab
 
@@ -422,7 +454,9 @@ def _camera_snapshots(lab, stop):
     import cv2
     while not stop.wait(0.2):
         img = lab.camera._render(lab.world.t).image
-        tmp = lab.dir / ".camera.png"; cv2.imwrite(str(tmp), cv2.cvtColor(img, cv2.COLOR_RGB2BGR)); tmp.replace(lab.dir / "camera.png")
+        tmp = lab.dir / ".camera.png"
+        cv2.imwrite(str(tmp), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+        tmp.replace(lab.dir / "camera.png")
 
 def cmd_emulate(args) -> int:
     import signal, threading
@@ -451,8 +485,10 @@ def _teleop_devices(args, stack):
     glove = GiftGlove(GiftGloveConfig(id="teleop", port=args.glove, calibration_path=Path(args.glove_calibration), rate_hz=args.rate))
     robot = GiftAeroSO101(GiftAeroSO101Config(id="teleop", hand_port=args.hand, arm_port=args.arm, retarget_path=Path(args.retarget),
                                               force_calibration_path=Path(args.force_calibration), arm_pose=args.arm_pose, control_hz=float(args.rate)))
-    glove.connect(calibrate=False); stack.callback(glove.disconnect)
-    robot.connect(calibrate=False); stack.callback(robot.disconnect)
+    glove.connect(calibrate=False)
+    stack.callback(glove.disconnect)
+    robot.connect(calibrate=False)
+    stack.callback(robot.disconnect)
     return robot, glove
 
 def cmd_teleop(args) -> int:
@@ -461,13 +497,17 @@ def cmd_teleop(args) -> int:
     from gift.lerobot.teleop import format_step, summary, teleoperate
     stop, last = threading.Event(), [0.0]
     def show(s):
-        if s.t - last[0] >= args.print_every: last[0] = s.t; print(format_step(s), flush=True)
+        if s.t - last[0] >= args.print_every:
+            last[0] = s.t
+            print(format_step(s), flush=True)
     with contextlib.ExitStack() as stack:
         if args.emulated:
             kit_dir = Path(args.kit) if args.kit else Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="gift-teleop-")))
             print(f"making the emulated lab's calibrations in {kit_dir} ...", flush=True)
             lab, robot, glove = emulated_teleop(emulated_kit(kit_dir, seed=args.seed), seed=args.seed, rate_hz=args.rate)
-            stack.callback(lab.close); stack.callback(glove.disconnect); stack.callback(robot.disconnect)
+            stack.callback(lab.close)
+            stack.callback(glove.disconnect)
+            stack.callback(robot.disconnect)
         else:
             robot, glove = _teleop_devices(args, stack)
         signal.signal(signal.SIGINT, lambda *a: stop.set())
@@ -487,17 +527,23 @@ def main(argv=None) -> int:
     from gift.files import FileProblem
     ap = _parser()
     args = ap.parse_args(argv)
-    if not getattr(args, "func", None): ap.print_help(); return 0
+    if not getattr(args, "func", None):
+        ap.print_help()
+        return 0
     try: return args.func(args)
     except (FileProblem, ValueError) as e:
-        print(f"gift {args.command}: error: {e}", file=sys.stderr); return 2
-    except OSError as e:                                               # an unwritable or unreadable path: the one the user gave
+        print(f"gift {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    # an unwritable or unreadable path: the one the user gave
+    except OSError as e:
         what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if e.filename and e.strerror else str(e)
         print(f"gift {args.command}: error: {what}", file=sys.stderr)
         return 2
-    except RuntimeError as e:                                          # a device or session that cannot go on: its message has the fix
+    # a device or session that cannot go on: its message has the fix
+    except RuntimeError as e:
         if type(e).__name__ not in _DEVICE_ERRORS: raise
-        print(f"gift {args.command}: error: {e}", file=sys.stderr); return 2
+        print(f"gift {args.command}: error: {e}", file=sys.stderr)
+        return 2
 
 # %% ../nbs/09_cli.ipynb #e3314931
 if __name__ == "__main__": sys.exit(main())

@@ -50,7 +50,8 @@ def episode_arrays(s: Session, images: np.ndarray, cal) -> dict:
     g = s.glove
     if len(g["t_host"]) < 2 or not len(images): raise ValueError(f"{s.folder}: too little data to make an episode")
     a = calibrated_arrays(cal, g["adc"], g["imu_deg"])
-    imu = a["imu"].copy(); imu[:, 2] = np.degrees(np.unwrap(np.radians(imu[:, 2])))
+    imu = a["imu"].copy()
+    imu[:, 2] = np.degrees(np.unwrap(np.radians(imu[:, 2])))
     sig = np.concatenate([a["flex"], a["force"], imu], 1)
     t_frames = s.frames["t"]
     cues = glove_cue_times(s)
@@ -74,7 +75,8 @@ def _quiet_libav():
     "libx264's per-episode statistics (a dozen lines at INFO) are not for the operator: libav logs errors only."
     import av
     av.logging.set_level(av.logging.ERROR)                                 # PyAV's Python-side threshold ...
-    av.logging.set_libav_level(av.logging.ERROR)                           # ... and libav's own, which its default callback obeys
+    # ... and libav's own, which its default callback obeys
+    av.logging.set_libav_level(av.logging.ERROR)
 
 def quiet_datasets():
     "The datasets library's `Map` progress bars (one per dataset load) are not the kit's progress: off in its runs."
@@ -91,13 +93,17 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
         raise FileExistsError(f"{final}: exists and is not a dataset; choose a new --out (nothing there was touched)")
     dirs = list(session_dirs)
     quiet_datasets()
-    for d in dirs: check_session_files(d, calibration)                    # a bad session.json or another glove's calibration: refused before anything is written
-    out = final.with_name(final.name + ".building")                       # built aside, renamed when complete: a killed build is never taken for a dataset
+    # a bad session.json or another glove's calibration: refused before anything is written
+    for d in dirs: check_session_files(d, calibration)
+    # built aside, renamed when complete: a killed build is never taken for a dataset
+    out = final.with_name(final.name + ".building")
     if out.exists(): shutil.rmtree(out)                                    # an earlier build that did not finish
     report, ds = dict(episodes=0, frames=0, excluded=[], sessions=[]), None
     def prepare(d):
         "Read, decode, check and resample one session (runs one session ahead, while LeRobot writes the previous one)."
-        s = load_session(d); imgs = session_images(s); cal = session_calibration(s, calibration)
+        s = load_session(d)
+        imgs = session_images(s)
+        cal = session_calibration(s, calibration)
         qa = session_qa(s, imgs, cal)
         return qa, (episode_arrays(s, imgs, cal) if qa["verdict"] == "ok" or include_flagged else None)
     from concurrent.futures import ThreadPoolExecutor
@@ -111,9 +117,12 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
         d = dirs[k]
         if k + 1 < len(dirs): futures.append(pool.submit(prepare, dirs[k + 1]))
         try: qa, ep = futures[k].result()
-        except Exception: pool.shutdown(wait=False, cancel_futures=True); raise
+        except Exception:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
         if ep is None:
-            report["excluded"].append(dict(session=str(d), reason="; ".join(qa["flags"]))); continue
+            report["excluded"].append(dict(session=str(d), reason="; ".join(qa["flags"])))
+            continue
         if ds is None:
             ds = LeRobotDataset.create(repo_id, fps, dataset_features(ep["images"].shape[1:]), root=out, use_videos=True, video_backend="pyav",
                                        image_writer_threads=2, rgb_encoder=video_encoder())
@@ -121,8 +130,11 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
             ds.add_frame({IMAGE_KEY: im, "observation.state": st, "action": ac, "task": task})
         _quiet_libav()
         ds.save_episode()
-        _quiet_libav()                                                     # LeRobot's encoder restores libav's chatty default log
-        report["episodes"] += 1; report["frames"] += len(ep["state"]); report["sessions"].append(dict(session=str(d), frames=len(ep["state"]), qa=qa["verdict"]))
+        # LeRobot's encoder restores libav's chatty default log
+        _quiet_libav()
+        report["episodes"] += 1
+        report["frames"] += len(ep["state"])
+        report["sessions"].append(dict(session=str(d), frames=len(ep["state"]), qa=qa["verdict"]))
     pool.shutdown(wait=True)
     if ds is None: raise ValueError("no session could be used: " + "; ".join(f"{x['session']}: {x['reason']}" for x in report["excluded"]))
     ds.finalize()

@@ -25,7 +25,8 @@ class DemoConfig:
     seed: int = 0
     sessions: int = 12                  # demonstration sessions (one episode each)
     session_s: float = 9.0               # reach, close, a second of secure grip, lift, hold
-    target_n: float = 1.2               # the demonstrator's "sufficient grip", per-session sd 0.15 N (HumanDemonstrator)
+    # the demonstrator's "sufficient grip", per-session sd 0.15 N (HumanDemonstrator)
+    target_n: float = 1.2
     camera_size: tuple = (48, 64)
     size: str = "default"               # "default", "quick" or "paper": the training configuration
     steps: int = 800
@@ -37,10 +38,13 @@ class DemoConfig:
     control_every: int = 6
     lift_timeout_s: float = 18.0
     device: str = "cpu"
-    world: str = "default"              # "default" (13_world as documented) or "positive-control" (a world built to test the pipeline)
+    # "default" (13_world as documented) or "positive-control" (a world built to test the pipeline)
+    world: str = "default"
     probe_sessions: int = 2             # held-out demonstrations the force-reliance probe runs on (never trained on)
-    force_normalisation: str = "clip"   # the protocol's: how the force estimate becomes the with-force policy's input (03)
-    deploy_action_steps: int | None = None   # the protocol's n_action_steps: actions served per chunk at deployment (None: as trained)
+    # the protocol's: how the force estimate becomes the with-force policy's input (03)
+    force_normalisation: str = "clip"
+    # the protocol's n_action_steps: actions served per chunk at deployment (None: as trained)
+    deploy_action_steps: int | None = None
 
     def __post_init__(self):
         from gift.sim.world import WORLDS
@@ -88,9 +92,14 @@ class StageLog:
     def stage(self, name: str, fn, done: bool = False):
         "Run stage `name` (or note that its artefact is already there)."
         self.k += 1
-        if done: self.say(f"stage {self.k}/{self.n} {name}: already done, kept"); self.times[name] = 0.0; return None
+        if done:
+            self.say(f"stage {self.k}/{self.n} {name}: already done, kept")
+            self.times[name] = 0.0
+            return None
         self.say(f"stage {self.k}/{self.n} {name} ...")
-        t = time.monotonic(); r = fn(); self.times[name] = time.monotonic() - t
+        t = time.monotonic()
+        r = fn()
+        self.times[name] = time.monotonic() - t
         self.say(f"stage {self.k}/{self.n} {name}: done in {self.times[name]:.1f} s")
         return r
 
@@ -104,9 +113,11 @@ def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
     from gift.sim.operator import capture_emulated
     if not (d / "session.json").exists() or not json.loads((d / "session.json").read_text()).get("complete"):
         if d.exists():
-            import shutil; shutil.rmtree(d)
+            import shutil
+            shutil.rmtree(d)
         capture_emulated(d, seed=seed, seconds=cfg.session_s, calibration_path=cal, target_n=cfg.target_n, camera_size=cfg.camera_size,
-                         glove_seed=cfg.seed, params=cfg.world_params(seed))   # every session with the one glove stage 1 calibrated
+                         # every session with the one glove stage 1 calibrated
+                         glove_seed=cfg.seed, params=cfg.world_params(seed))
     return d
 
 def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> dict:
@@ -182,11 +193,14 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
         truth = TruthLog(lab.world, ev / "truth")
         ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm, truth=truth), operator="gift demo (physics labels)",
                              device=cfg.device)
-        def label(r):                                                  # the physics labels the rollout; the truth of its steps is kept
+        # the physics labels the rollout; the truth of its steps is kept
+        def label(r):
             truth.save(r.rollout)
             return physics_outcome(lab.world)
         said = []
-        def tell(m): said.append(m); say("  " + m)
+        def tell(m):
+            said.append(m)
+            say("  " + m)
         try:
             run_protocol(ses, label, on_interrupt=lambda r: True, say=tell)
             if ses.next_slot is None: return ses.tallies()
@@ -231,25 +245,33 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     figs, fd = {}, out / "figures"
     fd.mkdir(parents=True, exist_ok=True)
     probe = json.loads((ev / PROBE_FILE).read_text()) if (ev / PROBE_FILE).exists() else None
-    if probe: probe_figure(list(probe["probes"].values()), fd / "force_reliance.png"); figs["force_reliance"] = fd / "force_reliance.png"
+    if probe:
+        probe_figure(list(probe["probes"].values()), fd / "force_reliance.png")
+        figs["force_reliance"] = fd / "force_reliance.png"
     if not channel: return figs
-    fig = Figure(figsize=(8.5, 3.3), layout="constrained"); a1, a2 = fig.subplots(1, 2)
+    fig = Figure(figsize=(8.5, 3.3), layout="constrained")
+    a1, a2 = fig.subplots(1, 2)
     rep = report.get("representative", {}).get(p.policy_a)
     if rep is not None and (ev / "truth" / f"rollout-{rep:04d}.npz").exists():
         z, grip = np.load(ev / "truth" / f"rollout-{rep:04d}.npz"), [FINGERS.index(f) for f in p.grip_fingers]
         t = z["t"] - z["t"][0]
         for k, lab_ in (("true", "world's true force"), ("estimate", "estimate"), ("input", "policy's input")):
             a1.plot(t, z[k][:, grip].mean(1), lw=1, label=lab_)
-        a1.set_title(f"rollout {rep} ({p.policy_a}): grip pair", fontsize=9); a1.set_xlabel("time (s)"); a1.set_ylabel("force (N)")
+        a1.set_title(f"rollout {rep} ({p.policy_a}): grip pair", fontsize=9)
+        a1.set_xlabel("time (s)")
+        a1.set_ylabel("force (N)")
         a1.legend(fontsize=7)
     for name, c in channel.items():
         shown = name if name == p.policy_a else f"{name} (given zeros; its normalised estimate shown)"
         a2.plot([x["true"] for x in c["rollouts"]], [x["input"] for x in c["rollouts"]], "o", ms=4, label=shown)
     hi = max(x["true"] for c in channel.values() for x in c["rollouts"]) * 1.1
     a2.plot([0, hi], [0, hi], "k:", lw=0.8, label="input = truth")
-    a2.set_xlabel("true grip force, hold median (N)"); a2.set_ylabel("force input, hold median (N)")
-    a2.set_title("what the policy was told against what the world did", fontsize=9); a2.legend(fontsize=7)
-    fig.savefig(fd / "force_channel.png", dpi=120); figs["force_channel"] = fd / "force_channel.png"
+    a2.set_xlabel("true grip force, hold median (N)")
+    a2.set_ylabel("force input, hold median (N)")
+    a2.set_title("what the policy was told against what the world did", fontsize=9)
+    a2.legend(fontsize=7)
+    fig.savefig(fd / "force_channel.png", dpi=120)
+    figs["force_channel"] = fd / "force_channel.png"
     return figs
 
 # %% ../nbs/07_demo.ipynb #5a278757
@@ -342,7 +364,8 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     from gift.figures import ablation_table_markdown
     from gift.protocol import load_protocol
     from gift import __version__
-    r = analysis["report"]; rel = lambda q: os.path.relpath(q, out)
+    r = analysis["report"]
+    rel = lambda q: os.path.relpath(q, out)
     L = ["# GIFT demo report", ""]
     if cfg.size == "quick":
         L += ["> **SMOKE RUN (`--quick`)**: a handful of demonstrations, a few training steps and rollouts. It shows the pipeline runs end",
@@ -385,7 +408,8 @@ def _read_config(path) -> dict:
 
 def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
     "Run the whole pipeline into `out`; returns dict(out, report, report_md, times)."
-    out = Path(out or default_out(cfg)); out.mkdir(parents=True, exist_ok=True)
+    out = Path(out or default_out(cfg))
+    out.mkdir(parents=True, exist_ok=True)
     cfg_file = out / "demo_config.json"
     if cfg_file.exists() and _read_config(cfg_file) != json.loads(json.dumps(asdict(cfg))):
         raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun with the same settings")

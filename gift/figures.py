@@ -54,7 +54,8 @@ def ablation_chart(report: dict, path=None, p: Protocol | None = None):
         ax.text(i, 1.02, f"grasp {s['grasps']}/{s['n']}\nhold {s['successes']}/{s['n']}", transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=8)
     ax.set_xticks(range(len(order)), [LADDER_LABELS.get(k, k) for k in order], fontsize=8)
-    ax.set_xlim(-0.6, len(order) - 0.4); ax.set_ylim(bottom=0)
+    ax.set_xlim(-0.6, len(order) - 0.4)
+    ax.set_ylim(bottom=0)
     ax.set_ylabel("hold-phase grip force (N)\nper-rollout median")
     fc = report["force_comparison"]
     if fc.get("p") is not None:
@@ -78,8 +79,11 @@ def force_traces(logs: dict, report: dict, path=None, p: Protocol | None = None)
             ax.hlines(med, t[hm].min(), t[hm].max(), colors=f"C{i}", linestyles="--", lw=1)
             ax.annotate(f"{med:.2f} N", (t[hm].max(), med), xytext=(3, 0), textcoords="offset points", va="center", fontsize=8)
     ceil = p.estimator_ceiling_n
-    ax.axhline(ceil, color="0.6", lw=0.8, ls=":"); ax.text(0, ceil, " estimator ceiling", va="bottom", fontsize=7, color="0.4")
-    ax.set_xlabel("time (s)"); ax.set_ylabel(f"grip force, mean {'-'.join(p.grip_fingers)} (N)"); ax.legend(fontsize=8, loc="upper right")
+    ax.axhline(ceil, color="0.6", lw=0.8, ls=":")
+    ax.text(0, ceil, " estimator ceiling", va="bottom", fontsize=7, color="0.4")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(f"grip force, mean {'-'.join(p.grip_fingers)} (N)")
+    ax.legend(fontsize=8, loc="upper right")
     if path is not None: fig.savefig(path, dpi=150)
     return fig
 
@@ -116,7 +120,8 @@ def ablation_table_markdown(report: dict, p: Protocol | None = None) -> str:
 def write_figures(report: dict, out, p: Protocol | None = None, logs_folder=None, reporting=None) -> dict:
     "Write ablation.png/.pdf, ablation_table.tex/.md and (from logs) force_traces.png into `out` (forces recomputed with `reporting`, if given)."
     from gift.rollout_log import read_rollout_log, log_name
-    out = Path(out); out.mkdir(parents=True, exist_ok=True)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
     p = p or Protocol()
     paths = dict(ablation_png=out / "ablation.png", ablation_pdf=out / "ablation.pdf",
                  table_tex=out / "ablation_table.tex", table_md=out / "ablation_table.md")

@@ -32,13 +32,17 @@ def atomic_write(path, data: str | bytes) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     raw = data.encode() if isinstance(data, str) else data
     try: fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as e: raise OSError(e.errno, e.strerror, str(path)) from None   # name the user's path, not a temporary one
+    # name the user's path, not a temporary one
+    except OSError as e: raise OSError(e.errno, e.strerror, str(path)) from None
     try:
         with os.fdopen(fd, "wb") as f:
-            f.write(raw); f.flush(); os.fsync(f.fileno())
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True); raise
+        Path(tmp).unlink(missing_ok=True)
+        raise
     fsync_dir(path.parent)
     return path
 

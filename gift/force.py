@@ -32,7 +32,10 @@ def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, r
         if advance: advance(1 / rate_hz)
         else: time.sleep(max(0.0, t0 + (k + 1) / rate_hz - time.monotonic()))
         pos, cur = hand.read_currents()
-        log["t"].append(k / rate_hz); log["cmd"].append(cmd); log["pos"].append(pos); log["current"].append(cur)
+        log["t"].append(k / rate_hz)
+        log["cmd"].append(cmd)
+        log["pos"].append(pos)
+        log["current"].append(cur)
     return {k: np.asarray(v, float) for k, v in log.items()}
 
 # %% ../nbs/03_free_space_baseline.ipynb #681b607e
@@ -43,7 +46,9 @@ def motion_direction(pos, rate_hz, eps_deg_s=2.0) -> np.ndarray:
 
 def _gate(direction, rate_hz, gate_s):
     "Mask out samples near a direction change (acceleration)."
-    d = np.asarray(direction); ok = np.ones(d.shape, bool); g = max(1, int(gate_s * rate_hz))
+    d = np.asarray(direction)
+    ok = np.ones(d.shape, bool)
+    g = max(1, int(gate_s * rate_hz))
     change = np.vstack([np.zeros((1, d.shape[1]), bool), d[1:] != d[:-1]])
     for k in np.argwhere(change): ok[max(0, k[0] - g):k[0] + g, k[1]] = False
     return ok & (d != 0)
@@ -57,7 +62,8 @@ class Baseline:
     opening: list         # ... while opening
     residual_sd_ma: dict  # per actuator: {"linear": sd, "directional": sd}
 
-    def __post_init__(self):                                              # plain floats: the per-step path avoids numpy scalars
+    # plain floats: the per-step path avoids numpy scalars
+    def __post_init__(self):
         for name in ("linear", "bins", "closing", "opening"):
             setattr(self, name, [[float(x) for x in row] for row in getattr(self, name)])
 
@@ -70,10 +76,14 @@ class Baseline:
         out, br = [], bisect.bisect_right
         for k, (model, lin, b, cl, op) in enumerate(zip(self.model, self.linear, self.bins, self.closing, self.opening)):
             q = pos[k]
-            if model == "linear": out.append(lin[0] + lin[1] * q); continue
+            if model == "linear":
+                out.append(lin[0] + lin[1] * q)
+                continue
             if q <= b[0]: i, t = 0, 0.0
             elif q >= b[-1]: i, t = len(b) - 2, 1.0
-            else: i = br(b, q) - 1; t = (q - b[i]) / (b[i + 1] - b[i])
+            else:
+                i = br(b, q) - 1
+                t = (q - b[i]) / (b[i + 1] - b[i])
             d = direction[k]
             if d > 0: out.append(cl[i] + t * (cl[i + 1] - cl[i]))
             elif d < 0: out.append(op[i] + t * (op[i + 1] - op[i]))
@@ -83,22 +93,35 @@ class Baseline:
 def fit_baseline(sweep: dict, rate_hz: float = 30.0, gate_s: float = 0.3, n_bins: int = 16) -> Baseline:
     "Fit both baseline models per actuator from a free-space sweep."
     pos, cur = sweep["pos"], sweep["current"]
-    d = motion_direction(pos, rate_hz); ok = _gate(d, rate_hz, gate_s)
+    d = motion_direction(pos, rate_hz)
+    ok = _gate(d, rate_hz, gate_s)
     model, lin, bins, clo, ope, sd = [], [], [], [], [], {}
     for k in range(7):
         q, i, dk, m = pos[:, k], cur[:, k], d[:, k], ok[:, k]
-        if m.sum() < 10 or np.ptp(q[m]) < 1.0:                       # an actuator the sweep hardly moved: constant baseline
-            a = float(np.median(i)); lin.append([a, 0.0]); edges = np.array([q.min() - 1, q.max() + 1])
-            bins.append(edges.tolist()); clo.append([a, a]); ope.append([a, a]); model.append("linear")
-            sd[ACTUATORS[k]] = dict(linear=float(np.std(i - a)), directional=float(np.std(i - a))); continue
-        b, a = np.polyfit(q[m], i[m], 1); lin.append([float(a), float(b)])
-        edges = np.linspace(q[m].min(), q[m].max(), n_bins + 1); centres = (edges[:-1] + edges[1:]) / 2
+        # an actuator the sweep hardly moved: constant baseline
+        if m.sum() < 10 or np.ptp(q[m]) < 1.0:
+            a = float(np.median(i))
+            lin.append([a, 0.0])
+            edges = np.array([q.min() - 1, q.max() + 1])
+            bins.append(edges.tolist())
+            clo.append([a, a])
+            ope.append([a, a])
+            model.append("linear")
+            sd[ACTUATORS[k]] = dict(linear=float(np.std(i - a)), directional=float(np.std(i - a)))
+            continue
+        b, a = np.polyfit(q[m], i[m], 1)
+        lin.append([float(a), float(b)])
+        edges = np.linspace(q[m].min(), q[m].max(), n_bins + 1)
+        centres = (edges[:-1] + edges[1:]) / 2
         def table(sel):
             vals = [np.median(i[sel & (q >= lo) & (q <= hi)]) if (sel & (q >= lo) & (q <= hi)).any() else np.nan for lo, hi in zip(edges[:-1], edges[1:])]
-            v = np.array(vals); good = ~np.isnan(v)
+            v = np.array(vals)
+            good = ~np.isnan(v)
             return np.interp(centres, centres[good], v[good]) if good.any() else np.full(n_bins, a)
         c_t, o_t = table(m & (dk > 0)), table(m & (dk < 0))
-        bins.append(centres.tolist()); clo.append(c_t.tolist()); ope.append(o_t.tolist())
+        bins.append(centres.tolist())
+        clo.append(c_t.tolist())
+        ope.append(o_t.tolist())
         r_lin = i[m] - (a + b * q[m])
         r_dir = i[m] - np.where(dk[m] > 0, np.interp(q[m], centres, c_t), np.interp(q[m], centres, o_t))
         sd[ACTUATORS[k]] = dict(linear=float(np.std(r_lin)), directional=float(np.std(r_dir)))
@@ -131,15 +154,20 @@ class ResidualFilter:
             vk = 0.0 if prev is None else (q - prev[k]) * rate
             v[k] = vk
             if bl.model[k] == "linear":
-                lin = bl.linear[k]; free = lin[0] + lin[1] * q
+                lin = bl.linear[k]
+                free = lin[0] + lin[1] * q
             else:
                 b, cl, op = bl.bins[k], bl.closing[k], bl.opening[k]
                 if q <= b[0]: i, t = 0, 0.0
                 elif q >= b[-1]: i, t = len(b) - 2, 1.0
-                else: i = br(b, q) - 1; t = (q - b[i]) / (b[i + 1] - b[i])
-                c = cl[i] + t * (cl[i + 1] - cl[i]); o = op[i] + t * (op[i + 1] - op[i])
+                else:
+                    i = br(b, q) - 1
+                    t = (q - b[i]) / (b[i + 1] - b[i])
+                c = cl[i] + t * (cl[i + 1] - cl[i])
+                o = op[i] + t * (op[i + 1] - op[i])
                 free = c if vk > eps else o if vk < -eps else 0.5 * (c + o)
-            x = current[k] - free; r[k] = x
+            x = current[k] - free
+            r[k] = x
             if h1 is not None:                                             # median of the last three residuals
                 y, z = h1[k], h2[k]
                 x = max(min(x, y), min(max(x, y), z))
@@ -156,18 +184,22 @@ def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8,
     flex_steps = np.linspace(0.4, 1.0, 41) if flex_steps is None else flex_steps
     rows = []
     for x in flex_steps:
-        cmd = retargeter.decode([x] * 5); n = int(settle_s * rate_hz); res = []
+        cmd = retargeter.decode([x] * 5)
+        n = int(settle_s * rate_hz)
+        res = []
         for k in range(n):
             hand.command(cmd)
             if advance: advance(1 / rate_hz)
             else: time.sleep(1 / rate_hz)
             pos, cur = hand.read_currents()
             res.append((pos, cur))
-        pos = np.mean([p for p, _ in res[n // 2:]], 0); cur = np.mean([c for _, c in res[n // 2:]], 0)
+        pos = np.mean([p for p, _ in res[n // 2:]], 0)
+        cur = np.mean([c for _, c in res[n // 2:]], 0)
         rows.append(dict(flex=float(x), pos=pos, current=cur, scale_n=np.asarray(scale.readings(), float)))
     return rows
 
-CAP_MARGIN = 0.97        # a current within 3 % of its torque cap is censored: the servo is stalled at the cap, not measuring
+# a current within 3 % of its torque cap is censored: the servo is stalled at the cap, not measuring
+CAP_MARGIN = 0.97
 
 @dataclass
 class NewtonCal:
@@ -185,13 +217,22 @@ def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> N
     a, r0, dead, r2, valid, ceil = [], [], [], [], [], []
     for f, k in enumerate(TENDON_OF_FINGER):
         sd = baseline.residual_sd_ma[ACTUATORS[k]][baseline.model[k]]
-        m = (F[:, f] >= min_force_n) & np.array([abs(r["current"][k]) < CAP_MARGIN * cap_ma[k] for r in rows])   # at the cap: censored, not data
-        if m.sum() < 3:                                                # a finger that never touched the scale (the pinky on a cup)
-            a.append(0.0); r0.append(0.0); dead.append(float(3 * sd)); r2.append(float("nan")); valid.append([0.0, 0.0]); continue
+        # at the cap: censored, not data
+        m = (F[:, f] >= min_force_n) & np.array([abs(r["current"][k]) < CAP_MARGIN * cap_ma[k] for r in rows])
+        # a finger that never touched the scale (the pinky on a cup)
+        if m.sum() < 3:
+            a.append(0.0)
+            r0.append(0.0)
+            dead.append(float(3 * sd))
+            r2.append(float("nan"))
+            valid.append([0.0, 0.0])
+            continue
         slope, icpt = np.polyfit(res[m, k], F[m, f], 1)
         pred = slope * res[m, k] + icpt
         ss = ((F[m, f] - F[m, f].mean()) ** 2).sum()
-        a.append(float(slope)); r0.append(float(-icpt / slope)); dead.append(float(3 * sd))
+        a.append(float(slope))
+        r0.append(float(-icpt / slope))
+        dead.append(float(3 * sd))
         r2.append(float(1 - ((F[m, f] - pred) ** 2).sum() / ss) if ss > 0 else float("nan"))
         valid.append([float(F[m, f].min()), float(F[m, f].max())])
         free_at_contact = np.median([baseline.free_current(r["pos"], np.zeros(7))[k] for r in np.array(rows)[m]])
@@ -273,11 +314,14 @@ def instrument_figure(sweep, baseline: Baseline, contact_rows=None, actuators=(2
         ax.plot(sweep["cmd"][:, k], sweep["current"][:, k], ".", ms=2, color="0.6", label="free space")
         q = np.linspace(sweep["pos"][:, k].min(), sweep["pos"][:, k].max(), 100)
         for dname, dv in (("closing", 1), ("opening", -1)):
-            dd = np.zeros(7); dd[k] = dv
+            dd = np.zeros(7)
+            dd[k] = dv
             ax.plot(q, [baseline.free_current(np.r_[[0.0] * k, [x], [0.0] * (6 - k)], dd)[k] for x in q], lw=1.2, label=f"baseline, {dname}")
         if contact_rows:
             ax.plot([r["pos"][k] for r in contact_rows], [r["current"][k] for r in contact_rows], "o", ms=4, color="C3", label="contact log")
-        ax.set_title(ACTUATORS[k], fontsize=9); ax.set_xlabel("position (deg)"); ax.set_ylabel("current (mA, tension +)")
+        ax.set_title(ACTUATORS[k], fontsize=9)
+        ax.set_xlabel("position (deg)")
+        ax.set_ylabel("current (mA, tension +)")
         ax.legend(fontsize=7)
     if path: fig.savefig(path, dpi=150)
     return fig

@@ -25,8 +25,12 @@ class ClockMap:
         "Add one read: the device time of its newest sample and when it arrived."
         off, b = t_arrival - t_device_last, int(t_device_last // self.bin_s)
         if self.bins and self.bins[-1][0] == b:
-            if off < self.bins[-1][2]: self.bins[-1] = (b, t_device_last, off); self._fit = None
-        else: self.bins.append((b, t_device_last, off)); self._fit = None
+            if off < self.bins[-1][2]:
+                self.bins[-1] = (b, t_device_last, off)
+                self._fit = None
+        else:
+            self.bins.append((b, t_device_last, off))
+            self._fit = None
 
     def _line(self):
         if self._fit is None:
@@ -36,7 +40,8 @@ class ClockMap:
                 i, j = np.triu_indices(len(t), 1)
                 ok = t[j] - t[i] > 1e-9
                 slope = float(np.median((o[j] - o[i])[ok] / (t[j] - t[i])[ok])) if ok.any() else 0.0
-                ref = float(np.median(t)); icpt = float(np.median(o - slope * (t - ref)))
+                ref = float(np.median(t))
+                icpt = float(np.median(o - slope * (t - ref)))
                 self._fit = (ref, icpt, slope)
         return self._fit
 
@@ -129,7 +134,8 @@ def connect(self: GloveDriver, timeout: float = 5.0, identify: bool = True):
             if time.monotonic() > deadline: raise _no_glove(self.port, f"cannot open the port ({e})") from None
             time.sleep(0.1)
     self.connected = True
-    self._thread = threading.Thread(target=self._run, name=f"glove-reader {self.port}", daemon=True); self._thread.start()
+    self._thread = threading.Thread(target=self._run, name=f"glove-reader {self.port}", daemon=True)
+    self._thread.start()
     if identify: self.identity = self.identify(timeout=max(1.0, timeout))
     return self
 
@@ -141,17 +147,23 @@ def _run(self: GloveDriver):
         if ser is None:
             if not self.reconnect: return
             try: self._ser = self._open()
-            except (serial.SerialException, OSError): time.sleep(0.2); continue
-            self.counts["reconnects"] += 1; self.connected = True; self.decoder.last_seq = None
+            except (serial.SerialException, OSError):
+                time.sleep(0.2)
+                continue
+            self.counts["reconnects"] += 1
+            self.connected = True
+            self.decoder.last_seq = None
             continue
         try: data = ser.read(max(1, ser.in_waiting))
         except (serial.SerialException, OSError, TypeError, AttributeError):
-            self._drop_port(); continue
+            self._drop_port()
+            continue
         if data: self._ingest(data, self.now())
 
 @patch
 def _drop_port(self: GloveDriver):
-    self.counts["disconnects"] += 1; self.connected = False
+    self.counts["disconnects"] += 1
+    self.connected = False
     try: self._ser.close()
     except Exception: pass
     self._ser = None
@@ -169,9 +181,13 @@ def _ingest(self: GloveDriver, data: bytes, t_rx: float):
     self.clock.update(float(td[-1]), t_rx)
     chunk = samples_from_frames(s, t_rx, self.clock)
     with self._lock:
-        self._chunks.append(chunk); self._n += len(chunk); self.counts["samples"] += len(chunk)
+        self._chunks.append(chunk)
+        self._n += len(chunk)
+        self.counts["samples"] += len(chunk)
         while self._n > self.capacity:
-            old = self._chunks.popleft(); self._n -= len(old); self.counts["overflow_samples"] += len(old)
+            old = self._chunks.popleft()
+            self._n -= len(old)
+            self.counts["overflow_samples"] += len(old)
 
 # %% ../nbs/12_glove_driver.ipynb #00e25f0c
 @patch
@@ -184,7 +200,9 @@ def read(self: GloveDriver) -> GloveSamples:
 def read_for(self: GloveDriver, seconds: float) -> GloveSamples:
     "Collect samples for `seconds` of wall time."
     end, parts = time.monotonic() + seconds, []
-    while time.monotonic() < end: time.sleep(0.01); parts.append(self.read())
+    while time.monotonic() < end:
+        time.sleep(0.01)
+        parts.append(self.read())
     parts.append(self.read())
     return GloveSamples.concat(parts)
 

@@ -34,9 +34,11 @@ class Divider:
 
 # %% ../nbs/00_glove_calibration.ipynb #1dfe4220
 def _fit_power(g, f):
-    b, la = np.polyfit(np.log(g), np.log(f), 1); return [float(np.exp(la)), float(b)]
+    b, la = np.polyfit(np.log(g), np.log(f), 1)
+    return [float(np.exp(la)), float(b)]
 def _fit_linear(g, f):
-    a, c = np.polyfit(g, f, 1); return [float(a), float(c)]
+    a, c = np.polyfit(g, f, 1)
+    return [float(a), float(c)]
 def _fit_rational(g, f):
     from scipy.optimize import curve_fit
     a0 = float(np.polyfit(g, f, 1)[0])
@@ -52,7 +54,8 @@ MODELS = {
 
 def _cv_rmse(name, g, f, k=5):
     fit, ev = MODELS[name]
-    idx = np.argsort(f); folds = [idx[i::k] for i in range(k)]
+    idx = np.argsort(f)
+    folds = [idx[i::k] for i in range(k)]
     err = []
     for test in folds:
         train = np.setdiff1d(idx, test)
@@ -85,9 +88,11 @@ class FSRFit:
 
 def _hysteresis_pct(g, f, loading):
     "Median relative conductance difference, unloading against loading, at the same force (the datasheet's (RF+ - RF-)/RF+)."
-    gl, fl = g[loading], f[loading]; gu, fu = g[~loading], f[~loading]
+    gl, fl = g[loading], f[loading]
+    gu, fu = g[~loading], f[~loading]
     if len(gl) < 2 or not len(gu): return float("nan")
-    o = np.argsort(fl); inside = (fu >= fl.min()) & (fu <= fl.max())
+    o = np.argsort(fl)
+    inside = (fu >= fl.min()) & (fu <= fl.max())
     if not inside.any(): return float("nan")
     g_at = np.interp(fu[inside], fl[o], gl[o])
     return float(100 * np.median((gu[inside] - g_at) / g_at))
@@ -103,7 +108,8 @@ def fit_fsr(counts, newtons, loading, divider: Divider | None = None, min_force_
     gu, fu = g[use], newtons[use]
     cv = {name: _cv_rmse(name, gu, fu) for name in MODELS}
     best = min(cv, key=cv.get)
-    p = MODELS[best][0](gu, fu); pred = MODELS[best][1](p, gu)
+    p = MODELS[best][0](gu, fu)
+    pred = MODELS[best][1](p, gu)
     res = fu - pred
     r2 = float(1 - (res ** 2).sum() / ((fu - fu.mean()) ** 2).sum())
     return FSRFit(best, p, r2, float(np.sqrt((res ** 2).mean())), cv, _hysteresis_pct(gu, fu, loading[use]),
@@ -136,7 +142,8 @@ def pose_stats(flex_counts, name: str) -> tuple[np.ndarray, np.ndarray]:
     return med, q3 - q1
 
 def fit_flex(open_counts, fist_counts) -> FlexCal:
-    o, oi = pose_stats(open_counts, "open"); f, fi = pose_stats(fist_counts, "fist")
+    o, oi = pose_stats(open_counts, "open")
+    f, fi = pose_stats(fist_counts, "fist")
     close = [f"{FINGERS[i]} ({abs(f[i] - o[i]):.0f} counts)" for i in np.flatnonzero(np.abs(f - o) < MIN_FLEX_SPAN)]
     if close: raise ValueError(f"open and fist readings are too close for {', '.join(close)}: the sensor is not bending with the finger "
                                "(check its sleeve) or a pose was not made; capture both poses again")
@@ -216,7 +223,8 @@ def collect(driver, seconds: float, advance=None, rate_hz: float = 500, timeout:
     def complete():
         if not parts: return n == 0
         if last is None: return sum(map(len, parts)) >= n
-        return (int(parts[-1].seq[-1]) - last) & 0xFFFFFFFF >= n                  # the hold's last sample is in (lost ones in between do not stall it)
+        # the hold's last sample is in (lost ones in between do not stall it)
+        return (int(parts[-1].seq[-1]) - last) & 0xFFFFFFFF >= n
     while not complete() and time.monotonic() < deadline:
         time.sleep(0.002)
         if len(got := driver.read()): parts.append(got)
@@ -233,16 +241,22 @@ def fsr_count(samples, finger: int) -> float:
 
 def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advance=None) -> GloveCalibration:
     "The procedure, whoever performs it: `pose(name)` for 'open', 'fist', 'neutral'; `press(finger, newtons)` holds a press and returns the scale's reading; `lift(finger)`."
-    pose("open"); open_s = collect(driver, 1.0, advance)
-    pose("fist"); fist_s = collect(driver, 1.0, advance)
-    pose("neutral"); imu_s = collect(driver, 0.5, advance)
+    pose("open")
+    open_s = collect(driver, 1.0, advance)
+    pose("fist")
+    fist_s = collect(driver, 1.0, advance)
+    pose("neutral")
+    imu_s = collect(driver, 0.5, advance)
     fits = {}
     for i, name in enumerate(FINGERS):
         pts = []
         for loading, lv in [(True, x) for x in levels] + [(False, x) for x in levels[::-1]]:
-            f = press(i, lv); pts.append((fsr_count(collect(driver, 0.3, advance), i), f, loading))
-        lift(i); collect(driver, 0.2, advance)
-        c, f, l = zip(*pts); fits[name] = fit_fsr(c, f, l)
+            f = press(i, lv)
+            pts.append((fsr_count(collect(driver, 0.3, advance), i), f, loading))
+        lift(i)
+        collect(driver, 0.2, advance)
+        c, f, l = zip(*pts)
+        fits[name] = fit_fsr(c, f, l)
     return GloveCalibration(driver.identity["glove_id"], user, fits, fit_flex(open_s.adc[:, :5], fist_s.adc[:, :5]), imu_zero(imu_s.imu_deg))
 
 # %% ../nbs/00_glove_calibration.ipynb #da1dd253
@@ -291,11 +305,17 @@ def refresh(self: CalibrationPanel):
 
 @patch
 def capture_open(self: CalibrationPanel):
-    self.open_s = self._collect(1.0).adc[:, :5]; pose_stats(self.open_s, "open"); self._try_flex(); self.say("open pose captured")
+    self.open_s = self._collect(1.0).adc[:, :5]
+    pose_stats(self.open_s, "open")
+    self._try_flex()
+    self.say("open pose captured")
 
 @patch
 def capture_fist(self: CalibrationPanel):
-    self.fist_s = self._collect(1.0).adc[:, :5]; pose_stats(self.fist_s, "fist"); self._try_flex(); self.say("fist pose captured")
+    self.fist_s = self._collect(1.0).adc[:, :5]
+    pose_stats(self.fist_s, "fist")
+    self._try_flex()
+    self.say("fist pose captured")
 
 @patch
 def _try_flex(self: CalibrationPanel):
@@ -307,12 +327,16 @@ def capture_point(self: CalibrationPanel):
     i = FINGERS.index(self.finger.value)
     count = fsr_count(self._collect(0.3), i)
     self.points[self.finger.value].append((count, float(self.scale_n.value), self.branch.value == "loading"))
-    self._refit(); self.draw()
+    self._refit()
+    self.draw()
     self.say(f"{self.finger.value}: point {len(self.points[self.finger.value])} ({count:.0f} counts at {self.scale_n.value:.2f} N)")
 
 @patch
 def undo_point(self: CalibrationPanel):
-    if self.points[self.finger.value]: self.points[self.finger.value].pop(); self._refit(); self.draw()
+    if self.points[self.finger.value]:
+        self.points[self.finger.value].pop()
+        self._refit()
+        self.draw()
 
 @patch
 def _refit(self: CalibrationPanel):
@@ -323,23 +347,28 @@ def _refit(self: CalibrationPanel):
 
 @patch
 def zero_imu(self: CalibrationPanel):
-    self.imu = imu_zero(self._collect(0.5).imu_deg); self.say(f"IMU zeroed at {', '.join(f'{v:.1f}' for v in self.imu)}°")
+    self.imu = imu_zero(self._collect(0.5).imu_deg)
+    self.say(f"IMU zeroed at {', '.join(f'{v:.1f}' for v in self.imu)}°")
 
 # %% ../nbs/00_glove_calibration.ipynb #a886389e
 @patch
 def figure(self: CalibrationPanel):
     from matplotlib.figure import Figure
     f = self.finger.value
-    fig = Figure(figsize=(5, 3.2), layout="constrained"); ax = fig.add_subplot()
+    fig = Figure(figsize=(5, 3.2), layout="constrained")
+    ax = fig.add_subplot()
     if self.points[f]:
-        c, n, l = map(np.asarray, zip(*self.points[f])); g = Divider().conductance_us(c)
-        ax.scatter(g[l], n[l], s=16, label="loading"); ax.scatter(g[~l], n[~l], s=16, marker="s", label="unloading")
+        c, n, l = map(np.asarray, zip(*self.points[f]))
+        g = Divider().conductance_us(c)
+        ax.scatter(g[l], n[l], s=16, label="loading")
+        ax.scatter(g[~l], n[~l], s=16, marker="s", label="unloading")
     fit = self.fits.get(f)
     if fit:
         gg = np.linspace(fit.valid_us[0], fit.valid_us[1], 100)
         ax.plot(gg, fit.newtons_from_conductance(gg)[0], "k-", lw=1, label=f"{fit.model} fit")
         ax.set_title(f"{f}: {fit.model}, R² {fit.r2:.3f}, RMSE {fit.rmse_n:.2f} N, hysteresis {fit.hysteresis_pct:.0f} %", fontsize=9)
-    ax.set_xlabel("FSR conductance (µS)"); ax.set_ylabel("reference scale (N)")
+    ax.set_xlabel("FSR conductance (µS)")
+    ax.set_ylabel("reference scale (N)")
     if self.points[f]: ax.legend(fontsize=8)
     return fig
 
@@ -359,4 +388,5 @@ def calibration(self: CalibrationPanel) -> GloveCalibration:
 
 @patch
 def save(self: CalibrationPanel):
-    p = self.calibration().save(self.path.value); self.say(f"saved {p}")
+    p = self.calibration().save(self.path.value)
+    self.say(f"saved {p}")

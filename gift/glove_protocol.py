@@ -78,22 +78,33 @@ class FrameDecoder:
             j = buf.find(SYNC, i)
             if j < 0:
                 keep = 1 if n and buf[n - 1] == 0xA5 else 0
-                f["garbage_bytes"] += max(0, n - i - keep); i = max(i, n - keep); break
+                f["garbage_bytes"] += max(0, n - i - keep)
+                i = max(i, n - keep)
+                break
             f["garbage_bytes"] += j - i
-            if n - j < 6: i = j; break
+            if n - j < 6:
+                i = j
+                break
             ftype, ln = buf[j + 3], buf[j + 4] | buf[j + 5] << 8
             if buf[j + 2] != PROTOCOL_VERSION or PAYLOAD_SIZES.get(ftype) != ln:
-                f["bad_headers"] += 1; i = j + 1; continue
+                f["bad_headers"] += 1
+                i = j + 1
+                continue
             end = j + 8 + ln
-            if end > n: i = j; break
+            if end > n:
+                i = j
+                break
             if crc(buf[j + 2:end - 2], 0xFFFF) != buf[end - 2] | buf[end - 1] << 8:
-                f["crc_errors"] += 1; i = j + 1; continue
+                f["crc_errors"] += 1
+                i = j + 1
+                continue
             if ftype == T_SAMPLE: payloads.append(buf[j + 6:end - 2])
             else: others.append((ftype, bytes(buf[j + 6:end - 2])))
             i = end
         del buf[:i]
         if len(buf) > self.max_buffer:
-            f["overflow_bytes"] += len(buf); buf.clear()
+            f["overflow_bytes"] += len(buf)
+            buf.clear()
         return payloads, others
 
 # %% ../nbs/10_glove_protocol.ipynb #a02acf83
@@ -109,7 +120,10 @@ def _sequence(self: FrameDecoder, s: np.ndarray) -> np.ndarray:
             d = (q - last) & 0xFFFFFFFF
             if d == 0 or d > 0x80000000:
                 if q < 1000 and last > q + 1000: self.faults["device_restarts"] += 1
-                else: self.faults["duplicate_frames"] += 1; keep[k] = False; continue
+                else:
+                    self.faults["duplicate_frames"] += 1
+                    keep[k] = False
+                    continue
             elif d > 1: self.faults["lost_frames"] += d - 1
         last = q
     self.last_seq = last

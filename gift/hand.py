@@ -25,7 +25,8 @@ class SafetyLimits:
     frozen_reads: int = 15
 
     @property
-    def cap_ma(self) -> np.ndarray: return np.array(self.torque_cap_raw) * CURRENT_LSB_MA          # the current each servo's torque cap holds it to
+    # the current each servo's torque cap holds it to
+    def cap_ma(self) -> np.ndarray: return np.array(self.torque_cap_raw) * CURRENT_LSB_MA
     @property
     def max_current_ma(self) -> np.ndarray: return self.cap_ma * self.max_current_fraction
 
@@ -59,9 +60,11 @@ class HandDriver:
         self.sign, self.retries, self.gap = TENSION_SIGN[side], retries, retry_gap_s
         self.sdk, self.lock = None, threading.RLock()
         self.tripped: str | None = None
-        self.open_error: str | None = None                                 # the last open that failed: the hand may still be closed
+        # the last open that failed: the hand may still be closed
+        self.open_error: str | None = None
         self.counts = dict(read_retries=0, read_failures=0, write_retries=0, frozen=0)
-        self._same, self._last_key = 0, None                               # identical readings in a row (frozen telemetry)
+        # identical readings in a row (frozen telemetry)
+        self._same, self._last_key = 0, None
         self._last_cmd, self._watchdog = time.monotonic(), None
 
     def __enter__(self): return self.connect()
@@ -80,7 +83,8 @@ def connect(self: HandDriver, apply_caps: bool = True):
     except (serial.SerialException, OSError) as e:
         raise HandError(f"{self.port}: cannot open the hand ({e}). Fix: plug the hand in and power it (6 V), use its "
                         "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate hand`") from None
-    time.sleep(0.05); self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
+    time.sleep(0.05)
+    self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
     if apply_caps: self.apply_caps()
     return self
 
@@ -92,7 +96,9 @@ def _call(self: HandDriver, what: str, fn):
         buf = io.StringIO()
         with self.lock, contextlib.redirect_stdout(buf):
             try: r = fn()
-            except Exception as e: r = None; buf.write(f"{type(e).__name__}: {e}")   # timeouts, a vanished port (EIO)
+            except Exception as e:
+                r = None
+                buf.write(f"{type(e).__name__}: {e}")   # timeouts, a vanished port (EIO)
         if r is not None: return r
         printed = buf.getvalue().strip() or printed
         self.counts["read_retries"] += 1
@@ -185,7 +191,9 @@ def trip(self: HandDriver, reason: str) -> str | None:
     return self.open_safely()
 
 @patch
-def reset_trip(self: HandDriver): self.tripped = None; self._last_cmd = time.monotonic()
+def reset_trip(self: HandDriver):
+    self.tripped = None
+    self._last_cmd = time.monotonic()
 
 @patch
 def check(self: HandDriver, reading: HandReading, force_n=None) -> list[str]:
@@ -197,16 +205,21 @@ def check(self: HandDriver, reading: HandReading, force_n=None) -> list[str]:
 @patch
 def arm_watchdog(self: HandDriver):
     "Release the hand if no command arrives for `limits.watchdog_s` (until disarmed)."
-    self._last_cmd = time.monotonic(); stop = threading.Event()
+    self._last_cmd = time.monotonic()
+    stop = threading.Event()
     def run():
         while not stop.wait(self.limits.watchdog_s / 5):
             if time.monotonic() - self._last_cmd > self.limits.watchdog_s and not self.tripped:
                 self.trip(f"watchdog: no command for {self.limits.watchdog_s} s")
-    self._watchdog = (stop, threading.Thread(target=run, daemon=True, name="hand-watchdog")); self._watchdog[1].start()
+    self._watchdog = (stop, threading.Thread(target=run, daemon=True, name="hand-watchdog"))
+    self._watchdog[1].start()
 
 @patch
 def disarm_watchdog(self: HandDriver):
-    if self._watchdog: self._watchdog[0].set(); self._watchdog[1].join(timeout=1); self._watchdog = None
+    if self._watchdog:
+        self._watchdog[0].set()
+        self._watchdog[1].join(timeout=1)
+        self._watchdog = None
 
 @patch
 def home(self: HandDriver, timeout_s: float = 175.0) -> bool:
@@ -225,12 +238,17 @@ class TelemetryLoop:
     "Read the hand at `rate_hz` on a thread; latest reading, history, limit checks, read latency."
     def __init__(self, driver: HandDriver, rate_hz: float = 100.0, history_s: float = 60.0):
         self.driver, self.period = driver, 1.0 / rate_hz
-        self.history = deque(maxlen=int(history_s * rate_hz)); self.latency = deque(maxlen=10_000)
+        self.history = deque(maxlen=int(history_s * rate_hz))
+        self.latency = deque(maxlen=10_000)
         self.latest, self.error, self._stop = None, None, threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True, name="hand-telemetry")
 
-    def start(self): self._thread.start(); return self
-    def stop(self): self._stop.set(); self._thread.join(timeout=2)
+    def start(self):
+        self._thread.start()
+        return self
+    def stop(self):
+        self._stop.set()
+        self._thread.join(timeout=2)
     def __enter__(self): return self.start()
     def __exit__(self, *a): self.stop()
 
@@ -240,8 +258,12 @@ class TelemetryLoop:
             t0 = time.monotonic()
             try: r = self.driver.read()
             except HandError as e:
-                self.error = str(e); self.driver.trip(f"telemetry failed: {e}"); return
-            self.latency.append((time.monotonic() - t0) * 1000); self.latest = r; self.history.append(r)
+                self.error = str(e)
+                self.driver.trip(f"telemetry failed: {e}")
+                return
+            self.latency.append((time.monotonic() - t0) * 1000)
+            self.latest = r
+            self.history.append(r)
             self.driver.check(r)
             nxt += self.period
             time.sleep(max(0.0, nxt - time.monotonic()))

@@ -49,7 +49,8 @@ class TrainConfig:
     latent_dim: int = 32
     kl_weight: float = 10.0
     fsr_baseline_shift: bool = True
-    constant_std_floor: tuple = (0.001, 0.01, 0.01)    # flex, N, deg: a state dim whose training std is below is constant
+    # flex, N, deg: a state dim whose training std is below is constant
+    constant_std_floor: tuple = (0.001, 0.01, 0.01)
     pinch_imputation: bool = True
     image_augmentation: bool = True
     save_every: int = 5_000
@@ -86,7 +87,8 @@ def grip_frames(state: np.ndarray, threshold_n: float = CONTACT_N) -> np.ndarray
 
 def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool = True, impute: bool = True) -> np.ndarray:
     "Apply the baseline shift and the pinch imputation to (N, 13) or (13,) states."
-    s = np.array(state, np.float32, copy=True); two = s.ndim == 1
+    s = np.array(state, np.float32, copy=True)
+    two = s.ndim == 1
     s = s.reshape(-1, 13)
     if shift and baseline is not None: s[:, FORCE_DIMS] = np.maximum(0.0, s[:, FORCE_DIMS] - baseline)
     if impute:
@@ -101,10 +103,15 @@ def preprocessing_figure(state: np.ndarray, baseline=None, path=None):
     "Thumb and index force before and after the preprocessing, for one episode's (N, 13) states."
     from matplotlib.figure import Figure
     after = preprocess_state(state, baseline)
-    fig = Figure(figsize=(7, 3), layout="constrained"); axs = fig.subplots(1, 2, sharey=True)
+    fig = Figure(figsize=(7, 3), layout="constrained")
+    axs = fig.subplots(1, 2, sharey=True)
     for ax, s, title in ((axs[0], state, "recorded"), (axs[1], after, "preprocessed")):
-        ax.plot(s[:, 5], label="thumb"); ax.plot(s[:, 6], label="index"); ax.set_title(title, fontsize=9); ax.set_xlabel("frame")
-    axs[0].set_ylabel("force (N)"); axs[0].legend(fontsize=8)
+        ax.plot(s[:, 5], label="thumb")
+        ax.plot(s[:, 6], label="index")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("frame")
+    axs[0].set_ylabel("force (N)")
+    axs[0].legend(fontsize=8)
     if path: fig.savefig(path, dpi=120)
     return fig
 
@@ -150,7 +157,8 @@ def act_config(cfg: TrainConfig, meta):
                      optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone, optimizer_weight_decay=cfg.weight_decay)
 
 # %% ../nbs/04_train_act.ipynb #e8db8f8e
-_FRAME_CACHES: dict = {}                                               # per dataset: decoded frames, shared by the variants trained in one process
+# per dataset: decoded frames, shared by the variants trained in one process
+_FRAME_CACHES: dict = {}
 
 class TrainingSet:
     "A LeRobotDataset with the kit's preprocessing applied to observation.state."
@@ -208,9 +216,12 @@ class TrainingSet:
 # %% ../nbs/04_train_act.ipynb #ee8419f7
 def dataset_identity(root) -> dict:
     "What identifies a dataset: its info and stats files' hashes and its data files' hashes."
-    root = Path(root); h = hashlib.sha256()
+    root = Path(root)
+    h = hashlib.sha256()
     files = sorted([*root.glob("meta/*.json"), *root.glob("data/*/*.parquet"), *root.glob("meta/episodes/*/*.parquet")])
-    for f in files: h.update(f.relative_to(root).as_posix().encode()); h.update(sha256_file(f).encode())
+    for f in files:
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(sha256_file(f).encode())
     info = json.loads((root / "meta" / "info.json").read_text())
     return dict(root=str(root), sha256=h.hexdigest(), total_frames=info.get("total_frames"), total_episodes=info.get("total_episodes"), fps=info.get("fps"))
 
@@ -223,7 +234,8 @@ def code_version() -> dict:
 def _optimizer_state(opt):
     "Optimizer state as (tensors for safetensors, JSON-able rest)."
     import torch
-    sd = opt.state_dict(); tensors, plain = {}, {"param_groups": sd["param_groups"], "state": {}}
+    sd = opt.state_dict()
+    tensors, plain = {}, {"param_groups": sd["param_groups"], "state": {}}
     for pid, st in sd["state"].items():
         plain["state"][str(pid)] = {}
         for k, v in st.items():
@@ -235,25 +247,33 @@ def _load_optimizer_state(opt, tensors, plain):
     sd = {"param_groups": plain["param_groups"], "state": {}}
     for pid, st in plain["state"].items(): sd["state"][int(pid)] = dict(st)
     for key, v in tensors.items():
-        pid, k = key.split(".", 1); sd["state"].setdefault(int(pid), {})[k] = v
+        pid, k = key.split(".", 1)
+        sd["state"].setdefault(int(pid), {})[k] = v
     opt.load_state_dict(sd)
 
 # %% ../nbs/04_train_act.ipynb #ef1b0fd9
 def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: TrainConfig, tset: TrainingSet, losses: list) -> Path:
     from safetensors.torch import save_file
-    d = Path(out) / "checkpoints" / f"{step:06d}"; tmp = d.with_name(d.name + ".tmp")
-    pm = tmp / "pretrained_model"; pm.mkdir(parents=True, exist_ok=True)
-    policy.save_pretrained(pm); pre.save_pretrained(pm); post.save_pretrained(pm)
+    d = Path(out) / "checkpoints" / f"{step:06d}"
+    tmp = d.with_name(d.name + ".tmp")
+    pm = tmp / "pretrained_model"
+    pm.mkdir(parents=True, exist_ok=True)
+    policy.save_pretrained(pm)
+    pre.save_pretrained(pm)
+    post.save_pretrained(pm)
     atomic_write(pm / "gift_train.json", json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg), dataset=dataset_identity(cfg.dataset_root),
                                                          code=code_version(), masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
                                                          constant_dims=list(tset.constant),
                                                          step=step), indent=1) + "\n")
     tensors, plain = _optimizer_state(opt)
     import torch
-    tensors["_generator"] = gen.get_state(); tensors["_torch_rng"] = torch.get_rng_state()
+    tensors["_generator"] = gen.get_state()
+    tensors["_torch_rng"] = torch.get_rng_state()
     save_file(tensors, str(tmp / "training_state.safetensors"))
     atomic_write(tmp / "training_state.json", json.dumps(dict(step=step, optimizer=plain, losses=losses)) + "\n")
-    if d.exists(): import shutil; shutil.rmtree(d)
+    if d.exists():
+        import shutil
+        shutil.rmtree(d)
     tmp.rename(d)
     last = Path(out) / "checkpoints" / "last"
     if last.is_symlink() or last.exists(): last.unlink()
@@ -266,9 +286,11 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
     from accelerate import Accelerator
     out = Path(out)
     acc = Accelerator(cpu=cfg.device == "cpu")
-    torch.manual_seed(cfg.seed); np.random.seed(cfg.seed)
+    torch.manual_seed(cfg.seed)
+    np.random.seed(cfg.seed)
     tset = TrainingSet(cfg)
-    pcfg = act_config(cfg, tset.meta); pcfg.device = str(acc.device)
+    pcfg = act_config(cfg, tset.meta)
+    pcfg.device = str(acc.device)
     policy = ACTPolicy(pcfg)
     pre, post = make_pp(pcfg, dataset_stats=tset.stats)
     opt = pcfg.get_optimizer_preset().build(policy.get_optim_params())
@@ -283,9 +305,12 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
         if {k: v for k, v in prev["config"].items() if k != "steps"} != {k: v for k, v in now.items() if k != "steps"}:
             raise ValueError(f"{last}: the checkpoint was trained with another config; resume only with the same config (steps may grow)")
         load_model(policy, str(last / "pretrained_model" / "model.safetensors"))
-        ts = load_file(str(last / "training_state.safetensors")); st = json.loads((last / "training_state.json").read_text())
-        gen.set_state(ts.pop("_generator")); torch.set_rng_state(ts.pop("_torch_rng"))
-        _load_optimizer_state(opt, ts, st["optimizer"]); start, losses = st["step"], st["losses"]
+        ts = load_file(str(last / "training_state.safetensors"))
+        st = json.loads((last / "training_state.json").read_text())
+        gen.set_state(ts.pop("_generator"))
+        torch.set_rng_state(ts.pop("_torch_rng"))
+        _load_optimizer_state(opt, ts, st["optimizer"])
+        start, losses = st["step"], st["losses"]
     policy, opt = acc.prepare(policy, opt)
     policy.train()
     from tqdm.auto import tqdm
@@ -298,7 +323,8 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
         loss, info = policy.forward(batch)
         acc.backward(loss)
         acc.clip_grad_norm_(policy.parameters(), cfg.grad_clip_norm)
-        opt.step(); opt.zero_grad()
+        opt.step()
+        opt.zero_grad()
         losses.append(dict(step=step + 1, loss=float(loss.detach()), **{k: float(v) for k, v in info.items()}))
         if (step + 1) % log_every == 0: bar.set_postfix(loss=f"{losses[-1]['loss']:.3f}")
         if (step + 1) % cfg.save_every == 0 or step + 1 == cfg.steps:
@@ -315,7 +341,8 @@ def read_train_meta(ckpt) -> dict:
     "The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, masked and constant dims."
     return read_json(pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)")
 
-PROCESSOR_STEPS = {                                                   # the steps an ACT checkpoint of this kit has, and their config keys
+# the steps an ACT checkpoint of this kit has, and their config keys
+PROCESSOR_STEPS = {
     "rename_observations_processor": dict(rename_map=dict),
     "to_batch_processor": {},
     "device_processor": dict(device=str, float_dtype=(str, type(None))),
@@ -355,7 +382,8 @@ def load_policy(ckpt, device: str = "cpu"):
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     pm = vet_checkpoint(ckpt)
     meta = read_train_meta(pm)
-    with contextlib.redirect_stdout(io.StringIO()): policy = ACTPolicy.from_pretrained(str(pm))   # its "Loading weights" print
+    # its "Loading weights" print
+    with contextlib.redirect_stdout(io.StringIO()): policy = ACTPolicy.from_pretrained(str(pm))
     policy.config.device = device
     policy.to(device).eval()
     pre, post = make_pp(policy.config, pretrained_path=str(pm))
@@ -378,11 +406,17 @@ def compare_checkpoints(a, b) -> dict:
 def loss_figure(runs: dict, path=None):
     "Loss curves of {name: losses}."
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(6, 3.2), layout="constrained"); ax = fig.add_subplot()
+    fig = Figure(figsize=(6, 3.2), layout="constrained")
+    ax = fig.add_subplot()
     for name, L in runs.items():
-        s = np.array([x["step"] for x in L]); v = np.array([x["loss"] for x in L])
-        k = max(1, len(v) // 50); ax.plot(s[k - 1:], np.convolve(v, np.ones(k) / k, "valid"), label=name)
-    ax.set_yscale("log"); ax.set_xlabel("step"); ax.set_ylabel("loss (L1 + KL)"); ax.legend()
+        s = np.array([x["step"] for x in L])
+        v = np.array([x["loss"] for x in L])
+        k = max(1, len(v) // 50)
+        ax.plot(s[k - 1:], np.convolve(v, np.ones(k) / k, "valid"), label=name)
+    ax.set_yscale("log")
+    ax.set_xlabel("step")
+    ax.set_ylabel("loss (L1 + KL)")
+    ax.legend()
     if path: fig.savefig(path, dpi=120)
     return fig
 
@@ -397,15 +431,19 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
         it = ds[i]
         obs = {"observation.images.head": it["observation.images.head"], "observation.state": it["observation.state"], "task": it["task"]}
         with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))[0, 0]
-        pred.append(a.numpy()); demo.append(it["action"].numpy())
+        pred.append(a.numpy())
+        demo.append(it["action"].numpy())
     return dict(predicted=np.array(pred), demonstrated=np.array(demo), variant=meta["config"]["variant"])
 
 def heldout_figure(result: dict, path=None):
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(8, 3), layout="constrained"); axs = fig.subplots(1, 2, sharey=True)
+    fig = Figure(figsize=(8, 3), layout="constrained")
+    axs = fig.subplots(1, 2, sharey=True)
     for ax, k, name in ((axs[0], 0, "thumb"), (axs[1], 1, "index")):
-        ax.plot(result["demonstrated"][:, k], "k-", lw=1, label="demonstrated"); ax.plot(result["predicted"][:, k], "C1-", lw=1, label=result["variant"])
-        ax.set_title(f"target flex, {name}", fontsize=9); ax.set_xlabel("frame")
+        ax.plot(result["demonstrated"][:, k], "k-", lw=1, label="demonstrated")
+        ax.plot(result["predicted"][:, k], "C1-", lw=1, label=result["variant"])
+        ax.set_title(f"target flex, {name}", fontsize=9)
+        ax.set_xlabel("frame")
     axs[0].legend(fontsize=8)
     if path: fig.savefig(path, dpi=120)
     return fig
@@ -447,7 +485,8 @@ def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 
 def _slopes(levels, y) -> np.ndarray:
     "Per frame, the least-squares slope of y (frames, levels) against levels."
     x = levels - levels.mean()
-    return ((y - y[:, :1]) * x).sum(1) / (x * x).sum()             # against the first level: exactly 0 where y does not move
+    # against the first level: exactly 0 where y does not move
+    return ((y - y[:, :1]) * x).sum(1) / (x * x).sum()
 
 def _mean_ci(v, n_boot: int, rng) -> tuple:
     if np.all(v == v[0]): return float(v[0]), float(v[0]), float(v[0])
@@ -494,11 +533,14 @@ def probe_line(r: dict) -> str:
 def probe_figure(results: list, path=None):
     "Grip-pair target against the thumb and index force inputs, one line per probed checkpoint."
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(4.8, 3.2), layout="constrained"); ax = fig.add_subplot()
+    fig = Figure(figsize=(4.8, 3.2), layout="constrained")
+    ax = fig.add_subplot()
     for r in results:
         c = r["probes"]["grip pair"]["curve"]
         ax.plot(c["levels_n"], c["grip_target"], "o-", ms=3, label=f"{r['variant']} ({r['reliance'][0]:+.3f} flex/N)")
-    ax.set_xlabel("thumb and index force input (N)"); ax.set_ylabel("grip-pair target (flex)")
-    ax.set_title("force reliance: next target vs force input", fontsize=9); ax.legend(fontsize=7)
+    ax.set_xlabel("thumb and index force input (N)")
+    ax.set_ylabel("grip-pair target (flex)")
+    ax.set_title("force reliance: next target vs force input", fontsize=9)
+    ax.legend(fontsize=7)
     if path: fig.savefig(path, dpi=120)
     return fig

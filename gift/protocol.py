@@ -71,11 +71,13 @@ def protocol_dict(p: Protocol) -> dict:
     d["grip_fingers"], d["hold_phases"], d["probe_roi"] = list(p.grip_fingers), list(p.hold_phases), list(p.probe_roi)
     return d
 
-LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None)   # added after version 1's first files
+# added after version 1's first files
+LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None)
 
 def protocol_hash(p: Protocol) -> str:
     "SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so older files keep their hash)."
-    d = protocol_dict(p); d.pop("frozen_at")
+    d = protocol_dict(p)
+    d.pop("frozen_at")
     for k, v in LATER_FIELDS.items():
         if d.get(k) == v: d.pop(k)
     return sha256_bytes(canonical_json(d).encode())
@@ -91,7 +93,8 @@ def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
     if path.exists() and not overwrite:
         raise FileProblem(path, "a protocol is already frozen here (rollouts may have been scored under it)",
                           "register the new evaluation at a new path; a frozen protocol is never replaced")
-    _check_fields(protocol_dict(p), path, ProtocolFields)             # alpha=2 or 0 rollouts are refused now, not at rollout 1
+    # alpha=2 or 0 rollouts are refused now, not at rollout 1
+    _check_fields(protocol_dict(p), path, ProtocolFields)
     frozen = dataclasses.replace(p, frozen_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))
     save_protocol(frozen, path)
     return frozen
@@ -114,7 +117,9 @@ def load_protocol(path) -> Protocol:
         raise FileProblem(path, "no recorded sha256: the protocol was not written by the kit, or its hash was removed",
                           "restore the registered file, or register the protocol (gift rollout register)", "sha256")
     _check_fields(d, path)
-    stored = d.pop("sha256"); d.pop("schema"); d.pop("version")
+    stored = d.pop("sha256")
+    d.pop("schema")
+    d.pop("version")
     for k in ("grip_fingers", "hold_phases", "probe_roi"):
         if k in d: d[k] = tuple(d[k])
     p = Protocol(**d)
@@ -169,7 +174,9 @@ def schedule(p: Protocol) -> list[Slot]:
     n_ablation = v + v // (p.control_every - 1) if v else 0
     controls = 0
     for j in range(1, n_ablation + 1):
-        if j % p.control_every == 0: pol, role = (p.policy_a, p.policy_b)[controls % 2], "control"; controls += 1
+        if j % p.control_every == 0:
+            pol, role = (p.policy_a, p.policy_b)[controls % 2], "control"
+            controls += 1
         else: pol, role = p.vision_only, "vision_only"
         out.append(Slot(len(out) + 1, "S2", pol, role))
     return out

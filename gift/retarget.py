@@ -53,7 +53,8 @@ class RetargetError(ValueError): "A retargeting fit that breaks a validation rul
 
 def _finger_points(anchors, f):
     pts = sorted((a.flex[f], [a.actuations[k] for k in OUTPUTS_OF_FINGER[f]], a.name) for a in anchors)
-    x = np.array([p[0] for p in pts]); y = np.array([p[1] for p in pts])
+    x = np.array([p[0] for p in pts])
+    y = np.array([p[1] for p in pts])
     return x, y, [p[2] for p in pts]
 
 def validate_anchors(anchors: list, samples: int = 201) -> dict:
@@ -110,7 +111,9 @@ class Retargeter:
             if v <= xs[0]: out[k] = y0
             elif v >= xs[-1]: out[k] = y1
             else:
-                i = bisect.bisect_right(xs, v) - 1; d = v - xs[i]; c = cs[i]
+                i = bisect.bisect_right(xs, v) - 1
+                d = v - xs[i]
+                c = cs[i]
                 out[k] = ((c[0] * d + c[1]) * d + c[2]) * d + c[3]
         return out
 
@@ -128,23 +131,29 @@ def default_anchors(hold_flex: float = 0.8) -> list:
 # %% ../nbs/02_retarget_fit.ipynb #6bd5e0b9
 def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
     "Per finger, the median action over the dataset's hold-phase frames (grip-pair force above the threshold)."
-    c = dataset_columns(dataset_root, ["observation.state", "action"]); st, ac = c["observation.state"], c["action"]
+    c = dataset_columns(dataset_root, ["observation.state", "action"])
+    st, ac = c["observation.state"], c["action"]
     hold = (st[:, 5] + st[:, 6]) / 2 > contact_threshold_n
     if not hold.any(): raise ValueError(f"{dataset_root}: no frame has a grip above {contact_threshold_n} N: the demonstrations never held the cup")
     return np.median(ac[hold], axis=0).tolist()
 
 def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
     "Per finger, the median flex at which the demonstrations' fingertips first touch (None: never): where the force leaves zero, extrapolated back from the first frame above the threshold."
-    c = dataset_columns(dataset_root, ["observation.state", "episode_index"]); st, ep = c["observation.state"], c["episode_index"]
+    c = dataset_columns(dataset_root, ["observation.state", "episode_index"])
+    st, ep = c["observation.state"], c["episode_index"]
     out = []
     for f in range(5):
         at = []
         for e in np.unique(ep):
-            s_ = st[ep == e]; k = np.flatnonzero(s_[:, 5 + f] > contact_threshold_n)
+            s_ = st[ep == e]
+            k = np.flatnonzero(s_[:, 5 + f] > contact_threshold_n)
             if not k.size or k[0] == 0: continue
-            j = k[0]; z = np.flatnonzero(s_[:j, 5 + f] <= 0.02)                  # the last frame before it with no force
+            # the last frame before it with no force
+            j = k[0]
+            z = np.flatnonzero(s_[:j, 5 + f] <= 0.02)
             if not z.size: continue
-            i = z[-1]; df_, dx = s_[j, 5 + f] - s_[i, 5 + f], s_[j, f] - s_[i, f]
+            i = z[-1]
+            df_, dx = s_[j, 5 + f] - s_[i, 5 + f], s_[j, f] - s_[i, f]
             slope = df_ / dx if dx > 1e-6 else np.inf                          # N per flex over the closing step
             at.append(float(s_[j, f] - (s_[j, 5 + f] / slope if np.isfinite(slope) and slope > 0 else 0.0)) if (i + 1 == j) else float(s_[i + 1, f]))
         out.append(float(np.median(at)) if at else None)
@@ -200,22 +209,28 @@ def capture(self: RetargetPanel):
     "Record the hand's measured pose as an anchor at the flex slider's value."
     pos, _ = self.hand.read_currents()
     self.anchors = [a for a in self.anchors if a.name != self.name.value] + [anchor(self.name.value, self.flex.value, pos)]
-    self.say(f"anchor {self.name.value!r} at flex {self.flex.value:.2f}: {len(self.anchors)} anchors"); self.refit()
+    self.say(f"anchor {self.name.value!r} at flex {self.flex.value:.2f}: {len(self.anchors)} anchors")
+    self.refit()
 
 @patch
 def refit(self: RetargetPanel):
     self.fit = None
-    if len(self.anchors) >= 2: self.fit = Retargeter(self.anchors); self.draw()
+    if len(self.anchors) >= 2:
+        self.fit = Retargeter(self.anchors)
+        self.draw()
 
 @patch
 def pin(self: RetargetPanel):
     v = [float(x) for x in self.hold.value.replace(",", " ").split()]
-    self.anchors = pin_hold(self.anchors, v[0] if len(v) == 1 else v); self.refit(); self.say("hold anchor pinned")
+    self.anchors = pin_hold(self.anchors, v[0] if len(v) == 1 else v)
+    self.refit()
+    self.say("hold anchor pinned")
 
 @patch
 def figure(self: RetargetPanel):
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(7, 3.2), layout="constrained"); ax = fig.add_subplot()
+    fig = Figure(figsize=(7, 3.2), layout="constrained")
+    ax = fig.add_subplot()
     xs = np.linspace(0, 1, 101)
     if self.fit:
         Y = self.fit.decode_array(np.repeat(xs[:, None], 5, 1))
@@ -223,7 +238,9 @@ def figure(self: RetargetPanel):
     for a in self.anchors:
         for f in range(5):
             for k in OUTPUTS_OF_FINGER[f]: ax.plot(a.flex[f], a.actuations[k], "k.", ms=5)
-    ax.set_xlabel("glove flex coordinate"); ax.set_ylabel("actuator (deg)"); ax.legend(fontsize=6, ncol=2)
+    ax.set_xlabel("glove flex coordinate")
+    ax.set_ylabel("actuator (deg)")
+    ax.legend(fontsize=6, ncol=2)
     return fig
 
 @patch
@@ -239,4 +256,7 @@ def save(self: RetargetPanel):
 
 @patch
 def load(self: RetargetPanel):
-    self.fit = load_retarget(self.path.value); self.anchors = list(self.fit.anchors); self.draw(); self.say(f"loaded {self.path.value}")
+    self.fit = load_retarget(self.path.value)
+    self.anchors = list(self.fit.anchors)
+    self.draw()
+    self.say(f"loaded {self.path.value}")

@@ -24,7 +24,8 @@ STATUSES = ("completed", "estop", "watchdog", "limit", "crashed")
 OUTCOMES = ("no_grasp", "grasped", "crushed", "dropped", "held")
 GRASPED = ("grasped", "crushed", "dropped", "held")
 VECTORS = dict(action=len(FINGERS), cmd=len(ACTUATORS), pos=len(ACTUATORS), current=len(ACTUATORS), force=len(FINGERS))
-OPTIONAL_VECTORS = dict(force_est=len(FINGERS))   # the newton estimate before the protocol's normalisation (`force` is the policy's input)
+# the newton estimate before the protocol's normalisation (`force` is the policy's input)
+OPTIONAL_VECTORS = dict(force_est=len(FINGERS))
 
 # %% ../nbs/05b_rollout_log.ipynb #56a4499a
 def is_success(outcome: str) -> bool: return outcome == "held"
@@ -40,7 +41,8 @@ class RolloutLogWriter:
     "Append one rollout's records to `folder/rollout-NNNN.jsonl.part`; `label()` finalises it atomically."
     def __init__(self, folder, rollout: int, session: str, policy: str, protocol_sha256: str | None = None,
                  fps: float = 30.0, sync_every_s: float = 1.0, key: bytes | None = None, **meta):
-        self.folder = Path(folder); self.folder.mkdir(parents=True, exist_ok=True)
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
         self.path = self.folder / log_name(rollout)
         self.part = self.path.with_name(self.path.name + ".part")
         if self.path.exists() or self.part.exists():
@@ -59,12 +61,15 @@ class RolloutLogWriter:
     def _write(self, rec: dict, seal: bool = False):
         if seal: rec["sha256"] = _seal(self._h, rec, self._key)
         line = (json.dumps(rec, separators=(",", ":"), allow_nan=False) + "\n").encode()
-        self._f.write(line); self._f.flush(); self._h.update(line)
+        self._f.write(line)
+        self._f.flush()
+        self._h.update(line)
         if time.monotonic() - self._last_sync >= self.sync_every_s: self.sync()
 
     def sync(self):
         "Force everything written so far onto the disk."
-        os.fsync(self._f.fileno()); self._last_sync = time.monotonic()
+        os.fsync(self._f.fileno())
+        self._last_sync = time.monotonic()
 
 def _now(): return dt.datetime.now(dt.timezone.utc).isoformat(timespec="milliseconds")
 
@@ -93,7 +98,8 @@ def step(self: RolloutLogWriter, t: float, phase: str, action, cmd, pos, current
         if v.shape != (n,): raise ValueError(f"{k} has {v.size} values, expected {n}")
         rec[k] = _finite(v)
     rec["frame_t"], rec["frame_age"] = [None if x is None else _finite([x])[0] for x in (frame_t, frame_age)]
-    self._write(rec); self.n_steps += 1
+    self._write(rec)
+    self.n_steps += 1
 
 @patch
 def end(self: RolloutLogWriter, status: str = "completed", note: str = "", **extra):
@@ -101,7 +107,8 @@ def end(self: RolloutLogWriter, status: str = "completed", note: str = "", **ext
     if status not in STATUSES: raise ValueError(f"status {status!r} is not one of {STATUSES}")
     if self.state != "running": raise RuntimeError(f"{self.part}: end() was already called")
     self._write(dict(kind="end", status=status, note=str(note), n_steps=self.n_steps, **extra), seal=True)
-    self.sync(); self.state = "ended"
+    self.sync()
+    self.state = "ended"
 
 @patch
 def label(self: RolloutLogWriter, outcome: str, note: str = "") -> Path:
@@ -110,15 +117,19 @@ def label(self: RolloutLogWriter, outcome: str, note: str = "") -> Path:
     if self.state == "running": self.end()
     if self.state != "ended": raise RuntimeError(f"{self.path}: the log is already labelled")
     self._write(dict(kind="label", outcome=outcome, note=str(note), labelled_at=_now()), seal=True)
-    self.sync(); self._f.close()
-    os.replace(self.part, self.path); fsync_dir(self.folder)
+    self.sync()
+    self._f.close()
+    os.replace(self.part, self.path)
+    fsync_dir(self.folder)
     self.state = "final"
     return self.path
 
 @patch
 def close(self: RolloutLogWriter):
     "Flush and close without finalising (the log stays `.part`: the analysis will see it as truncated)."
-    if not self._f.closed: self.sync(); self._f.close()
+    if not self._f.closed:
+        self.sync()
+        self._f.close()
 
 # %% ../nbs/05b_rollout_log.ipynb #e48ae5c3
 @dataclass
@@ -186,12 +197,15 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
     if m.group(2): log.problems.append("not finalised (.part): the recording stopped before the label was written")
     h, content, recs, lines = hashlib.sha256(), hashlib.sha256(), [], data.split(b"\n")
     if lines and lines[-1] != b"":
-        log.truncated = True; log.problems.append("last line cut off mid-write")
+        log.truncated = True
+        log.problems.append("last line cut off mid-write")
     for i, raw in enumerate(lines[:-1]):
         try: r = json.loads(raw)
         except ValueError: r = None
         if not isinstance(r, dict):
-            log.truncated = True; log.problems.append(f"line {i+1} is not a JSON object: the file is damaged from there on"); break
+            log.truncated = True
+            log.problems.append(f"line {i+1} is not a JSON object: the file is damaged from there on")
+            break
         kind = r.get("kind")
         if i == 0:
             if kind != "header" or r.get("schema") != SCHEMA:
@@ -205,22 +219,32 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
             if r.get("rollout") != header["rollout"]:
                 log.misfiled = f"its header says rollout {r.get('rollout')!r} but its file name says {header['rollout']}"
         elif kind == "step" and log.end is None:
-            if not _valid_step(r): log.truncated = True; log.problems.append(f"line {i+1}: malformed step record"); break
+            if not _valid_step(r):
+                log.truncated = True
+                log.problems.append(f"line {i+1}: malformed step record")
+                break
             recs.append(r)
             content.update(raw)
         elif kind in ("end", "label"):
-            if seal == SEAL_KEYED and key is None: pass                # cannot be checked without the key: unverified, above
+            # cannot be checked without the key: unverified, above
+            if seal == SEAL_KEYED and key is None: pass
             elif r.get("sha256") != _seal(h, r, key if seal == SEAL_KEYED else None):
-                log.tampered = True; log.problems.append(f"line {i+1}: hash chain broken: the log was edited after it was recorded")
+                log.tampered = True
+                log.problems.append(f"line {i+1}: hash chain broken: the log was edited after it was recorded")
             try: validate(LogEndFile if kind == "end" else LogLabelFile, r, path, "")
             except FileProblem as e:
-                log.truncated = True; log.problems.append(f"line {i+1}: malformed {kind} record ({e.problem}, field {e.field})"); break
+                log.truncated = True
+                log.problems.append(f"line {i+1}: malformed {kind} record ({e.problem}, field {e.field})")
+                break
             setattr(log, kind, r)
         else:
-            log.truncated = True; log.problems.append(f"line {i+1}: unexpected {kind!r} record"); break
+            log.truncated = True
+            log.problems.append(f"line {i+1}: unexpected {kind!r} record")
+            break
         h.update(raw + b"\n")
     if log.end is None and not log.truncated:
-        log.truncated = True; log.problems.append("no end record: the rollout did not finish")
+        log.truncated = True
+        log.problems.append("no end record: the rollout did not finish")
     log.steps, log.content_sha256 = _stack(recs), content.hexdigest()
     return log
 

@@ -37,12 +37,15 @@ def _rel(path, base: Path) -> str: return os.path.relpath(Path(path).resolve(), 
 def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration, reporting_calibration=None,
                       probe_dataset=None) -> Protocol:
     "Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, given a dataset), and freeze the protocol to `path`."
-    path = Path(path); base = path.parent; base.mkdir(parents=True, exist_ok=True)
+    path = Path(path)
+    base = path.parent
+    base.mkdir(parents=True, exist_ok=True)
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
     missing = [k for k in needed if k not in checkpoints]
     if missing: raise ValueError(f"no checkpoint for {missing}: the protocol runs {needed}")
     from gift.policy import vet_checkpoint
-    for k in needed: vet_checkpoint(checkpoints[k])                     # a crafted or random folder is refused here, not at rollout 1
+    # a crafted or random folder is refused here, not at rollout 1
+    for k in needed: vet_checkpoint(checkpoints[k])
     ck = {k: _rel(v, base) for k, v in checkpoints.items() if k in needed}
     named = dict(retarget=_rel(retarget, base), deployment_calibration=_rel(deployment_calibration, base),
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)
@@ -98,15 +101,18 @@ class Rig:
     reset_scene: object = None        # () -> None: the cup back at its mark (the operator, or the emulated world)
     rate_hz: float = 30.0
     lockstep: bool = False            # simulated time: policies compute their chunks synchronously
-    on_step: object = None            # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
+    # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
+    on_step: object = None
 
 def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0) -> Rig:
     "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber."
     nxt = [None]
     def wait(dt):
         now = time.monotonic()
-        if nxt[0] is None or now - nxt[0] > 0.5: nxt[0] = now           # after a pause, restart the grid rather than sprint
-        nxt[0] += dt; time.sleep(max(0.0, nxt[0] - time.monotonic()))
+        # after a pause, restart the grid rather than sprint
+        if nxt[0] is None or now - nxt[0] > 0.5: nxt[0] = now
+        nxt[0] += dt
+        time.sleep(max(0.0, nxt[0] - time.monotonic()))
     return Rig(hand, arm, grabber.latest, time.monotonic, wait, None, rate_hz, False)
 
 # %% ../nbs/05_rollouts.ipynb #76a0afcc
@@ -115,7 +121,8 @@ class LiftTrigger:
     def __init__(self, p: Protocol, rate_hz: float = 30.0):
         self.cols, self.dt = [FINGERS.index(f) for f in p.grip_fingers], 1.0 / rate_hz
         self.force_n, self.hold_s, self.timeout_s = p.lift_force_n, p.lift_hold_s, p.lift_timeout_s
-        self.above_s = self.grasp_s = 0.0; self.fired, self.fired_at_s = None, None
+        self.above_s = self.grasp_s = 0.0
+        self.fired, self.fired_at_s = None, None
 
     def update(self, phase: str, force) -> bool:
         "One step: has the lift fired (it stays fired)?"
@@ -136,7 +143,9 @@ class EStop:
     def press(self, reason: str = "e-stop pressed"):
         if not self._e.is_set(): self.reason = reason
         self._e.set()
-    def clear(self): self._e.clear(); self.reason = ""
+    def clear(self):
+        self._e.clear()
+        self.reason = ""
     @property
     def pressed(self) -> bool: return self._e.is_set()
 
@@ -148,21 +157,28 @@ class RolloutVideo:
     def __init__(self, folder, fps: float = 30.0):
         from gift.capture import VideoSegments
         self.folder, self.segments, self.q, self.last, self.frames, self.error = Path(folder), VideoSegments(folder, fps), queue.Queue(), None, 0, None
-        self._thread = threading.Thread(target=self._run, daemon=True, name="rollout-video"); self._thread.start()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="rollout-video")
+        self._thread.start()
 
     def add(self, frame):
-        if frame is not None and frame.index != self.last: self.q.put(np.array(frame.image, copy=True)); self.last = frame.index
+        if frame is not None and frame.index != self.last:
+            self.q.put(np.array(frame.image, copy=True))
+            self.last = frame.index
 
     def _run(self):
         while (img := self.q.get()) is not None:
-            try: self.segments.write(img); self.frames += 1
-            except Exception as e: self.error = f"{type(e).__name__}: {e}"             # the video is a record, never a reason to stop the hand
+            try:
+                self.segments.write(img)
+                self.frames += 1
+            # the video is a record, never a reason to stop the hand
+            except Exception as e: self.error = f"{type(e).__name__}: {e}"
         try: self.segments.close()
         except Exception as e: self.error = self.error or f"{type(e).__name__}: {e}"
 
     def close(self) -> int:
         "Finish encoding; the number of frames kept."
-        self.q.put(None); self._thread.join(timeout=30)
+        self.q.put(None)
+        self._thread.join(timeout=30)
         return self.frames
 
 # %% ../nbs/05_rollouts.ipynb #d9f926d3
@@ -200,18 +216,28 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     from gift.arm import TrajectoryPlayer
     player, lift, dt = TrajectoryPlayer(trajectory), LiftTrigger(p, rig.rate_hz), 1.0 / rig.rate_hz
     hand, arm = rig.hand, rig.arm
-    estimator.reset(); runner.reset()
+    estimator.reset()
+    runner.reset()
     status, note, steps, work, t0 = "completed", "", 0, [], rig.clock()
-    if not rig.lockstep: hand.arm_watchdog()                         # on a simulated clock time stands still while the host computes
+    # on a simulated clock time stands still while the host computes
+    if not rig.lockstep: hand.arm_watchdog()
     try:
         while not player.done:
-            if estop.pressed: status, note = "estop", estop.reason; break
-            if hand.tripped: status, note = ("watchdog" if hand.tripped.startswith("watchdog") else "limit"), hand.tripped; break
+            if estop.pressed:
+                status, note = "estop", estop.reason
+                break
+            if hand.tripped:
+                status, note = ("watchdog" if hand.tripped.startswith("watchdog") else "limit"), hand.tripped
+                break
             w0 = time.perf_counter()
             r = hand.read()
-            force, _ = estimator.update(r.position_deg, r.current_ma)        # the policy's input, by the declared normalisation
-            newtons = estimator.newtons_n                                   # the estimate itself: what the limits and the lift rule judge
-            if hand.check(r, newtons): status, note = "limit", hand.tripped; break
+            # the policy's input, by the declared normalisation
+            force, _ = estimator.update(r.position_deg, r.current_ma)
+            # the estimate itself: what the limits and the lift rule judge
+            newtons = estimator.newtons_n
+            if hand.check(r, newtons):
+                status, note = "limit", hand.tripped
+                break
             frame, age = rig.frames()
             if frame is None: raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
             if video is not None: video.add(frame)
@@ -223,8 +249,11 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
             writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force, frame_t=frame.t - t0, frame_age=age,
                         force_est=newtons)
             if rig.on_step is not None: rig.on_step(force, newtons.copy())
-            steps += 1; work.append(time.perf_counter() - w0)
-            if work[-1] > hand.limits.watchdog_s and not rig.lockstep: status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"; break
+            steps += 1
+            work.append(time.perf_counter() - w0)
+            if work[-1] > hand.limits.watchdog_s and not rig.lockstep:
+                status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"
+                break
             rig.wait(dt)
     except KeyboardInterrupt: status, note = "estop", "interrupted from the keyboard"
     except Exception as e: status, note = "crashed", f"{type(e).__name__}: {e}"
@@ -241,7 +270,8 @@ def release(rig: Rig, trajectory, seconds: float = 2.0) -> str | None:
     "Open the hand and return the arm to the start pose; what failed if the hand did not open (the arm then stays)."
     failed = _open(rig.hand)
     if failed: return failed
-    q0 = np.asarray(rig.arm.pose(), float); n = max(1, int(seconds * rig.rate_hz))
+    q0 = np.asarray(rig.arm.pose(), float)
+    n = max(1, int(seconds * rig.rate_hz))
     for k in range(1, n + 1):
         rig.arm.move(q0 + (trajectory.start - q0) * k / n)
         rig.wait(1.0 / rig.rate_hz)
@@ -252,11 +282,14 @@ def image_shift(ref: np.ndarray, img: np.ndarray, roi=(0.0, 0.25, 0.0, 1.0)) -> 
     h, w = ref.shape[:2]
     sl = (slice(int(roi[0] * h), max(int(roi[0] * h) + 2, int(roi[1] * h))), slice(int(roi[2] * w), max(int(roi[2] * w) + 2, int(roi[3] * w))))
     def grad(a):
-        a = np.asarray(a, float); a = a.mean(2) if a.ndim == 3 else a
-        gy, gx = np.gradient(a[sl]); return np.hypot(gy, gx)
+        a = np.asarray(a, float)
+        a = a.mean(2) if a.ndim == 3 else a
+        gy, gx = np.gradient(a[sl])
+        return np.hypot(gy, gx)
     a, b = grad(ref), grad(img)
     win = np.outer(np.hanning(a.shape[0]), np.hanning(a.shape[1]))
-    R = np.fft.fft2(b * win) * np.conj(np.fft.fft2(a * win)); R /= np.abs(R) + 1e-12
+    R = np.fft.fft2(b * win) * np.conj(np.fft.fft2(a * win))
+    R /= np.abs(R) + 1e-12
     r = np.fft.ifft2(R).real
     i, j = np.unravel_index(int(np.argmax(r)), r.shape)
     return (int(i if i <= r.shape[0] // 2 else i - r.shape[0]), int(j if j <= r.shape[1] // 2 else j - r.shape[1]))
@@ -278,7 +311,8 @@ def run_probe(rig: Rig, trajectory, p: Protocol, before_rollout: int, reference:
     failed = _open(rig.hand)
     if failed: return ProbeResult(before_rollout, dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), None, (0, 0),
                                   False, [failed], reference is None), None
-    q0 = np.asarray(rig.arm.pose(), float); n = max(1, int(settle_s * rig.rate_hz))
+    q0 = np.asarray(rig.arm.pose(), float)
+    n = max(1, int(settle_s * rig.rate_hz))
     for k in range(1, n + 1):
         rig.arm.move(q0 + (trajectory.start - q0) * min(1.0, 1.25 * k / n))
         rig.wait(1.0 / rig.rate_hz)
@@ -301,7 +335,8 @@ class RolloutSession:
         from gift.arm import load_trajectory
         from gift.force import load_force_calibration
         from gift.retarget import load_retarget
-        self.protocol_path = Path(protocol_path); self.p = load_protocol(self.protocol_path)
+        self.protocol_path = Path(protocol_path)
+        self.p = load_protocol(self.protocol_path)
         if self.p.frozen_at is None:
             raise FileProblem(self.protocol_path, "the protocol is not frozen", "register it (gift.rollouts.register_protocol or `gift rollout register`) before the first scored rollout", "frozen_at")
         bad = verify_artefacts(self.p, self.protocol_path)
@@ -311,7 +346,8 @@ class RolloutSession:
         if self.key is None:
             raise FileProblem(key_path(self.protocol_path), "no session key beside the protocol: its logs could not be sealed",
                               "restore protocol.key from where the protocol was registered, or register the protocol again")
-        self.folder = Path(folder); self.folder.mkdir(parents=True, exist_ok=True)
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
         self.rig, self.operator, self.device, self.estop = rig, operator, device, EStop()
         self.retargeter = load_retarget(artefact_path(self.protocol_path, self.p.retarget))
         self.estimator = load_force_calibration(artefact_path(self.protocol_path, self.p.deployment_calibration), rig.rate_hz,
@@ -329,7 +365,8 @@ class RolloutSession:
         self.hash, self.slots, self.folder = protocol_hash(self.p), schedule(self.p), Path(folder)
         self.key = read_session_key(self.protocol_path)                 # None: the logs read as unverified
         if not self.folder.is_dir(): raise FileProblem(self.folder, "no such log folder", "run the session first (gift rollout run)")
-        self.pending = self.paused = self.interrupted = None; self._runners, self.results = {}, []
+        self.pending = self.paused = self.interrupted = None
+        self._runners, self.results = {}, []
         return self.scan()
 
     def __repr__(self):
@@ -407,7 +444,10 @@ def probe(self: RolloutSession) -> ProbeResult:
     ref = np.load(ref_path)["image"] if ref_path.exists() else None
     res, image = run_probe(self.rig, self.trajectory, self.p, self.next_rollout, ref)
     if ref is None and res.passed: np.savez_compressed(ref_path, image=image, pose=self.trajectory.start)
-    with open(self.folder / "probes.jsonl", "a") as f: f.write(json.dumps(asdict(res)) + "\n"); f.flush(); os.fsync(f.fileno())
+    with open(self.folder / "probes.jsonl", "a") as f:
+        f.write(json.dumps(asdict(res)) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
     self.probes.append(asdict(res))
     self.paused = None if res.passed else "probe failed: " + "; ".join(res.reasons)
     return res
@@ -446,7 +486,8 @@ def label(self: RolloutSession, outcome: str, note: str = "") -> RolloutResult:
     if outcome not in OUTCOMES: raise ValueError(f"outcome {outcome!r} is not one of {OUTCOMES}")
     w, res = self.pending
     res.path, res.outcome = w.label(outcome, note), outcome
-    self.pending = None; self.results.append(res)
+    self.pending = None
+    self.results.append(res)
     if res.status != "completed": self.interrupted = f"rollout {res.rollout}: {res.status}: {res.note}"
     failed = "; ".join(res.unsafe) if res.unsafe else (release(self.rig, self.trajectory) if res.status == "completed" else None)
     if failed: self.interrupted = f"rollout {res.rollout}: {failed}"
@@ -459,7 +500,9 @@ def resume(self: RolloutSession, note: str = "") -> RolloutSession:
     if self.interrupted or self.rig.hand.tripped or self.estop.pressed:
         failed = release(self.rig, self.trajectory)
         if failed: raise SessionError(f"{failed}. Open it by hand (power off the servos), then resume")
-        self.estop.clear(); self.rig.hand.reset_trip(); self.interrupted = None
+        self.estop.clear()
+        self.rig.hand.reset_trip()
+        self.interrupted = None
     if self.paused:
         res = self.probe()
         if not res.passed: raise SessionError(f"the probe still fails: {'; '.join(res.reasons)}")
@@ -467,8 +510,10 @@ def resume(self: RolloutSession, note: str = "") -> RolloutSession:
 
 @patch
 def close(self: RolloutSession):
-    if self.pending:                                                  # never labelled: the log stays .part (excluded as truncated)
-        self.pending[0].close(); self.pending = None
+    # never labelled: the log stays .part (excluded as truncated)
+    if self.pending:
+        self.pending[0].close()
+        self.pending = None
     for r in self._runners.values(): r.close()
 
 # %% ../nbs/05_rollouts.ipynb #7c3d75cb
@@ -483,9 +528,13 @@ def tallies(self: RolloutSession) -> dict:
         t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0))
         t["run"] += 1
         why = exclusion_reason(log, self.p)
-        if why: t["excluded"] += 1; excluded.append(dict(rollout=log.rollout, policy=log.policy, reason=why))
+        if why:
+            t["excluded"] += 1
+            excluded.append(dict(rollout=log.rollout, policy=log.policy, reason=why))
         else:
-            t["completed"] += 1; t["held"] += is_success(log.outcome); t["grasped"] += is_grasp(log.outcome)
+            t["completed"] += 1
+            t["held"] += is_success(log.outcome)
+            t["grasped"] += is_grasp(log.outcome)
     return dict(policies=out, excluded=excluded, next_rollout=self.next_rollout, next_slot=asdict(self.next_slot) if self.next_slot else None,
                 slots_done=self.n_done, slots=len(self.slots), paused=self.paused, interrupted=self.interrupted)
 
@@ -498,16 +547,21 @@ def run_protocol(session: RolloutSession, labeller, count: int | None = None, on
         slot = session.next_slot
         r = session.run_next()
         if isinstance(r, ProbeResult):
-            say(f"probe before rollout {r.before_rollout} FAILED: {'; '.join(r.reasons)}. The session is paused."); break
+            say(f"probe before rollout {r.before_rollout} FAILED: {'; '.join(r.reasons)}. The session is paused.")
+            break
         outcome, note = labeller(r)
-        session.label(outcome, note); out.append(r)
+        session.label(outcome, note)
+        out.append(r)
         say(f"rollout {r.rollout} (slot {slot.slot}/{len(session.slots)}, {slot.session}, {r.policy}): {r.status}, lift {r.lift}, {outcome}"
             + (f" ({note})" if note else ""))
         streak = streak + 1 if r.status != "completed" else 0
         if r.status != "completed":
             if streak >= max_interruptions:
-                say(f"slot {slot.slot} was interrupted {streak} times in a row ({r.note}): stopping. This is not bad luck: find the cause before resuming."); break
-            if not on_interrupt(r): say(f"stopped after the interruption: {r.note}. Make the rig safe and run again to resume."); break
+                say(f"slot {slot.slot} was interrupted {streak} times in a row ({r.note}): stopping. This is not bad luck: find the cause before resuming.")
+                break
+            if not on_interrupt(r):
+                say(f"stopped after the interruption: {r.note}. Make the rig safe and run again to resume.")
+                break
             session.resume()
     return out
 
@@ -564,8 +618,10 @@ def run(self: RolloutPanel):
             else: self.say(f"rollout {self.last.rollout} {self.last.status}" + (f" ({self.last.note})" if self.last.note else "") + ": label it", ok=self.last.status == "completed")
         except Exception as e: self.say(str(e), ok=False)
         self.refresh()
-    self.run_btn.disabled = True; self.say("running ...")
-    self.thread = threading.Thread(target=work, daemon=True, name="rollout"); self.thread.start()
+    self.run_btn.disabled = True
+    self.say("running ...")
+    self.thread = threading.Thread(target=work, daemon=True, name="rollout")
+    self.thread.start()
 
 @patch
 def wait(self: RolloutPanel, timeout: float | None = None):
@@ -583,8 +639,11 @@ def save_label(self: RolloutPanel):
 @patch
 def probe(self: RolloutPanel):
     r = self.s.probe()
-    self.say("probe passed" if r.passed else "probe failed: " + "; ".join(r.reasons), ok=r.passed); self.refresh()
+    self.say("probe passed" if r.passed else "probe failed: " + "; ".join(r.reasons), ok=r.passed)
+    self.refresh()
 
 @patch
 def resume(self: RolloutPanel):
-    self.s.resume(); self.say("resumed"); self.refresh()
+    self.s.resume()
+    self.say("resumed")
+    self.refresh()

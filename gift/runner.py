@@ -22,9 +22,11 @@ class PolicyRunner:
         trained, chunk = self.meta["config"]["n_action_steps"], self.meta["config"]["chunk_size"]
         if n_action_steps is not None and not 1 <= n_action_steps <= chunk:
             raise ValueError(f"n_action_steps {n_action_steps} is outside 1..{chunk} (the policy's chunk size)")
-        self.n = n_action_steps or trained                               # actions served from a chunk before the next observation is read
+        # actions served from a chunk before the next observation is read
+        self.n = n_action_steps or trained
         self.rate, self.margin, self.synchronous = rate_hz, refill_margin, synchronous
-        self.image_shape = tuple(self.policy.config.input_features["observation.images.head"].shape)   # (C, H, W) it was trained on
+        # (C, H, W) it was trained on
+        self.image_shape = tuple(self.policy.config.input_features["observation.images.head"].shape)
         self.pool = ThreadPoolExecutor(1, thread_name_prefix="policy-refill")
         self.reset()
 
@@ -54,28 +56,38 @@ from fastcore.basics import patch
 @patch
 def step(self: PolicyRunner, image, force_n=None) -> np.ndarray:
     obs = self.observation(image, force_n)
-    if self.chunk is None:                                              # the first chunk of a rollout: computed before the loop's clock starts
+    # the first chunk of a rollout: computed before the loop's clock starts
+    if self.chunk is None:
         self._predict_now(obs)
         if self.margin is None: self.margin = int(math.ceil(2 * self.infer_ms[-1] / 1000 * self.rate)) + 2
-    if self.synchronous and self.k >= len(self.chunk): self._predict_now(obs)   # lockstep: the next chunk from this step's observation
+    # lockstep: the next chunk from this step's observation
+    if self.synchronous and self.k >= len(self.chunk): self._predict_now(obs)
     if self.pending is not None and self.pending.done(): self._swap()
     left = len(self.chunk) - self.k
     if not self.synchronous and self.pending is None and left <= self.margin: self.pending = self.pool.submit(self._predict, obs, self.t)
     if left <= 0:
-        t = time.perf_counter(); self.pending.result(); self.missed += 1; self.waits_ms.append((time.perf_counter() - t) * 1000); self._swap()
+        t = time.perf_counter()
+        self.pending.result()
+        self.missed += 1
+        self.waits_ms.append((time.perf_counter() - t) * 1000)
+        self._swap()
         if self.k >= len(self.chunk): self._predict_now(obs)           # it came too late to serve any step: predict now
-    a = self.chunk[self.k]; self.k += 1; self.t += 1
+    a = self.chunk[self.k]
+    self.k += 1
+    self.t += 1
     self.last_flex = a.astype(np.float32)
     return a
 
 @patch
 def _predict_now(self: PolicyRunner, obs):
     "A new chunk from this step's observation, served from its first action (the caller waits for it)."
-    _, self.chunk = self._predict(obs, self.t); self.k = 0
+    _, self.chunk = self._predict(obs, self.t)
+    self.k = 0
 
 @patch
 def _swap(self: PolicyRunner):
-    t0, chunk = self.pending.result(); self.pending = None
+    t0, chunk = self.pending.result()
+    self.pending = None
     skip = self.t - t0
     if skip < len(chunk): self.chunk, self.k = chunk, skip
 

@@ -76,7 +76,8 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
             w.step(t, phase, [min(1, g / 3)] * 5, [0] * 7, [0] * 7, [40 * g] * 7, f, frame_t=t - frame_age, frame_age=frame_age)
             t += 1 / fps
     if finalise: return w.label(outcome)
-    w.close(); return w.part
+    w.close()
+    return w.part
 
 # %% ../nbs/06_stats.ipynb #8838e53b
 ROW_COLUMNS = ["rollout", "session", "policy", "outcome", "hold_median_n", "peak_n", "peak_censored", "status", "excluded", "source"]
@@ -152,7 +153,8 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
         ceiling = ceiling_fractions(log, p)
         if reporting is not None and log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all():
             log.steps["force"] = reporting_forces(log, reporting)
-        elif "force_est" in log.steps: log.steps["force"] = log.steps["force_est"]   # the estimate in N, not the policy's normalised input
+        # the estimate in N, not the policy's normalised input
+        elif "force_est" in log.steps: log.steps["force"] = log.steps["force_est"]
         row = summarise_log(log, p, ceiling, count_unverified)
         rows.append(row | dict(excluded=row["excluded"] or order.get(log.rollout)))
     return pd.DataFrame(rows).sort_values("rollout", ignore_index=True)
@@ -168,7 +170,8 @@ def _num(v, path, line, col, fix):
     return x
 
 EXCLUSION_RULES = ("truncated log", "log edited after recording", "misfiled", "unverified", "interrupted", "unlabelled",
-                   "stale frames", "out of run order")   # the declared rules (exclusion_reason); a CSV may name only these
+                   # the declared rules (exclusion_reason); a CSV may name only these
+                   "stale frames", "out of run order")
 
 def _csv_excluded(v: str, path, line) -> str | None:
     v = (v or "").strip()
@@ -351,7 +354,8 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
         if r.slot is None or pd.isna(r.slot): continue
         k = int(r.slot)
         if not 1 <= k <= len(slots) or slots[k - 1].policy != r.policy:
-            out.append(dict(rollout=int(r.rollout), slot=k, problem=f"policy {r.policy!r} is not the schedule's for slot {k}")); continue
+            out.append(dict(rollout=int(r.rollout), slot=k, problem=f"policy {r.policy!r} is not the schedule's for slot {k}"))
+            continue
         if r.excluded is not None: continue
         if k in done: out.append(dict(rollout=int(r.rollout), slot=k, problem=f"slot {k} already completed by rollout {done[k]} (an extension)"))
         elif k != len(done) + 1: out.append(dict(rollout=int(r.rollout), slot=k, problem=f"slot {k} completed before slot {len(done) + 1} (out of order)"))

@@ -36,7 +36,8 @@ class GiftAeroSO101(Robot):
         self.config, self.limits = config, limits or SafetyLimits()
         self.cameras = make_cameras_from_configs(config.cameras)
         self.hand = self.arm = self.estimator = self.retargeter = None
-        self.arm_goal, self.reading, self.sent = None, None, None      # the arm's held goal, the last hand reading, the last command
+        # the arm's held goal, the last hand reading, the last command
+        self.arm_goal, self.reading, self.sent = None, None, None
 
     @property
     def retarget_path(self) -> Path: return Path(self.config.retarget_path or self.calibration_dir / f"{self.id}.retarget.json")
@@ -80,7 +81,8 @@ def calibrate_force_at_terminal(hand, retargeter, path, ask=input, say=print, st
     bl = fit_baseline(sweep, rate_hz=rate_hz)
     ask("Step 2 of 2: put the digital scale under the fingertips (tared), then press ENTER ")
     scale, rows, touched = TypedScale(ask, say), [], None
-    for k, x in enumerate(np.arange(start, 1.0 + 1e-9, step)):         # close in small steps; stop `after_contact` steps past the first touch
+    # close in small steps; stop `after_contact` steps past the first touch
+    for k, x in enumerate(np.arange(start, 1.0 + 1e-9, step)):
         rows += contact_log(hand, retargeter, scale, flex_steps=[x], rate_hz=rate_hz, advance=advance)
         if touched is None and max(rows[-1]["scale_n"]) >= 0.1: touched = k
         if touched is not None and k - touched >= after_contact: break
@@ -123,7 +125,9 @@ def calibrate(self: GiftAeroSO101) -> None:
         raise FileNotFoundError(f"{self}: no retargeting fit at {self.retarget_path}. Fix: fit it with the glove in 02_retarget_fit "
                                 "(its anchors are glove poses, so the robot cannot make it alone), then calibrate again")
     watched = self.hand._watchdog is not None
-    self.hand.disarm_watchdog(); self.hand.reset_trip()                 # the prompts pause the commands: no watchdog meanwhile
+    # the prompts pause the commands: no watchdog meanwhile
+    self.hand.disarm_watchdog()
+    self.hand.reset_trip()
     try: calibrate_force_at_terminal(self.hand, load_retarget(self.retarget_path), self.force_path, rate_hz=self.config.control_hz)
     finally:
         if watched: self.hand.arm_watchdog()
@@ -144,7 +148,8 @@ def connect(self: GiftAeroSO101, calibrate: bool = True) -> None:
         else: log.warning(f"{self} is connected but not calibrated: {self.retarget_path} or {self.force_path} is missing")
         self.configure()
     except BaseException:
-        self._close_devices(); raise
+        self._close_devices()
+        raise
     log.info(f"{self} connected")
 
 @patch
@@ -165,7 +170,9 @@ def move_arm(self: GiftAeroSO101, goal, rate_hz: float = 30.0):
     n = max(1, int(np.abs(goal - q0).max() / self.config.arm_speed_deg_s * rate_hz))
     hold = self.hand.read().position_deg
     for k in range(1, n + 1):
-        t = time.monotonic(); self.arm.move(q0 + (goal - q0) * k / n); self.hand.command(hold)
+        t = time.monotonic()
+        self.arm.move(q0 + (goal - q0) * k / n)
+        self.hand.command(hold)
         time.sleep(max(0.0, 1 / rate_hz - (time.monotonic() - t)))
     self.arm_goal = goal
 
@@ -187,13 +194,15 @@ def _close_devices(self: GiftAeroSO101):
 def disconnect(self: GiftAeroSO101) -> None:
     "Open the hand, release the arm's torque, close the cameras."
     if self.hand is None and self.arm is None: raise DeviceNotConnectedError(f"{self} is not connected")
-    self._close_devices(); log.info(f"{self} disconnected")
+    self._close_devices()
+    log.info(f"{self} disconnected")
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #65b26bc0
 @patch
 def get_observation(self: GiftAeroSO101) -> dict:
     if not self.is_connected: raise DeviceNotConnectedError(f"{self} is not connected")
-    if self.estimator is None: self._load_adapters()                   # says which calibration is missing, and how to make it
+    # says which calibration is missing, and how to make it
+    if self.estimator is None: self._load_adapters()
     r = self.reading = self.hand.read()
     force, _ = self.estimator.update(r.position_deg, r.current_ma)
     self.hand.check(r, force)
@@ -218,7 +227,8 @@ def send_action(self: GiftAeroSO101, action: dict) -> dict:
     if not self.is_connected: raise DeviceNotConnectedError(f"{self} is not connected")
     if self.retargeter is None: self._load_adapters()
     if self.hand.tripped and self.hand.tripped.startswith("watchdog"):
-        log.warning(f"{self}: {self.hand.tripped}; actions are flowing again, re-arming"); self.hand.reset_trip()
+        log.warning(f"{self}: {self.hand.tripped}; actions are flowing again, re-arming")
+        self.hand.reset_trip()
     cmd = self._targets(action)
     if self.config.max_relative_target_deg is not None and self.reading is not None:
         cap = float(self.config.max_relative_target_deg)
@@ -232,7 +242,8 @@ def send_action(self: GiftAeroSO101, action: dict) -> dict:
 @patch
 def reset(self: GiftAeroSO101):
     "After a limit trip: once the cause is gone, allow commands again."
-    self.hand.reset_trip(); self.estimator.reset()
+    self.hand.reset_trip()
+    self.estimator.reset()
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #77b59a08
 def seal(cls, base):

@@ -82,7 +82,8 @@ def _save_calibration(self: GiftGlove, fpath=None): self.glove_cal.save(fpath or
 def calibrate(self: GiftGlove) -> None:
     if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected: connect(calibrate=False) first")
     self.glove_cal = calibrate_glove_at_terminal(self.driver)
-    self._save_calibration(); print("Calibration saved to", self.calibration_file)
+    self._save_calibration()
+    print("Calibration saved to", self.calibration_file)
 
 @patch
 def configure(self: GiftGlove) -> None:
@@ -98,14 +99,17 @@ def connect(self: GiftGlove, calibrate: bool = True) -> None:
         else: log.warning(f"{self} is connected but not calibrated: no {self.calibration_file}")
         self.configure()
     except BaseException:
-        self.driver.close(); self.driver = None; raise
+        self.driver.close()
+        self.driver = None
+        raise
     self.last, self.last_t = None, time.monotonic()
     log.info(f"{self} connected")
 
 @patch
 def disconnect(self: GiftGlove) -> None:
     if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
-    self.driver.close(); self.driver = None
+    self.driver.close()
+    self.driver = None
 
 # %% ../../nbs/19c_lerobot_glove.ipynb #ed97d8d2
 @patch
@@ -115,14 +119,17 @@ def get_action(self: GiftGlove) -> dict:
         raise FileNotFoundError(f"{self}: no glove calibration at {self.calibration_file}. Fix: calibrate the glove "
                                 "(00_glove_calibration, or lerobot-calibrate --teleop.type=gift_glove), or pass --teleop.calibration_path")
     s, deadline = self.driver.read(), time.monotonic() + self.config.stale_s
-    while self.last is None and not len(s) and time.monotonic() < deadline:   # just connected: wait for the first sample
-        time.sleep(0.002); s = self.driver.read()
+    # just connected: wait for the first sample
+    while self.last is None and not len(s) and time.monotonic() < deadline:
+        time.sleep(0.002)
+        s = self.driver.read()
     now = time.monotonic()
     if len(s):
         a = calibrated_arrays(self.glove_cal, s.adc[-1:], s.imu_deg[-1:])
         v = np.r_[a["flex"][0], a["force"][0], a["imu"][0]]
         self.last, self.last_t = dict(zip(ACTION_NAMES + FORCE_NAMES + IMU_NAMES, map(float, v))), float(s.t_rx[-1])
-    if now - self.last_t > self.config.stale_s:                      # when the newest sample arrived, not when it was read
+    # when the newest sample arrived, not when it was read
+    if now - self.last_t > self.config.stale_s:
         raise GloveError(f"{self.config.port}: no glove sample for {now - self.last_t:.2f} s. Fix: check the glove's USB cable and power "
                          "(the driver reconnects by itself when it comes back)")
     return dict(self.last)

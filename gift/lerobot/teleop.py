@@ -28,7 +28,8 @@ class TeleopStep:
 def summary(steps: list, contact_n: float = 0.3) -> dict:
     "Rate, step time, and per finger how the estimate compares with the glove where either saw contact."
     if not steps: return dict(steps=0)
-    t = np.array([s.t for s in steps]); w = np.array([s.work_s for s in steps])
+    t = np.array([s.t for s in steps])
+    w = np.array([s.work_s for s in steps])
     g, e = np.array([s.glove_n for s in steps]), np.array([s.estimate_n for s in steps])
     out = dict(steps=len(steps), seconds=float(t[-1] - t[0]), rate_hz=float((len(t) - 1) / max(t[-1] - t[0], 1e-9)),
                work_ms_p99=float(np.percentile(w * 1000, 99)), fingers={})
@@ -56,7 +57,8 @@ def teleoperate(robot, glove, seconds: float | None = None, rate_hz: float = 50.
                            np.array([obs[n] for n in FORCE_KEYS]), np.array(robot.sent), time.monotonic() - w0)
             steps.append(s)
             if on_step: on_step(s)
-            k += 1; time.sleep(max(0.0, t0 + k / rate_hz - time.monotonic()))
+            k += 1
+            time.sleep(max(0.0, t0 + k / rate_hz - time.monotonic()))
     except BaseException:
         try: robot.hand.open_hand()
         except Exception: pass
@@ -71,7 +73,8 @@ class TeleopPanel(Panel):
         super().__init__()
         self.robot, self.glove, self.rate_hz = robot, glove, rate_hz
         self.start_btn, self.stop_btn = W.Button(description="start", button_style="success"), W.Button(description="stop", button_style="danger")
-        self.start_btn.on_click(lambda _: self.start()); self.stop_btn.on_click(lambda _: self.stop())
+        self.start_btn.on_click(lambda _: self.start())
+        self.stop_btn.on_click(lambda _: self.stop())
         self.glove_bars = [W.FloatProgress(min=0.0, max=max_n, description=f"{f} glove") for f in FINGERS]
         self.est_bars = [W.FloatProgress(min=0.0, max=max_n, description="estimate", bar_style="info") for f in FINGERS]
         self.numbers = W.HTML()
@@ -88,15 +91,18 @@ from fastcore.basics import patch
 @patch
 def start(self: TeleopPanel):
     if self.running: return
-    self._stop.clear(); self.steps, self.error, self._shown = [], None, -1.0   # a new run's clock starts at 0
-    self._thread = threading.Thread(target=self._run, daemon=True, name="teleop"); self._thread.start()
+    self._stop.clear()
+    self.steps, self.error, self._shown = [], None, -1.0   # a new run's clock starts at 0
+    self._thread = threading.Thread(target=self._run, daemon=True, name="teleop")
+    self._thread.start()
     self.say("running: close your hand slowly on the cup and compare the bars")
 
 @patch
 def _run(self: TeleopPanel):
     try: teleoperate(self.robot, self.glove, rate_hz=self.rate_hz, on_step=self._show, stop=self._stop)
     except Exception as e:
-        self.error = e; self.say(f"stopped: {e}", ok=False)
+        self.error = e
+        self.say(f"stopped: {e}", ok=False)
 
 @patch
 def _show(self: TeleopPanel, s: TeleopStep):

@@ -33,7 +33,8 @@ class Servo:
         m = self.mem = bytearray(256)
         m[0], m[1], m[3], m[4], m[5] = 3, 10, 777 & 0xFF, 777 >> 8, sid
         m[7], m[11], m[12], m[13], m[14], m[16], m[17] = 250, 4095 & 0xFF, 4095 >> 8, 70, 140, 1000 & 0xFF, 1000 >> 8
-        m[18], m[21], m[22], m[28], m[30] = 0x10, 32, 32, 244, 1            # phase bit 4 set: LeRobot clears it in configure_motors
+        # phase bit 4 set: LeRobot clears it in configure_motors
+        m[18], m[21], m[22], m[28], m[30] = 0x10, 32, 32, 244, 1
         m[62], m[63] = 120, 32
 
     def u16(self, a): return self.mem[a] | self.mem[a + 1] << 8
@@ -44,9 +45,12 @@ class ArmEmulator:
     "Five STS3215 servos behind a pty, moving `world.arm`."
     def __init__(self, world=None, link_dir=None, ids=(1, 2, 3, 4, 5), seed=0, realtime=True, dt=0.002):
         self.world = world or World()
-        self.lock = getattr(self.world, "lock", None) or threading.RLock(); self.world.lock = self.lock
-        self.servos = {i: Servo(i) for i in ids}; self.index = {i: k for k, i in enumerate(ids)}
-        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-arm-")); self.port = str(self.link_dir / "arm")
+        self.lock = getattr(self.world, "lock", None) or threading.RLock()
+        self.world.lock = self.lock
+        self.servos = {i: Servo(i) for i in ids}
+        self.index = {i: k for k, i in enumerate(ids)}
+        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-arm-"))
+        self.port = str(self.link_dir / "arm")
         self.rng, self.muted, self.corrupt_replies, self.late_replies, self.held = np.random.default_rng(seed), set(), 0.0, 0, bytearray()
         self.rx, self.out, self.pending, self.realtime, self.dt = bytearray(), bytearray(), {}, realtime, dt
         self.counts = dict(packets=0, bad_checksums=0, corrupted_replies=0, late_replies=0)
@@ -64,9 +68,12 @@ def _refresh(self: ArmEmulator, sid: int):
     off = _unsm(s.u16(31), 11)
     ticks = int(round(2047.5 + arm.q[k] * TICKS_PER_DEG)) - off
     speed = int(round((arm.goal[k] - arm.q[k] != 0) * np.clip(arm.goal[k] - arm.q[k], -1, 1) * arm.max_speed * TICKS_PER_DEG))
-    s.put16(56, _sm(ticks, 15)); s.put16(58, _sm(speed, 15))
-    load = int(np.clip(abs(arm.goal[k] - arm.q[k]) * 20, 0, 1000)); s.put16(60, _sm(load, 10))
-    s.mem[66] = int(abs(arm.goal[k] - arm.q[k]) > 0.1); s.put16(69, int(40 + load // 4))
+    s.put16(56, _sm(ticks, 15))
+    s.put16(58, _sm(speed, 15))
+    load = int(np.clip(abs(arm.goal[k] - arm.q[k]) * 20, 0, 1000))
+    s.put16(60, _sm(load, 10))
+    s.mem[66] = int(abs(arm.goal[k] - arm.q[k]) > 0.1)
+    s.put16(69, int(40 + load // 4))
 
 @patch
 def _written(self: ArmEmulator, sid: int, addr: int, n: int):
@@ -81,38 +88,55 @@ def _written(self: ArmEmulator, sid: int, addr: int, n: int):
 def _reply(self: ArmEmulator, sid, data=b""):
     if sid in self.muted: return
     p = bytearray(status_packet(sid, data))
-    if self.corrupt_replies and self.rng.random() < self.corrupt_replies: p[-1] ^= 0xFF; self.counts["corrupted_replies"] += 1
+    if self.corrupt_replies and self.rng.random() < self.corrupt_replies:
+        p[-1] ^= 0xFF
+        self.counts["corrupted_replies"] += 1
     self.out += p
 
 @patch
 def _packet(self: ArmEmulator, sid, inst, params):
     self.counts["packets"] += 1
     if inst == INST_SYNC_READ:
-        addr, n = params[0], params[1]; start = len(self.out)
+        addr, n = params[0], params[1]
+        start = len(self.out)
         for i in params[2:]:
-            if i in self.servos: self._refresh(i); self._reply(i, self.servos[i].mem[addr:addr + n])
-        if self.late_replies > 0:                                      # held back: it goes out in front of the next answer
-            self.held += self.out[start:]; del self.out[start:]; self.late_replies -= 1; self.counts["late_replies"] += 1
+            if i in self.servos:
+                self._refresh(i)
+                self._reply(i, self.servos[i].mem[addr:addr + n])
+        # held back: it goes out in front of the next answer
+        if self.late_replies > 0:
+            self.held += self.out[start:]
+            del self.out[start:]
+            self.late_replies -= 1
+            self.counts["late_replies"] += 1
     elif inst == INST_SYNC_WRITE:
         addr, n = params[0], params[1]
         for j in range(2, len(params) - n + 1, n + 1):
             i = params[j]
             if i in self.servos and i not in self.muted:
-                self.servos[i].mem[addr:addr + n] = bytes(params[j + 1:j + 1 + n]); self._written(i, addr, n)
+                self.servos[i].mem[addr:addr + n] = bytes(params[j + 1:j + 1 + n])
+                self._written(i, addr, n)
     elif sid in self.servos:
         s = self.servos[sid]
         if inst == INST_PING: self._reply(sid)
-        elif inst == INST_READ: self._refresh(sid); self._reply(sid, s.mem[params[0]:params[0] + params[1]])
+        elif inst == INST_READ:
+            self._refresh(sid)
+            self._reply(sid, s.mem[params[0]:params[0] + params[1]])
         elif inst in (INST_WRITE, INST_REG_WRITE):
             if sid in self.muted: return
-            if inst == INST_WRITE: s.mem[params[0]:params[0] + len(params) - 1] = bytes(params[1:]); self._written(sid, params[0], len(params) - 1)
+            if inst == INST_WRITE:
+                s.mem[params[0]:params[0] + len(params) - 1] = bytes(params[1:])
+                self._written(sid, params[0], len(params) - 1)
             else: self.pending[sid] = params
             self._reply(sid)
         elif inst == INST_ACTION and sid in self.pending:
-            p = self.pending.pop(sid); s.mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:]); self._written(sid, p[0], len(p) - 1)
+            p = self.pending.pop(sid)
+            s.mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
+            self._written(sid, p[0], len(p) - 1)
     elif sid == 0xFE and inst == INST_ACTION:
         for i, p in list(self.pending.items()):
-            self.servos[i].mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:]); self._written(i, p[0], len(p) - 1)
+            self.servos[i].mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
+            self._written(i, p[0], len(p) - 1)
         self.pending.clear()
 
 @patch
@@ -120,24 +144,35 @@ def _parse(self: ArmEmulator):
     buf = self.rx
     while True:
         j = buf.find(b"\xff\xff")
-        if j < 0: del buf[:max(0, len(buf) - 1)]; return
+        if j < 0:
+            del buf[:max(0, len(buf) - 1)]
+            return
         if j: del buf[:j]
         if len(buf) < 4: return
-        if buf[2] == 0xFF: del buf[:1]; continue                        # a third 0xFF: the header starts one later
+        if buf[2] == 0xFF:
+            del buf[:1]
+            continue                        # a third 0xFF: the header starts one later
         ln = buf[3]
         if len(buf) < 4 + ln: return
-        pkt = bytes(buf[:4 + ln]); del buf[:4 + ln]
+        pkt = bytes(buf[:4 + ln])
+        del buf[:4 + ln]
         sid, inst, params, chk = pkt[2], pkt[4], pkt[5:-1], pkt[-1]
-        if (~sum(pkt[2:-1]) & 0xFF) != chk: self.counts["bad_checksums"] += 1; continue
-        if self.held: self.out += self.held; self.held.clear()
+        if (~sum(pkt[2:-1]) & 0xFF) != chk:
+            self.counts["bad_checksums"] += 1
+            continue
+        if self.held:
+            self.out += self.held
+            self.held.clear()
         self._packet(sid, inst, params)
 
 # %% ../../nbs/16a_arm_emulator.ipynb #839c6d9d
 @patch
 def start(self: ArmEmulator):
     self._fd, self._slave = open_pty_link(self.port)
-    sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))       # answer within the bus timeout while the host spins
-    self._thread = threading.Thread(target=self._run, daemon=True, name="arm-emulator"); self._thread.start()
+    # answer within the bus timeout while the host spins
+    sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
+    self._thread = threading.Thread(target=self._run, daemon=True, name="arm-emulator")
+    self._thread.start()
     return self
 
 @patch
@@ -152,7 +187,9 @@ def _run(self: ArmEmulator):
             self._service(fd)
             if self.realtime:
                 now = time.monotonic()
-                while now - last >= self.dt: self.world.step(self.dt); last += self.dt
+                while now - last >= self.dt:
+                    self.world.step(self.dt)
+                    last += self.dt
 
 @patch
 def _service(self: ArmEmulator, fd):
@@ -162,7 +199,9 @@ def _service(self: ArmEmulator, fd):
     except (BlockingIOError, OSError): pass
     self._parse()
     if self.out:
-        try: k = os.write(fd, self.out); del self.out[:k]
+        try:
+            k = os.write(fd, self.out)
+            del self.out[:k]
         except (BlockingIOError, OSError): pass
 
 @patch
@@ -181,4 +220,5 @@ def mute(self: ArmEmulator, sid: int, muted: bool = True):
 def close(self: ArmEmulator):
     self._stop.set()
     if self._thread: self._thread.join(timeout=2)
-    close_pty_link(self.port, self._fd, getattr(self, "_slave", None)); self._fd = None
+    close_pty_link(self.port, self._fd, getattr(self, "_slave", None))
+    self._fd = None

@@ -36,8 +36,10 @@ def _fiducial(img, r0, c0, n):
 
 def render_scene(s: Scene, size=(96, 128), rng=None) -> np.ndarray:
     "Draw the scene as an RGB uint8 image."
-    h, w = size; k = h / 96
-    img = np.empty((h, w, 3), np.float32); img[:] = (150, 140, 120)                       # wall
+    h, w = size
+    k = h / 96
+    img = np.empty((h, w, 3), np.float32)
+    img[:] = (150, 140, 120)                       # wall
     img[int(60 * k):] = (110, 90, 70)                                                       # table
     n = max(2, int(5 * k))
     for c0 in (int(22 * k), w - int(22 * k) - 2 * n): _fiducial(img, int(4 * k), c0, n)
@@ -46,13 +48,16 @@ def render_scene(s: Scene, size=(96, 128), rng=None) -> np.ndarray:
     if s.cup_state == "dropped": cy = 60 * k
     squash = 0.6 if s.cup_state == "crushed" else 1.0
     img[int(cy - ch):int(cy), int(cx - cw * squash):int(cx + cw * squash)] = (235, 235, 240)   # the cup
-    hy = (36 - 30 * max(0.0, s.hand_height) - 20 * max(0.0, -s.hand_height)) * k                  # above the cup, or lifted
-    img[max(0, int(hy - 10 * k)):max(0, int(hy)), int(w / 2 - 16 * k):int(w / 2 + 16 * k)] = (60, 70, 90)   # back of the hand
+    # above the cup, or lifted
+    hy = (36 - 30 * max(0.0, s.hand_height) - 20 * max(0.0, -s.hand_height)) * k
+    # back of the hand
+    img[max(0, int(hy - 10 * k)):max(0, int(hy)), int(w / 2 - 16 * k):int(w / 2 + 16 * k)] = (60, 70, 90)
     for i, c in enumerate(np.clip(s.closure, 0, 1)):
         x0 = w / 2 + (-12 + 6 * i) * k
         length, bend = 16 * k, 0.2 + 1.2 * c
         for t in np.linspace(0, 1, 8):
-            y = hy + t * length * np.cos(bend * t); x = x0 + (1 if i else -1) * t * length * 0.5 * np.sin(bend * t)
+            y = hy + t * length * np.cos(bend * t)
+            x = x0 + (1 if i else -1) * t * length * 0.5 * np.sin(bend * t)
             _disc(img, y, x, 1.6 * k, (70, 80, 100))
     if s.led: img[LED_ROI] = (255, 40, 40)
     img *= s.lighting
@@ -71,7 +76,8 @@ class SimCamera:
     def _render(self, t):
         img = render_scene(self.scene_fn(), self.size, self.rng)
         if any(self.offset_px): img = np.roll(img, self.offset_px, axis=(0, 1))
-        f = Frame(img, t, self.index); self.index += 1
+        f = Frame(img, t, self.index)
+        self.index += 1
         return f
 
     def frames_until(self, t: float) -> list[Frame]:
@@ -95,8 +101,10 @@ class FrameServer:
     def __init__(self, read_frame, name: str = "head", port: int = 0, fps: float = 30.0, quality: int = 90):
         import zmq
         self.read_frame, self.name, self.fps, self.quality = read_frame, name, fps, quality
-        self.ctx = zmq.Context(); self.sock = self.ctx.socket(zmq.PUB)
-        self.sock.setsockopt(zmq.SNDHWM, 20); self.sock.setsockopt(zmq.LINGER, 0)
+        self.ctx = zmq.Context()
+        self.sock = self.ctx.socket(zmq.PUB)
+        self.sock.setsockopt(zmq.SNDHWM, 20)
+        self.sock.setsockopt(zmq.LINGER, 0)
         if port: self.sock.bind(f"tcp://127.0.0.1:{port}")
         self.port = port or self.sock.bind_to_random_port("tcp://127.0.0.1")
         self.sent, self._stop, self._thread = 0, threading.Event(), None
@@ -111,7 +119,8 @@ class FrameServer:
         return json.dumps({"timestamps": {self.name: t}, "images": {self.name: base64.b64encode(buf).decode()}})
 
     def start(self):
-        self._thread = threading.Thread(target=self._run, daemon=True, name="frame-server"); self._thread.start()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="frame-server")
+        self._thread.start()
         return self
 
     def _run(self):
@@ -119,12 +128,16 @@ class FrameServer:
         t0 = time.monotonic()
         while not self._stop.is_set():
             img = self.read_frame()
-            try: self.sock.send_string(self.message(img, time.time()), zmq.NOBLOCK); self.sent += 1
-            except zmq.Again: pass                                      # nobody reading fast enough: drop, as the image server does
+            try:
+                self.sock.send_string(self.message(img, time.time()), zmq.NOBLOCK)
+                self.sent += 1
+            # nobody reading fast enough: drop, as the image server does
+            except zmq.Again: pass
             except zmq.ZMQError: return                                 # closed
             self._stop.wait(max(0.0, t0 + (self.sent + 1) / self.fps - time.monotonic()))
 
     def close(self):
         self._stop.set()
         if self._thread: self._thread.join(timeout=2)
-        self.sock.close(); self.ctx.term()
+        self.sock.close()
+        self.ctx.term()

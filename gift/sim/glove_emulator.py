@@ -23,7 +23,9 @@ class PosedHand:
     def __init__(self): self.state = HandState(np.zeros(5), np.zeros(5), np.zeros(3))
     def __call__(self, t): return self.state
     def pose(self, closure): self.state.closure = np.broadcast_to(np.asarray(closure, float), (5,)).copy()
-    def press(self, finger: int, newtons: float): self.state.force_n = self.state.force_n.copy(); self.state.force_n[finger] = newtons
+    def press(self, finger: int, newtons: float):
+        self.state.force_n = self.state.force_n.copy()
+        self.state.force_n[finger] = newtons
     def release(self): self.state.force_n = np.zeros(5)
     def wrist(self, roll=0.0, pitch=0.0, yaw=0.0): self.state.wrist_deg = np.array([roll, pitch, yaw], float)
 
@@ -40,7 +42,8 @@ class GraspCycle:
                                    share=np.array([1.0, 1.0, r.uniform(0.2, 0.4), r.uniform(0.1, 0.25), r.uniform(0.0, 0.1)]))
         return self._cycles[k]
     def __call__(self, t):
-        k, u = divmod(t, self.period); c = self._cycle(int(k))
+        k, u = divmod(t, self.period)
+        c = self._cycle(int(k))
         t_close, t_hold, t_open = 1.0, 1.0 + c["t_close"], self.period - 1.0
         if u < t_close: s = 0.0
         elif u < t_hold: s = (u - t_close) / c["t_close"]
@@ -75,7 +78,8 @@ class FSRModel:
         df = f - self._f_prev
         target = 1.0 if df < -1e-4 else (0.0 if df > 1e-4 else self._mem)
         self._mem += (target - self._mem) * min(1.0, dt / 0.05)
-        self._t_loaded += dt; self._f_prev = f
+        self._t_loaded += dt
+        self._f_prev = f
         creep = 1 + self.creep_per_decade * math.log10(1 + self._t_loaded)
         return self.g_per_n * f ** self.beta * (1 + self.hysteresis * self._mem) * creep
 
@@ -89,7 +93,8 @@ class GloveSensors:
     "The glove's sensor front end, seeded per glove: hand state in, ADC counts and IMU angles out (noise seeded apart, if `noise_seed`)."
     def __init__(self, seed=0, adc_noise=3.0, noise_seed=None):
         r = np.random.default_rng(seed)
-        self.flex_open = r.uniform(1100, 1400, 5); self.flex_fist = r.uniform(2700, 3100, 5)
+        self.flex_open = r.uniform(1100, 1400, 5)
+        self.flex_fist = r.uniform(2700, 3100, 5)
         self.flex_gamma = r.uniform(0.85, 1.0, 5)
         self.fsr = [FSRModel(g_per_n=1e-4 * r.uniform(0.8, 1.25), beta=r.uniform(1.05, 1.15)) for _ in range(5)]
         self.adc_noise, self.rng = adc_noise, np.random.default_rng(seed + 1 if noise_seed is None else noise_seed)
@@ -114,13 +119,20 @@ class GloveFaults:
 def _mangle(frame: bytes, f: GloveFaults, rng, injected: dict) -> bytes:
     out = frame
     if f.corrupt and rng.random() < f.corrupt:
-        b = bytearray(out); b[rng.integers(6, len(b))] ^= 1 << int(rng.integers(8)); out = bytes(b); injected["corrupt"] += 1
+        b = bytearray(out)
+        b[rng.integers(6, len(b))] ^= 1 << int(rng.integers(8))
+        out = bytes(b)
+        injected["corrupt"] += 1
     if f.drop_byte and rng.random() < f.drop_byte:
-        k = int(rng.integers(len(out))); out = out[:k] + out[k + 1:]; injected["drop_byte"] += 1
+        k = int(rng.integers(len(out)))
+        out = out[:k] + out[k + 1:]
+        injected["drop_byte"] += 1
     if f.duplicate and rng.random() < f.duplicate:
-        out = out + out; injected["duplicate"] += 1
+        out = out + out
+        injected["duplicate"] += 1
     if f.garbage and rng.random() < f.garbage:
-        out = rng.integers(0, 256, int(rng.integers(1, 40)), dtype=np.uint8).tobytes() + out; injected["garbage"] += 1
+        out = rng.integers(0, 256, int(rng.integers(1, 40)), dtype=np.uint8).tobytes() + out
+        injected["garbage"] += 1
     return out
 
 # %% ../../nbs/11_glove_emulator.ipynb #a81b34d3
@@ -129,7 +141,8 @@ class GloveEmulator:
     def __init__(self, hand=None, seed=0, rate_hz=500, glove_id="GIFT-EMU-0001", realtime=True, faults: GloveFaults | None = None,
                  link_dir=None, clock_ppm=None, max_outbox=1 << 20, unit_seed=None):
         self.hand = hand if hand is not None else GraspCycle(seed)
-        self.sensors = GloveSensors(seed) if unit_seed is None else GloveSensors(unit_seed, noise_seed=seed + 1)   # which physical glove
+        # which physical glove
+        self.sensors = GloveSensors(seed) if unit_seed is None else GloveSensors(unit_seed, noise_seed=seed + 1)
         self.rng = np.random.default_rng(seed + 2)
         self.rate_hz, self.glove_id, self.realtime = rate_hz, glove_id, realtime
         self._owed = 0.0                                                 # samples due but not yet emitted (a fraction)
@@ -164,21 +177,26 @@ def _sample(self: GloveEmulator) -> bytes:
     t_us = int(round((self.t_sim - self.boot_t) * (1 + self.ppm * 1e-6) * 1e6))
     frame = encode_sample(self.seq, t_us, adc, imu_to_raw(imu_deg), flags)
     self._truth.append((self.seq, self.t_sim, *hand.closure, *hand.force_n, *hand.wrist_deg, flags))
-    self.seq += 1; self.t_sim += dt
+    self.seq += 1
+    self.t_sim += dt
     return frame
 
 @patch
 def _queue(self: GloveEmulator, data: bytes):
-    self._outbox.append(data); self._outbox_bytes += len(data)
+    self._outbox.append(data)
+    self._outbox_bytes += len(data)
     while self._outbox_bytes > self.max_outbox:        # nobody is reading: the glove's USB buffer overflows
-        self._outbox_bytes -= len(self._outbox.popleft()); self.injected["outbox_dropped_frames"] += 1
+        self._outbox_bytes -= len(self._outbox.popleft())
+        self.injected["outbox_dropped_frames"] += 1
 
 @patch
 def advance(self: GloveEmulator, seconds: float) -> int:
     "Emit `seconds` of simulated samples now (lockstep). Returns how many."
     with self._lock:
-        self._owed += seconds * self.rate_hz   # a fraction of a sample carries over: short steps at a low rate still stream
-        n = int(self._owed + 1e-9); self._owed -= n
+        # a fraction of a sample carries over: short steps at a low rate still stream
+        self._owed += seconds * self.rate_hz
+        n = int(self._owed + 1e-9)
+        self._owed -= n
         for _ in range(n):
             self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
     return n
@@ -193,7 +211,8 @@ def start(self: GloveEmulator):
     "Open the port and start the glove. Returns self."
     self._open_pty()
     self._t0 = time.monotonic()
-    self._thread = threading.Thread(target=self._run, name="glove-emulator", daemon=True); self._thread.start()
+    self._thread = threading.Thread(target=self._run, name="glove-emulator", daemon=True)
+    self._thread.start()
     return self
 
 @patch
@@ -205,7 +224,9 @@ def _run(self: GloveEmulator):
                 due = int((time.monotonic() - self._t0) * self.rate_hz) - int(round(self.t_sim * self.rate_hz))
                 for _ in range(max(0, min(due, self.rate_hz))):
                     self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
-        if fd is None: time.sleep(0.005); continue
+        if fd is None:
+            time.sleep(0.005)
+            continue
         want_w = bool(self._outbox) and time.monotonic() >= self._stall_until
         try: r, w, _ = select.select([fd], [fd] if want_w else [], [], 0.002)
         except (OSError, ValueError): continue
@@ -222,7 +243,9 @@ def _flush(self: GloveEmulator, fd):
         except BlockingIOError: return
         except OSError: return
         self._outbox_bytes -= k
-        if k < len(data): self._outbox[0] = data[k:]; return
+        if k < len(data):
+            self._outbox[0] = data[k:]
+            return
         self._outbox.popleft()
 
 # %% ../../nbs/11_glove_emulator.ipynb #f80d86bd
@@ -235,11 +258,14 @@ def _read_commands(self: GloveEmulator, fd):
         cmd, value = decode_command(ftype, payload)
         self.commands.append((self.t_sim, cmd, value))
         if cmd == C_CUE:
-            self.cue_until = self.t_sim + value / 1000; self.cues.append((self.t_sim, value / 1000))
+            self.cue_until = self.t_sim + value / 1000
+            self.cues.append((self.t_sim, value / 1000))
             self._queue(encode_ack(cmd, ACK_OK))
         elif cmd == C_RATE:
             ok = 1 <= (value or 0) <= 1000
-            if ok: self.rate_hz = value; self._t0 = time.monotonic() - self.t_sim
+            if ok:
+                self.rate_hz = value
+                self._t0 = time.monotonic() - self.t_sim
             self._queue(encode_ack(cmd, ACK_OK if ok else ACK_BAD_ARG))
         elif cmd == C_IDENTIFY: self._queue(encode_ident(self.glove_id, (1, 0, 0), self.rate_hz))
         else: self._queue(encode_ack(cmd, ACK_UNKNOWN))
@@ -250,8 +276,11 @@ def unplug(self: GloveEmulator):
     "Pull the USB cable: the port disappears; whatever was in flight is lost."
     with self._lock:
         if self._fd is None: return
-        close_pty_link(self.port, self._fd, self._slave); self._fd = None
-        self._outbox.clear(); self._outbox_bytes = 0; self.injected["unplug"] += 1
+        close_pty_link(self.port, self._fd, self._slave)
+        self._fd = None
+        self._outbox.clear()
+        self._outbox_bytes = 0
+        self.injected["unplug"] += 1
 
 @patch
 def replug(self: GloveEmulator):
@@ -265,13 +294,15 @@ def replug(self: GloveEmulator):
 @patch
 def stall(self: GloveEmulator, seconds: float):
     "Hold all output for `seconds` of wall time (then it arrives in a burst), as a USB hiccup does."
-    self._stall_until = time.monotonic() + seconds; self.injected["stall_s"] += seconds
+    self._stall_until = time.monotonic() + seconds
+    self.injected["stall_s"] += seconds
 
 @patch
 def close(self: GloveEmulator):
     self._stop.set()
     if self._thread: self._thread.join(timeout=2)
-    self.unplug(); self.injected["unplug"] -= 1
+    self.unplug()
+    self.injected["unplug"] -= 1
 
 @patch
 def truth(self: GloveEmulator):
@@ -291,8 +322,11 @@ class VirtualScale:
     def __init__(self, hand: PosedHand, noise_n: float = 0.003, resolution_n: float = 0.01, seed: int = 0):
         self.hand, self.noise, self.res, self.rng, self.finger = hand, noise_n, resolution_n, np.random.default_rng(seed), None
     def press(self, finger: int, newtons: float):
-        self.finger = finger; self.hand.press(finger, newtons)
-    def release(self): self.hand.release(); self.finger = None
+        self.finger = finger
+        self.hand.press(finger, newtons)
+    def release(self):
+        self.hand.release()
+        self.finger = None
     def reading(self) -> float:
         f = 0.0 if self.finger is None else float(self.hand.state.force_n[self.finger])
         return round(max(0.0, f + self.rng.normal(0, self.noise)) / self.res) * self.res

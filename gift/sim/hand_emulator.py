@@ -45,9 +45,11 @@ class HandEmulator:
     "Aero Hand Open firmware v0.1.0 behind a pty, backed by `world.hand`."
     def __init__(self, world: World | None = None, realtime: bool = True, link_dir=None, homing_s: float = 7.0, dt: float = 0.002):
         self.world = world or World()
-        self.lock = getattr(self.world, "lock", None) or threading.RLock(); self.world.lock = self.lock
+        self.lock = getattr(self.world, "lock", None) or threading.RLock()
+        self.world.lock = self.lock
         self.realtime, self.homing_s, self.dt = realtime, homing_s, dt
-        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-hand-")); self.port = str(self.link_dir / "hand")
+        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-hand-"))
+        self.port = str(self.link_dir / "hand")
         self.speed_raw, self.torque_raw = [32766] * 7, [1023] * 7
         self.extend = [e for _, e, _ in RIGHT_HAND_SERVOS]
         self.cache, self._t_cache, self.frozen = telemetry_words(self.world, _rpm), -1.0, set()
@@ -72,21 +74,27 @@ def _handle(self: HandEmulator, msg: bytes):
     self.frames.append(op)
     h = self.world.hand
     if op == CTRL_POS:
-        h.torque_mode = False; h.u_cmd = np.array(w, float) / 65535
+        h.torque_mode = False
+        h.u_cmd = np.array(w, float) / 65535
     elif op == CTRL_TOR:
-        h.torque_mode = True; h.torque_target_ma = np.minimum(np.array(w, float), 1000) * LSB_MA
+        h.torque_mode = True
+        h.torque_target_ma = np.minimum(np.array(w, float), 1000) * LSB_MA
     elif op in (GET_POS, GET_VEL, GET_CURR, GET_TEMP):
         self.out += frame(op, self.cache[op])
     elif op in (SET_SPE, SET_TOR):
         sid, val = w[0], w[1]
-        if sid >= 7: self.out += frame(op, [0xFFFF, 0xFFFF]); return
+        if sid >= 7:
+            self.out += frame(op, [0xFFFF, 0xFFFF])
+            return
         if op == SET_SPE: self.speed_raw[sid] = min(val, 32766)
         else: self.torque_raw[sid] = min(val, 1023)
         self._apply_limits()
         self.out += frame(op, [sid, min(val, 32766 if op == SET_SPE else 1023)])
     elif op == TRIM:
         ch, deg = w[0], struct.unpack("<h", struct.pack("<H", w[1]))[0]
-        if ch > 6: self.unanswered += 1; return                        # the firmware consumes it with no reply
+        if ch > 6:
+            self.unanswered += 1
+            return                        # the firmware consumes it with no reply
         self.extend[ch] = int(np.clip(self.extend[ch] + int(deg * 11.375), 0, 4095))
         self.out += frame(op, [ch, self.extend[ch]])
     elif op == SET_ID:
@@ -100,7 +108,8 @@ def _handle(self: HandEmulator, msg: bytes):
 @patch
 def _home(self: HandEmulator):
     h = self.world.hand
-    h.torque_mode = False; h.u_cmd = np.zeros(7)
+    h.torque_mode = False
+    h.u_cmd = np.zeros(7)
     self._homing_until = (time.monotonic() if self.realtime else self.world.t) + self.homing_s
 
 @patch
@@ -111,7 +120,10 @@ def _homing_step(self: HandEmulator) -> bool:
     else:
         for _ in range(10): self.world.step(self.dt)
         done = self.world.t >= self._homing_until - 1e-9
-    if done: self._homing_until = None; self._t_cache = self.world.t; self.out += frame(HOMING)
+    if done:
+        self._homing_until = None
+        self._t_cache = self.world.t
+        self.out += frame(HOMING)
     return not done
 
 # %% ../../nbs/14_hand_emulator.ipynb #19b752f6
@@ -129,7 +141,8 @@ def advance(self: HandEmulator, seconds: float):
     with self.lock:
         if self._fd is not None: self._service(self._fd)
         for _ in range(max(1, int(round(seconds / self.dt)))):
-            self.world.step(self.dt); self.sync()
+            self.world.step(self.dt)
+            self.sync()
 
 @patch
 def freeze_servo(self: HandEmulator, k: int, frozen: bool = True):
@@ -140,10 +153,13 @@ def freeze_servo(self: HandEmulator, k: int, frozen: bool = True):
 @patch
 def start(self: HandEmulator):
     self._fd, self._slave = open_pty_link(self.port)
-    self._wake_r, self._wake_w = os.pipe(); os.set_blocking(self._wake_r, False)
+    self._wake_r, self._wake_w = os.pipe()
+    os.set_blocking(self._wake_r, False)
     self.boot_text()
-    sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))       # answer inside the SDK's 10 ms timeouts while the host spins
-    self._thread = threading.Thread(target=self._run, name="hand-emulator", daemon=True); self._thread.start()
+    # answer inside the SDK's 10 ms timeouts while the host spins
+    sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
+    self._thread = threading.Thread(target=self._run, name="hand-emulator", daemon=True)
+    self._thread.start()
     return self
 
 @patch
@@ -176,7 +192,8 @@ def _run(self: HandEmulator):
             if self.realtime:
                 now = time.monotonic()
                 while now - last >= self.dt:
-                    self.world.step(self.dt); last += self.dt
+                    self.world.step(self.dt)
+                    last += self.dt
                     if self._homing_until is None: self.sync()
 
 @patch
@@ -189,7 +206,9 @@ def _service(self: HandEmulator, fd):
         msg, self.rx = bytes(self.rx[:16]), self.rx[16:]
         self._handle(msg)
     if self.out:
-        try: k = os.write(fd, self.out); del self.out[:k]
+        try:
+            k = os.write(fd, self.out)
+            del self.out[:k]
         except (BlockingIOError, OSError): pass
 
 @patch

@@ -33,7 +33,8 @@ class Lab:
         self.arm = ArmEmulator(self.world, realtime=False, link_dir=self.dir, seed=seed)
         self.trajectory = load_trajectory()
         self.world.arm.grasp_pose = self.trajectory.grasp_pose.copy()
-        self.world.arm.q = self.trajectory.start.copy(); self.world.arm.goal = self.trajectory.start.copy()
+        self.world.arm.q = self.trajectory.start.copy()
+        self.world.arm.goal = self.trajectory.start.copy()
         self.camera = SimCamera(self.robot_scene, size=camera_size, seed=seed, clock=lambda: self.world.t)
         self._stop, self._thread = threading.Event(), None
 
@@ -50,7 +51,8 @@ from fastcore.basics import patch
 def start(self: Lab):
     for e in (self.glove, self.hand, self.arm): e.start()
     if self.realtime:
-        self._thread = threading.Thread(target=self._run, daemon=True, name="lab-clock"); self._thread.start()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="lab-clock")
+        self._thread.start()
     return self
 
 @patch
@@ -60,7 +62,8 @@ def advance(self: Lab, seconds: float):
         for e in (self.hand, self.arm):
             if e._fd is not None: e._service(e._fd)
         for _ in range(max(1, int(round(seconds / self.dt)))):
-            self.world.step(self.dt); self.hand.sync()
+            self.world.step(self.dt)
+            self.hand.sync()
     self.glove.advance(seconds)
 
 @patch
@@ -68,7 +71,9 @@ def _run(self: Lab):
     last = time.monotonic()
     while not self._stop.wait(self.dt):
         now = time.monotonic()
-        if now - last >= self.dt: self.advance(now - last); last = now
+        if now - last >= self.dt:
+            self.advance(now - last)
+            last = now
 
 @patch
 def close(self: Lab):
@@ -79,8 +84,10 @@ def close(self: Lab):
 # %% ../../nbs/18_lab.ipynb #2159a32a
 @patch
 def robot_scene(self: Lab) -> Scene:
-    w = self.world; u = w.hand.u
-    rel = float(w.arm.q[3] - w.arm.grasp_pose[3])                      # wrist flex: negative = still approaching, positive = lifted
+    w = self.world
+    u = w.hand.u
+    # wrist flex: negative = still approaching, positive = lifted
+    rel = float(w.arm.q[3] - w.arm.grasp_pose[3])
     height = -rel / 40.0 if rel < 0 else -rel / 20.0
     cup = w.cup
     shift = 0.0 if cup is None else float((cup.contact_u[3] - w.p.contact_u_nominal[3]) / 0.1)
@@ -112,7 +119,8 @@ class TruthLog:
     def save(self, rollout: int) -> Path:
         "Write the steps since the last save as `rollout-NNNN.npz` (t, input, estimate, true: per step, 5 fingers each)."
         self.folder.mkdir(parents=True, exist_ok=True)
-        a = np.array(self.rows).reshape(-1, 16); self.rows = []
+        a = np.array(self.rows).reshape(-1, 16)
+        self.rows = []
         q = self.folder / f"rollout-{rollout:04d}.npz"
         np.savez_compressed(q, t=a[:, 0], input=a[:, 1:6], estimate=a[:, 6:11], true=a[:, 11:16])
         return q

@@ -29,14 +29,18 @@ __all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'lockstep_glove', '
 # %% ../../nbs/18a_operator.ipynb #438cc586
 def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator", levels=LEVELS_N) -> GloveCalibration:
     "Run the whole calibration procedure against an emulated glove: the posed hand and the virtual scale stand in for the person."
-    hand.release(); hand.wrist(0, 0, 0)
-    def press(i, lv): scale.press(i, lv); return scale.reading()
+    hand.release()
+    hand.wrist(0, 0, 0)
+    def press(i, lv):
+        scale.press(i, lv)
+        return scale.reading()
     return run_calibration(driver, lambda name: hand.pose({"open": 0.0, "fist": 1.0, "neutral": 0.6}[name]), press,
                            lambda i: scale.release(), user, levels, advance)
 
 def calibrate_glove_emulated(path, seed: int = 0) -> Path:
     "Calibrate a fresh emulated glove of `seed` in lockstep and save it to `path` (the glove every emulated capture of that seed uses)."
-    hand = PosedHand(); e = GloveEmulator(hand=hand, seed=seed, realtime=False).start()
+    hand = PosedHand()
+    e = GloveEmulator(hand=hand, seed=seed, realtime=False).start()
     try:
         with GloveDriver(e.port) as g: return calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(path)
     finally: e.close()
@@ -67,15 +71,19 @@ def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_pa
     "Record one emulated demonstration session into `folder`; returns the folder. `seed`: the session (person, cup, noise); `glove_seed`: the glove unit."
     p = params or WorldParams(seed=seed)
     demo = HumanDemonstrator(p, np.random.default_rng(seed), target_n=target_n, reach_s=1.0)
-    emu = GloveEmulator(hand=demo, seed=seed, unit_seed=glove_seed, realtime=False).start()   # the glove calibrate_glove_emulated(seed=glove_seed) calibrated
+    # the glove calibrate_glove_emulated(seed=glove_seed) calibrated
+    emu = GloveEmulator(hand=demo, seed=seed, unit_seed=glove_seed, realtime=False).start()
     drv = GloveDriver(emu.port, clock=lambda: emu.t_sim).connect()
     cam = SimCamera(human_scene_fn(demo, emu), size=camera_size, seed=seed)
     try:
         cs = CaptureSession(folder, drv, lambda: cam.frames_until(emu.t_sim), calibration_path, operator="emulated",
                             clock=lambda: emu.t_sim, advance=lockstep_glove(emu, drv))
-        cs.start(); cs.record(seconds); return cs.stop(end_cue=end_cue)
+        cs.start()
+        cs.record(seconds)
+        return cs.stop(end_cue=end_cue)
     finally:
-        drv.close(); emu.close()
+        drv.close()
+        emu.close()
 
 # %% ../../nbs/18a_operator.ipynb #53782a09
 def operator_anchors(dataset_root, params=None) -> list:
@@ -90,20 +98,25 @@ def operator_anchors(dataset_root, params=None) -> list:
     for f, k in enumerate(TENDON_OF_FINGER):
         cu = p.contact_u_nominal[k]
         if onset[f] is not None and cu < 1.0 and x1 + 0.02 < onset[f] < hold[f] - 0.005:
-            c_flex.append(onset[f]); c_act[k] = max(act(k, cu), a1[k] + 1.0)
+            c_flex.append(onset[f])
+            c_act[k] = max(act(k, cu), a1[k] + 1.0)
             h_act[k] = max(act(k, cu + max(0.01, hold[f] - onset[f])), c_act[k] + 1.0)
-        else:                                                           # not pressed by the demonstrators: posed resting on the cup
+        # not pressed by the demonstrators: posed resting on the cup
+        else:
             if cu < 1.0: h_act[k] = max(min(h_act[k], act(k, cu)), a1[k] + 2.0)
-            c_flex.append((x1 + hold[f]) / 2); c_act[k] = (a1[k] + h_act[k]) / 2
+            c_flex.append((x1 + hold[f]) / 2)
+            c_act[k] = (a1[k] + h_act[k]) / 2
     return [base["open"], base["aperture-1"], anchor("contact", c_flex, c_act.tolist()), anchor("hold", hold.tolist(), h_act.tolist())]
 
 # %% ../../nbs/18a_operator.ipynb #11b60904
 def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None, period_s: float = 4.0,
                              reporting: bool = True) -> tuple[Path, Path | None]:
     "Deployment and (unless `reporting=False`) reporting force calibrations of an emulated hand: (deployment path, reporting path or None)."
-    out = Path(out_dir); out.mkdir(parents=True, exist_ok=True)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
     rt, cap = load_retarget(retarget_path), SafetyLimits().cap_ma
-    w = World(WorldParams(seed=seed)); emu = HandEmulator(w, realtime=False).start()
+    w = World(WorldParams(seed=seed))
+    emu = HandEmulator(w, realtime=False).start()
     try:
         with HandDriver(emu.port) as hand:
             sweep = free_space_sweep(hand, rt, period_s=period_s, cycles=2, advance=emu.advance)
@@ -121,7 +134,8 @@ def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: F
 # %% ../../nbs/18a_operator.ipynb #8c310ca6
 def emulated_kit(out_dir, seed: int = 0, capture_s: float = 12.0, period_s: float = 2.0) -> dict:
     "Glove calibration, retargeting fit and force calibration for the emulated lab of `seed` (paths)."
-    out = Path(out_dir); out.mkdir(parents=True, exist_ok=True)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
     kit = dict(glove=out / "glove.json", retarget=out / "retarget.json", force=out / "force_deployment.json")
     if all(p.exists() for p in kit.values()): return kit                 # made before, for this folder
     glove = calibrate_glove_emulated(out / "glove.json", seed=seed)
@@ -137,12 +151,17 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
     from gift.lerobot.config_gift_glove import GiftGloveConfig
     from gift.lerobot.gift_aero_so101 import GiftAeroSO101
     from gift.lerobot.gift_glove import GiftGlove
-    lab = Lab(seed=seed, realtime=True, glove_hand=GraspCycle(seed)).start(); lab.world.new_trial()
+    lab = Lab(seed=seed, realtime=True, glove_hand=GraspCycle(seed)).start()
+    lab.world.new_trial()
     d = Path(kit["glove"]).parent
     robot = GiftAeroSO101(GiftAeroSO101Config(id="emulated", calibration_dir=d, hand_port=lab.ports["hand"], arm_port=lab.ports["arm"],
                                               retarget_path=kit["retarget"], force_calibration_path=kit["force"], arm_pose="grasp",
                                               arm_speed_deg_s=60.0, control_hz=float(rate_hz)))
     glove = GiftGlove(GiftGloveConfig(id="emulated", calibration_dir=d, port=lab.ports["glove"], calibration_path=kit["glove"], rate_hz=rate_hz))
-    try: glove.connect(); robot.connect()
-    except BaseException: lab.close(); raise
+    try:
+        glove.connect()
+        robot.connect()
+    except BaseException:
+        lab.close()
+        raise
     return lab, robot, glove

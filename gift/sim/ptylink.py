@@ -15,9 +15,13 @@ def open_pty_link(link) -> tuple[int, int]:
     "A raw pty pair whose slave is published at `link`; returns (master, slave), the master non-blocking."
     link = Path(link)
     master, slave = os.openpty()
-    tty.setraw(master); tty.setraw(slave); os.set_blocking(master, False)
+    tty.setraw(master)
+    tty.setraw(slave)
+    os.set_blocking(master, False)
     tmp = link.with_name(f".{link.name}.{os.getpid()}.tmp")
-    tmp.unlink(missing_ok=True); os.symlink(os.ttyname(slave), tmp); os.replace(tmp, link)
+    tmp.unlink(missing_ok=True)
+    os.symlink(os.ttyname(slave), tmp)
+    os.replace(tmp, link)
     return master, slave
 
 def close_pty_link(link, *fds):

@@ -22,7 +22,8 @@ class WorldParams:
     # servo: per-actuator speed (deg/s) and torque cap (mA); HLS3606M-class coreless servos
     max_speed_dps: tuple = (200, 200, 360, 360, 360, 360, 360)
     servo_gain_per_s: float = 25.0                                      # position-loop bandwidth: a 40 ms time constant
-    torque_cap_ma: tuple = (1500, 2200, 2500, 2000, 2000, 2000, 2000)  # stall at ~5 N fingertip force: the estimator's ceiling
+    # stall at ~5 N fingertip force: the estimator's ceiling
+    torque_cap_ma: tuple = (1500, 2200, 2500, 2000, 2000, 2000, 2000)
     # free-space current i_free(u) = a + b*u + c*u^2 (spring preload rising with closure), mA; measured hands read
     # 700-1075 mA for fingers at u 0.55-0.8 and ~2.6 A for the thumb over a sweep (notes: aero-hand-open.md section 5)
     spring_a_ma: tuple = (60, 250, 300, 120, 120, 120, 120)
@@ -34,20 +35,26 @@ class WorldParams:
     current_lsb_ma: float = CURRENT_LSB_MA                              # the firmware's unit
     # contact: fingertip force (N) -> tendon load (mA); force from cup penetration
     newton_to_ma: tuple = (0, 0, 240, 260, 260, 260, 260)
-    cup_stiffness_n_per_u: float = 55.0                                 # compliant plastic cup: N per unit of normalised closure past contact
-    contact_u_nominal: tuple = (0, 0, 0.50, 0.52, 0.60, 0.70, 2.0)     # closure at first contact, centred cup (pinky never reaches it)
-    cup_offset_sd_u: float = 0.04                                       # demonstrations: session-to-session shift of the contact closure (cup position) ...
+    # compliant plastic cup: N per unit of normalised closure past contact
+    cup_stiffness_n_per_u: float = 55.0
+    # closure at first contact, centred cup (pinky never reaches it)
+    contact_u_nominal: tuple = (0, 0, 0.50, 0.52, 0.60, 0.70, 2.0)
+    # demonstrations: session-to-session shift of the contact closure (cup position) ...
+    cup_offset_sd_u: float = 0.04
     cup_size_sd_u: float = 0.02                                         # ... and from cup size
-    mark_offset_sd_u: float = 0.006                                     # rollouts: the cup goes back to a marked position (~1 mm) ...
+    # rollouts: the cup goes back to a marked position (~1 mm) ...
+    mark_offset_sd_u: float = 0.006
     mark_size_sd_u: float = 0.004                                       # ... and is the same cup type
     # outcomes
-    crush_force_n: float = 4.2                                          # grip-pair mean force that buckles the cup wall (near the estimator's ceiling) ...
+    # grip-pair mean force that buckles the cup wall (near the estimator's ceiling) ...
+    crush_force_n: float = 4.2
     crush_time_s: float = 0.3                                           # ... when held that long
     cup_mass_kg: float = 0.03
     friction_coeff: float = 0.45
     lift_accel_mps2: float = 1.5
     slip_to_drop_mm: float = 8.0
-    slip_speed_mm_s: float = 200.0                                      # slip speed at zero grip (free fall is faster; friction drags)
+    # slip speed at zero grip (free fall is faster; friction drags)
+    slip_speed_mm_s: float = 200.0
     # thermal: dT/dt = heat * i^2 - cool * (T - ambient)
     ambient_c: float = 30.0
     heat_c_per_a2s: float = 0.02
@@ -56,18 +63,28 @@ class WorldParams:
     human_contact_closure: float = 0.55
     human_stiffness_n_per_closure: float = 30.0
     human_close_rate_per_s: float = 0.6
-    human_contact_offset: tuple = (0.0, 0.0, 0.08, 0.16, 0.6)          # per finger, closure past the thumb's contact (the pinky never reaches)
+    # per finger, closure past the thumb's contact (the pinky never reaches)
+    human_contact_offset: tuple = (0.0, 0.0, 0.08, 0.16, 0.6)
     human_close_share: tuple = (0.95, 1.0, 1.0, 1.0, 0.9)              # per finger, share of the closing rate
-    human_touching: tuple = (1, 1, 1, 1, 0)                             # fingertips that can press the cup (the pinky rests beside it)
-    human_slow_at: float = 0.9                                          # closes at full rate until the grip reaches this share of the target ...
-    human_slow_gain: float = 3.0                                        # ... then at rate x gain x (target - grip) / target
-    human_squeeze_margin: float = 0.0                                   # within this closure of the contact they see coming ...
-    human_squeeze_share: float = 1.0                                    # ... they close at this share of the rate (1: no slowing)
-    human_latency_s: float = 0.0                                        # they feel the grip this late (sensorimotor delay) ...
-    human_relaxes: bool = False                                         # ... and, if True, open again while it feels above the target
+    # fingertips that can press the cup (the pinky rests beside it)
+    human_touching: tuple = (1, 1, 1, 1, 0)
+    # closes at full rate until the grip reaches this share of the target ...
+    human_slow_at: float = 0.9
+    # ... then at rate x gain x (target - grip) / target
+    human_slow_gain: float = 3.0
+    # within this closure of the contact they see coming ...
+    human_squeeze_margin: float = 0.0
+    # ... they close at this share of the rate (1: no slowing)
+    human_squeeze_share: float = 1.0
+    # they feel the grip this late (sensorimotor delay) ...
+    human_latency_s: float = 0.0
+    # ... and, if True, open again while it feels above the target
+    human_relaxes: bool = False
     human_secure_n: float = 0.5                                         # the grip feels secure above this ...
-    human_secure_s: float = 1.0                                         # ... for this long, then the person lifts (the lift rule's feel)
-    human_tremor: float = 0.03                                          # physiological tremor: relative force modulation ...
+    # ... for this long, then the person lifts (the lift rule's feel)
+    human_secure_s: float = 1.0
+    # physiological tremor: relative force modulation ...
+    human_tremor: float = 0.03
     human_tremor_hz: float = 8.0                                        # ... at this frequency
     human_wrist_roll_deg: float = 2.0                                   # slow wrist sway: roll amplitude ...
     human_wrist_roll_rad_s: float = 0.4                                 # ... and angular rate
@@ -93,7 +110,8 @@ def new_cup(p: WorldParams, rng) -> Cup:
     "A cup at the mark for a robot rollout (the demonstrator's cup varies more: see HumanDemonstrator)."
     shift = rng.normal(0, p.mark_offset_sd_u) + rng.normal(0, p.mark_size_sd_u)
     cu = np.array(p.contact_u_nominal, float) + shift
-    cu[:2] = np.inf                                                     # the thumb's positioning actuators never press the cup
+    # the thumb's positioning actuators never press the cup
+    cu[:2] = np.inf
     return Cup(cu, p.cup_stiffness_n_per_u * stiffness_factor(p, rng))
 
 def stiffness_factor(p: WorldParams, rng) -> float:
@@ -109,7 +127,9 @@ class RobotHand:
     "Quasi-static tendon-servo model of the Aero Hand Open, 7 actuators."
     def __init__(self, p: WorldParams, rng):
         self.p, self.rng = p, rng
-        self.u = np.zeros(7); self.u_cmd = np.zeros(7); self.v = np.zeros(7)
+        self.u = np.zeros(7)
+        self.u_cmd = np.zeros(7)
+        self.v = np.zeros(7)
         self.cap = np.array(p.torque_cap_ma, float)
         self.torque_mode, self.torque_target_ma = False, np.zeros(7)
         self.drift = rng.normal(0, p.session_drift_ma, 7)
@@ -145,11 +165,14 @@ def step(self: RobotHand, dt: float):
     p = self.p
     speed = np.asarray(p.max_speed_dps) / (ACT_HI - ACT_LO)            # u per second
     target = self._equilibrium(self.torque_target_ma) if self.torque_mode else self.u_cmd
-    u_next = self.u + np.clip(p.servo_gain_per_s * (target - self.u) * dt, -speed * dt, speed * dt)   # P-servo: lags a moving target
+    # P-servo: lags a moving target
+    u_next = self.u + np.clip(p.servo_gain_per_s * (target - self.u) * dt, -speed * dt, speed * dt)
     over = self.load(u_next) > self.cap
-    if over.any():                                                      # cannot close past the cap; backdriven if above it
+    # cannot close past the cap; backdriven if above it
+    if over.any():
         u_next = np.where(over, np.minimum(u_next, self._equilibrium(self.cap)), u_next)
-    self.v = (u_next - self.u) / dt; self.u = u_next
+    self.v = (u_next - self.u) / dt
+    self.u = u_next
     moving = np.abs(self.v) > 1e-3
     i = self.load(self.u) + np.where(moving, np.sign(self.v) * np.asarray(p.friction_ma), 0.0)
     i = np.minimum(i, self.cap * 1.03) + self.drift + self.rng.normal(0, p.current_noise_ma, 7)
@@ -186,8 +209,13 @@ def update_cup(cup: Cup, hand: RobotHand, p: WorldParams, dt: float, lifting: bo
 class Arm:
     "Five position servos (deg) tracking their goals at a speed limit."
     def __init__(self, max_speed_dps=90.0):
-        self.q = np.zeros(5); self.goal = np.zeros(5); self.max_speed = max_speed_dps
-        self.grasp_pose = np.zeros(5); self.tolerance_deg = 3.0; self.lift_dir = np.array([0, 0, 0, 1.0, 0])   # the wrist lifts
+        self.q = np.zeros(5)
+        self.goal = np.zeros(5)
+        self.max_speed = max_speed_dps
+        # the wrist lifts
+        self.grasp_pose = np.zeros(5)
+        self.tolerance_deg = 3.0
+        self.lift_dir = np.array([0, 0, 0, 1.0, 0])
         self.torque = np.ones(5, bool)
     def step(self, dt):
         go = np.where(self.torque, self.goal, self.q)
@@ -214,8 +242,10 @@ class HumanDemonstrator:
         self.target = max(0.4, rng.normal(target_n, target_sd_n))
         self.stiffness = p.human_stiffness_n_per_closure * stiffness_factor(p, rng)
         self.reach_s, self.release_at, self.c, self.t_last = reach_s, release_at_s, np.zeros(5), 0.0
-        self.lift_s, self.secure_s, self.lift_t = lift_s, 0.0, None          # lifts once the grip has felt secure for a while
-        self.felt = deque()                                                  # (t, grip) since the moment the person feels now
+        # lifts once the grip has felt secure for a while
+        self.lift_s, self.secure_s, self.lift_t = lift_s, 0.0, None
+        # (t, grip) since the moment the person feels now
+        self.felt = deque()
 
     def height(self, t) -> float:
         "The hand above the cup: 1 at the start of the reach, 0 at the cup, -1 lifted."
@@ -278,14 +308,16 @@ class World:
     def new_trial(self) -> Cup:
         "A fresh cup at the mark (the operator's reset between rollouts)."
         self.trial += 1
-        self.cup = new_cup(self.p, self.rng); self.hand.cup = None
+        self.cup = new_cup(self.p, self.rng)
+        self.hand.cup = None
         self.lighting = float(np.clip(self.rng.normal(1.0, 0.08), 0.75, 1.25))
         return self.cup
 
     def step(self, dt: float):
         if self.cup is not None and not self.cup.dropped:
             self.hand.cup = self.cup if (self.arm.at_cup() or self.cup.lifted) else None
-        self.hand.step(dt); self.arm.step(dt)
+        self.hand.step(dt)
+        self.arm.step(dt)
         if self.cup is not None and self.hand.cup is not None:
             update_cup(self.cup, self.hand, self.p, dt, lifting=self.arm.lift_height_deg() > 1.0)
         self.t += dt
@@ -302,6 +334,9 @@ class FingertipScale:
         return np.round(np.maximum(f, 0) / 0.01) * 0.01
 
 def fingertip_scale(world: World, contact_flex_u: float = 0.5, stiffness_n_per_u: float = 40.0) -> FingertipScale:
-    cu = np.full(7, np.inf); cu[2:] = contact_flex_u
-    world.cup = Cup(cu, stiffness_n_per_u, crushable=False); world.arm.q = world.arm.grasp_pose.copy(); world.arm.goal = world.arm.grasp_pose.copy()
+    cu = np.full(7, np.inf)
+    cu[2:] = contact_flex_u
+    world.cup = Cup(cu, stiffness_n_per_u, crushable=False)
+    world.arm.q = world.arm.grasp_pose.copy()
+    world.arm.goal = world.arm.grasp_pose.copy()
     return FingertipScale(world)
