@@ -62,9 +62,19 @@ def load_trajectory(path=None) -> Trajectory:
         return np.array(v, float)
     segs = []
     for k, s in enumerate(d.get("segments", [])):
-        if s.get("phase") not in ("approach", "grasp", "lift", "settle"): raise FileProblem(path, f"unknown phase {s.get('phase')!r}", "use approach, grasp, lift, settle", f"segments[{k}].phase")
+        if s.get("phase") not in ("approach", "grasp", "lift", "settle"):
+            raise FileProblem(
+                path, f"unknown phase {s.get('phase')!r}", "use approach, grasp, lift, settle", f"segments[{k}].phase"
+            )
         if not isinstance(s.get("duration_s"), (int, float)) or s["duration_s"] <= 0: raise FileProblem(path, "duration must be a positive number of seconds", "correct it", f"segments[{k}].duration_s")
-        segs.append(Segment(s["phase"], float(s["duration_s"]), pose(s.get("to"), f"segments[{k}].to"), bool(s.get("hold_until_trigger", False))))
+        segs.append(
+            Segment(
+                s["phase"],
+                float(s["duration_s"]),
+                pose(s.get("to"), f"segments[{k}].to"),
+                bool(s.get("hold_until_trigger", False)),
+            )
+        )
     if [s.phase for s in segs] != ["approach", "grasp", "lift", "settle"]: raise FileProblem(path, "segments must be approach, grasp, lift, settle in that order", "reorder them", "segments")
     return Trajectory(pose(d.get("start"), "start"), segs, float(d.get("rate_hz", 30.0)))
 

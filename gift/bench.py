@@ -21,7 +21,9 @@ def benchmarks_dir() -> Path:
     import gift
     for d in (Path(gift.__file__).resolve().parents[1] / "benchmarks", Path.cwd() / "benchmarks"):
         if (d / "bench_adapters.py").exists(): return d
-    raise FileProblem(Path.cwd() / "benchmarks", "no benchmarks folder", "run `gift bench` from a checkout of the gift repository")
+    raise FileProblem(
+        Path.cwd() / "benchmarks", "no benchmarks folder", "run `gift bench` from a checkout of the gift repository"
+    )
 
 def _table_row(name: str, row: dict) -> dict:
     "One table row from a script's JSON: its own `table` entry, or one built from ours/reference/ratio."
@@ -49,7 +51,17 @@ def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) ->
         secs = time.monotonic() - t
         if r.returncode != 0 or not out.exists():
             tail = (r.stderr or r.stdout).strip().splitlines()[-3:]
-            return dict(name=name, figure=name, ours=None, reference=None, ratio=None, target=None, met=False, seconds=secs, error=" | ".join(tail))
+            return dict(
+                name=name,
+                figure=name,
+                ours=None,
+                reference=None,
+                ratio=None,
+                target=None,
+                met=False,
+                seconds=secs,
+                error=" | ".join(tail),
+            )
         try: row = validate(BenchRowFile, read_json_object(out), out, "fix the benchmark script's --json output").model_dump(exclude_unset=True)
         except FileProblem as e:
             return dict(name=name, figure=name, ours=None, reference=None, ratio=None, target=None, met=False, seconds=secs, error=str(e))

@@ -23,7 +23,10 @@ __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'Vi
 
 # %% ../nbs/01_capture.ipynb #1ad6231c
 SESSION_SCHEMA = "gift.capture_session"
-GLOVE_SCHEMA = {"type": "object", "properties": {k: {"type": "array"} for k in ("seq", "t_device", "t_rx", "t_host", "adc", "imu_deg", "flags")}}
+GLOVE_SCHEMA = {
+    "type": "object",
+    "properties": {k: {"type": "array"} for k in ("seq", "t_device", "t_rx", "t_host", "adc", "imu_deg", "flags")},
+}
 FRAME_SCHEMA = {"type": "object", "properties": {k: {"type": "number"} for k in ("index", "t", "segment", "k")}}
 EVENT_SCHEMA = {"type": "object", "properties": {"kind": {"type": "string"}, "t": {"type": "number"}}}
 
@@ -51,7 +54,8 @@ class VideoSegments:
         "Encode one RGB frame; returns (segment, position in segment)."
         import av
         if self.container is None or self.k >= self.per_seg: self._open(image.shape)
-        for pkt in self.stream.encode(av.VideoFrame.from_ndarray(np.ascontiguousarray(image), format="rgb24")): self.container.mux(pkt)
+        for pkt in self.stream.encode(av.VideoFrame.from_ndarray(np.ascontiguousarray(image), format="rgb24")):
+            self.container.mux(pkt)
         self.k += 1
         return self.seg, self.k - 1
 
@@ -77,7 +81,8 @@ class SessionWriter:
     def __init__(self, folder, meta: dict, fps: float = 30.0, sync_every_s: float = 1.0):
         from mcap.writer import Writer
         self.folder = Path(folder)
-        if (self.folder / "session.json").exists(): raise FileExistsError(f"{self.folder}: a session is already recorded here; choose a new folder")
+        if (self.folder / "session.json").exists():
+            raise FileExistsError(f"{self.folder}: a session is already recorded here; choose a new folder")
         self.folder.mkdir(parents=True, exist_ok=True)
         self.meta = dict(schema=SESSION_SCHEMA, version=1, complete=False, kit_version=__version__,
                          started_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), **meta)
@@ -91,7 +96,11 @@ class SessionWriter:
                        frames=self.mcap.register_channel("/camera/frames", "json", sch["gift.Frame"]),
                        events=self.mcap.register_channel("/events", "json", sch["gift.Event"]))
         self.video = VideoSegments(self.folder / "video", fps)
-        self.sync_every, self._last_sync, self.counts = sync_every_s, time.monotonic(), dict(glove_samples=0, frames=0, events=0)
+        self.sync_every, self._last_sync, self.counts = (
+            sync_every_s,
+            time.monotonic(),
+            dict(glove_samples=0, frames=0, events=0),
+        )
 
     def _msg(self, ch, t: float, obj):
         ns = max(0, int(t * 1e9))
@@ -125,7 +134,12 @@ class SessionWriter:
         self._f.flush()
         os.fsync(self._f.fileno())
         self._f.close()
-        self.meta.update(complete=True, stopped_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), counts=self.counts, **summary)
+        self.meta.update(
+            complete=True,
+            stopped_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+            counts=self.counts,
+            **summary,
+        )
         atomic_write(self.folder / "session.json", json.dumps(self.meta, indent=1) + "\n")
 
 # %% ../nbs/01_capture.ipynb #1c2872f6
@@ -210,14 +224,20 @@ def read_session_json(folder) -> dict:
     "A session's `session.json`, validated (`gift.schemas.SessionFile`)."
     path = Path(folder) / "session.json"
     meta = read_json(path, SESSION_SCHEMA, (1,), fix="point at a folder written by gift capture")
-    validate(SessionFile, meta, path, "restore session.json as the capture wrote it (gift capture recover rewrites an interrupted one)")
+    validate(
+        SessionFile,
+        meta,
+        path,
+        "restore session.json as the capture wrote it (gift capture recover rewrites an interrupted one)",
+    )
     return meta
 
 def load_session(folder) -> Session:
     "Read a session folder (complete, or interrupted: what survived)."
     folder = Path(folder)
     meta = read_session_json(folder)
-    if not (folder / "streams.mcap").exists(): raise FileProblem(folder / "streams.mcap", "missing", "the session never started recording; record it again")
+    if not (folder / "streams.mcap").exists():
+        raise FileProblem(folder / "streams.mcap", "missing", "the session never started recording; record it again")
     msgs, complete = _messages(folder / "streams.mcap")
     g = {k: [] for k in GLOVE_SCHEMA["properties"]}
     fr = {k: [] for k in FRAME_SCHEMA["properties"]}
@@ -276,7 +296,12 @@ def recover_session(folder) -> dict:
             if topic in ch and (topic != "/camera/frames" or json.loads(data)["index"] in kept_frames):
                 w.add_message(ch[topic], log_time=ns, data=data, publish_time=ns)
         w.finish()
-    info = dict(recovered=True, glove_samples=int(len(s.glove["seq"])), frames=int(n_img), last_t=float(s.glove["t_host"][-1]) if len(s.glove["t_host"]) else None)
+    info = dict(
+        recovered=True,
+        glove_samples=int(len(s.glove["seq"])),
+        frames=int(n_img),
+        last_t=float(s.glove["t_host"][-1]) if len(s.glove["t_host"]) else None,
+    )
     meta.update(recovered=info, complete=True, counts=dict(glove_samples=info["glove_samples"], frames=info["frames"]))
     atomic_write(folder / "session.json", json.dumps(meta, indent=1) + "\n")
     return info
@@ -306,7 +331,12 @@ def session_qa(s: Session, images=None, calibration=None, max_align_error_s: flo
     g, fr = s.glove, s.frames
     fps = s.meta.get("camera_fps", 30.0)
     thr = max_align_error_s if max_align_error_s is not None else 1.0 / fps
-    q = dict(session=s.folder.name, glove_samples=int(len(g["seq"])), frames=int(len(fr.get("t", []))), recovered=bool(s.recovered))
+    q = dict(
+        session=s.folder.name,
+        glove_samples=int(len(g["seq"])),
+        frames=int(len(fr.get("t", []))),
+        recovered=bool(s.recovered),
+    )
     if len(g["seq"]) > 1:
         d = np.diff(g["seq"])
         q["glove_lost"] = int((d[d > 0] - 1).sum())
@@ -330,7 +360,8 @@ def session_qa(s: Session, images=None, calibration=None, max_align_error_s: flo
     flags = []
     if not gc: flags.append("no start cue in the sensor log")
     if images is not None and not vc: flags.append("no start cue found in the video (is the LED in the camera's view?)")
-    if offs and q["alignment_error_s"] > thr: flags.append(f"alignment error {q['alignment_error_s'] * 1000:.0f} ms exceeds {thr * 1000:.0f} ms")
+    if offs and q["alignment_error_s"] > thr:
+        flags.append(f"alignment error {q['alignment_error_s'] * 1000:.0f} ms exceeds {thr * 1000:.0f} ms")
     if q.get("glove_lost"): flags.append(f"{q['glove_lost']} glove samples lost")
     if q.get("frames_dropped"): flags.append(f"{q['frames_dropped']} camera frames dropped")
     if calibration is not None and len(g["seq"]):
@@ -338,7 +369,8 @@ def session_qa(s: Session, images=None, calibration=None, max_align_error_s: flo
         a = calibrated_arrays(calibration, g["adc"], g["imu_deg"])
         q["force_range_n"] = [float(a["force"].min()), float(a["force"].max())]
         q["force_out_of_range"] = int(a["force_oor"].sum())
-        if q["force_out_of_range"]: flags.append(f"{q['force_out_of_range']} force readings outside the calibrated range")
+        if q["force_out_of_range"]:
+            flags.append(f"{q['force_out_of_range']} force readings outside the calibrated range")
     if s.recovered: flags.append("recovered after an interruption")
     q["flags"], q["verdict"] = flags, ("ok" if not flags else "flagged")
     return q
@@ -378,14 +410,23 @@ class CapturePanel(Panel):
     def __init__(self, glove, frames, out_dir, calibration_path=None, preview=None, advance=None, clock=time.monotonic, operator=""):
         import ipywidgets as W
         super().__init__()
-        self.glove, self.frames, self.out, self.cal_path, self.preview_fn = glove, frames, Path(out_dir), calibration_path, preview
+        self.glove, self.frames, self.out, self.cal_path, self.preview_fn = (
+            glove,
+            frames,
+            Path(out_dir),
+            calibration_path,
+            preview,
+        )
         self.advance, self.clock, self.session, self.reports, self.k = advance, clock, None, [], 0
         self.operator = W.Text(value=operator, description="operator")
         self.info, self.qa_out = W.HTML(), W.HTML()
         self.preview_img = W.Image(format="png")
         self.seconds = W.FloatText(value=6.0, description="record (s)")
         self.check_btn, self.preview_btn = W.Button(description="check calibration"), W.Button(description="preview")
-        self.start_btn, self.stop_btn = W.Button(description="start (cue)", button_style="success"), W.Button(description="stop", button_style="danger")
+        self.start_btn, self.stop_btn = (
+            W.Button(description="start (cue)", button_style="success"),
+            W.Button(description="stop", button_style="danger"),
+        )
         self.record_btn, self.next_btn = W.Button(description="record"), W.Button(description="next session")
         self.end_cue = W.Checkbox(value=True, description="end cue")
         for b, fn in ((self.check_btn, self.check), (self.preview_btn, self.preview), (self.start_btn, self.start), (self.stop_btn, self.stop),
@@ -405,7 +446,8 @@ from fastcore.basics import patch
 def check(self: CapturePanel):
     "Refuse a calibration made for another glove."
     from gift.glove_calibration import load_glove_calibration
-    if not self.cal_path: raise ValueError("no glove calibration loaded: calibrate the glove first (00_glove_calibration)")
+    if not self.cal_path:
+        raise ValueError("no glove calibration loaded: calibrate the glove first (00_glove_calibration)")
     cal = load_glove_calibration(self.cal_path, glove_id=self.glove.identity["glove_id"])
     self.say(f"calibration for {cal.glove_id} ({cal.user}, {cal.date}) matches the connected glove")
 
@@ -420,7 +462,15 @@ def preview(self: CapturePanel):
 def start(self: CapturePanel):
     if self.session is not None: raise RuntimeError("a session is already recording: stop it first")
     self.check()
-    self.session = CaptureSession(self.folder, self.glove, self.frames, self.cal_path, operator=self.operator.value, clock=self.clock, advance=self.advance).start()
+    self.session = CaptureSession(
+        self.folder,
+        self.glove,
+        self.frames,
+        self.cal_path,
+        operator=self.operator.value,
+        clock=self.clock,
+        advance=self.advance,
+    ).start()
     self.say(f"recording {self.folder.name}: start cue fired")
 
 @patch

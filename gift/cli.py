@@ -49,9 +49,15 @@ def _parser() -> argparse.ArgumentParser:
     st.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
     st.add_argument("--count-unverified", action="store_true",
                     help="count logs whose seal cannot be checked with the protocol's session key (reported as unverified)")
-    st.add_argument("--example", action="store_true", help="analyse the bundled example evaluation (a reconstruction consistent with the paper)")
+    st.add_argument(
+        "--example",
+        action="store_true",
+        help="analyse the bundled example evaluation (a reconstruction consistent with the paper)",
+    )
     st.set_defaults(func=cmd_stats)
-    cp = sub.add_parser("capture", help="capture sessions (01_capture): qa, recover", description="Work with recorded capture sessions.")
+    cp = sub.add_parser(
+        "capture", help="capture sessions (01_capture): qa, recover", description="Work with recorded capture sessions."
+    )
     csub = cp.add_subparsers(dest="capture_command", metavar="ACTION", required=True)
     rc = csub.add_parser("recover", help="repair an interrupted session in place")
     rc.add_argument("session")
@@ -60,7 +66,11 @@ def _parser() -> argparse.ArgumentParser:
     qa.add_argument("sessions", nargs="+")
     qa.add_argument("--calibration", help="glove calibration (default: the one each session names)")
     qa.set_defaults(func=cmd_capture_qa)
-    dp = sub.add_parser("dataset", help="LeRobot datasets (01a_dataset): build", description="Build a LeRobot dataset from capture sessions.")
+    dp = sub.add_parser(
+        "dataset",
+        help="LeRobot datasets (01a_dataset): build",
+        description="Build a LeRobot dataset from capture sessions.",
+    )
     dsub = dp.add_subparsers(dest="dataset_command", metavar="ACTION", required=True)
     b = dsub.add_parser("build", help="one episode per session")
     b.add_argument("sessions", nargs="+")
@@ -69,7 +79,9 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--calibration")
     b.add_argument("--include-flagged", action="store_true")
     b.set_defaults(func=cmd_dataset_build)
-    tp = sub.add_parser("train", help="ACT policies (04_train_act): run, compare", description="Train and compare the policy variants.")
+    tp = sub.add_parser(
+        "train", help="ACT policies (04_train_act): run, compare", description="Train and compare the policy variants."
+    )
     tsub = tp.add_subparsers(dest="train_command", metavar="ACTION", required=True)
     tr = tsub.add_parser("run", help="train one variant")
     tr.add_argument("--dataset", required=True)
@@ -97,12 +109,23 @@ def _parser() -> argparse.ArgumentParser:
     rsub = ro.add_subparsers(dest="rollout_command", metavar="ACTION", required=True)
     rg = rsub.add_parser("register", help="freeze a protocol that names and hashes every artefact")
     rg.add_argument("--out", required=True, help="the protocol file to write")
-    rg.add_argument("--checkpoint", action="append", required=True, metavar="POLICY=PATH", help="one per policy the protocol runs")
+    rg.add_argument(
+        "--checkpoint", action="append", required=True, metavar="POLICY=PATH", help="one per policy the protocol runs"
+    )
     rg.add_argument("--retarget", required=True)
     rg.add_argument("--deployment-calibration", required=True)
     rg.add_argument("--reporting-calibration", help="the digital-scale calibration the reported forces are recomputed with")
-    rg.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="a protocol field other than the paper's (a JSON value), e.g. rollouts_per_policy=5")
-    rg.add_argument("--probe-dataset", help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)")
+    rg.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="a protocol field other than the paper's (a JSON value), e.g. rollouts_per_policy=5",
+    )
+    rg.add_argument(
+        "--probe-dataset",
+        help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)",
+    )
     rg.add_argument("--no-probe", action="store_true", help="register without the force-reliance pre-flight check")
     rg.set_defaults(func=cmd_rollout_register)
     rr = rsub.add_parser("run", help="run the next rollouts of a session (Ctrl-C is the e-stop)")
@@ -114,8 +137,14 @@ def _parser() -> argparse.ArgumentParser:
     rr.add_argument("--arm", help="the SO-101's serial port")
     rr.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
     rr.add_argument("--count", type=_at_least(1), help="run at most this many rollouts (default: the rest of the schedule)")
-    rr.add_argument("--label", choices=["ask", "physics"], help="who labels: ask the operator (default on hardware) or the emulated physics (default when --emulated)")
-    rr.add_argument("--resume-after-interrupt", action="store_true", help="resume automatically after an e-stop, a limit or a crash")
+    rr.add_argument(
+        "--label",
+        choices=["ask", "physics"],
+        help="who labels: ask the operator (default on hardware) or the emulated physics (default when --emulated)",
+    )
+    rr.add_argument(
+        "--resume-after-interrupt", action="store_true", help="resume automatically after an e-stop, a limit or a crash"
+    )
     rr.add_argument("--operator", default="")
     rr.add_argument("--device", default="cpu")
     rr.set_defaults(func=cmd_rollout_run)
@@ -127,7 +156,11 @@ def _parser() -> argparse.ArgumentParser:
                         description="Calibrate, capture, build the dataset, fit the adapters, train the three policies, run the pre-registered "
                                     "evaluation and analyse it, all on the emulated lab through the real drivers. Rerun with the same --out to continue.")
     dm.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")
-    dm.add_argument("--paper", action="store_true", help="the paper's sizes: 73 sessions, the paper's ACT for 20k steps, 25 + 25 + 18 rollouts (use a GPU)")
+    dm.add_argument(
+        "--paper",
+        action="store_true",
+        help="the paper's sizes: 73 sessions, the paper's ACT for 20k steps, 25 + 25 + 18 rollouts (use a GPU)",
+    )
     dm.add_argument("--world", default="default", choices=["default", "positive-control"],
                     help="the simulated world: the documented default, or the positive control where touch is necessary (13_world)")
     dm.add_argument("--force-normalisation", default="clip", choices=["clip", "none", "affine"],
@@ -146,28 +179,43 @@ def _parser() -> argparse.ArgumentParser:
     bp.set_defaults(func=cmd_bench)
     em = sub.add_parser("emulate", help="start emulated devices behind serial ports (wall clock) until interrupted",
                         description="Start an emulated device; prints one `name=port` line per serial device first, then runs until Ctrl-C.")
-    em.add_argument("device", choices=["glove", "hand", "arm", "lab"], help="glove, hand (Aero Hand Open), arm (SO-101 bus), or lab (all of them on one world, with the head camera)")
+    em.add_argument(
+        "device",
+        choices=["glove", "hand", "arm", "lab"],
+        help="glove, hand (Aero Hand Open), arm (SO-101 bus), or lab (all of them on one world, with the head camera)",
+    )
     em.add_argument("--cup", action="store_true", help="hand: put a cup between the fingers (default: free space)")
     em.add_argument("--seed", type=_at_least(0), default=0, help="seed of the emulated glove and hand (default 0)")
     em.add_argument("--rate", type=_at_least(1), default=500, help="glove sample rate, Hz (default 500)")
-    em.add_argument("--camera-port", type=int, default=0, help="lab: TCP port of the head camera's stream (default: any free one)")
+    em.add_argument(
+        "--camera-port", type=int, default=0, help="lab: TCP port of the head camera's stream (default: any free one)"
+    )
     em.set_defaults(func=cmd_emulate)
     tl = sub.add_parser("teleop", help="live teleoperation: the glove drives the hand through the retargeting, force estimate beside the glove's",
                         description="The glove drives the (emulated or real) hand through the retargeting decoder at the glove's rate, and prints "
                                     "per finger the glove's force beside the robot's force estimate: check retargeting and force calibration by feel.")
     tl.add_argument("--emulated", action="store_true", help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
     tl.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
-    tl.add_argument("--kit", help="--emulated: folder for its calibrations (reused when there; default: a temporary folder)")
+    tl.add_argument(
+        "--kit", help="--emulated: folder for its calibrations (reused when there; default: a temporary folder)"
+    )
     tl.add_argument("--glove", help="the glove's serial port")
     tl.add_argument("--hand", help="the hand's serial port")
     tl.add_argument("--arm", help="the arm's serial port")
     tl.add_argument("--glove-calibration", help="00's glove calibration JSON")
     tl.add_argument("--retarget", help="02's retargeting fit JSON")
     tl.add_argument("--force-calibration", help="03's deployment force calibration JSON")
-    tl.add_argument("--arm-pose", choices=["hold", "start", "grasp"], default="grasp", help="where the arm goes first (default: grasp, the hand at the cup)")
+    tl.add_argument(
+        "--arm-pose",
+        choices=["hold", "start", "grasp"],
+        default="grasp",
+        help="where the arm goes first (default: grasp, the hand at the cup)",
+    )
     tl.add_argument("--rate", type=_at_least(1), default=50, help="loop and glove stream rate, Hz (default 50)")
     tl.add_argument("--seconds", type=_positive_seconds, help="stop after this long (default: until Ctrl-C)")
-    tl.add_argument("--print-every", type=_positive_seconds, default=0.5, help="seconds between printed lines (default 0.5)")
+    tl.add_argument(
+        "--print-every", type=_positive_seconds, default=0.5, help="seconds between printed lines (default 0.5)"
+    )
     tl.set_defaults(func=cmd_teleop)
     return ap
 
@@ -190,8 +238,11 @@ def summary_text(r: dict) -> str:
         lines.append(f"vision-only {a['vision_only_successes']}/{a['vision_only_n']} vs controls {a['control_successes']}/{a['control_n']}: Fisher p={_fmt(a['fisher_p'], '.2g')}")
     lines.append(f"drift corr(run, median) = {_fmt(r['drift']['corr'], '.2f')}")
     lines.append(f"headline: {r['headline']}")
-    lines.append(f"excluded: {len(r['excluded'])}" + "".join(f"\n  rollout {x['rollout']}: {x['reason']}" for x in r["excluded"]))
-    if r["protocol_mismatch"]: lines.append(f"WARNING: {len(r['protocol_mismatch'])} log(s) were recorded under another protocol")
+    lines.append(
+        f"excluded: {len(r['excluded'])}" + "".join(f"\n  rollout {x['rollout']}: {x['reason']}" for x in r["excluded"])
+    )
+    if r["protocol_mismatch"]:
+        lines.append(f"WARNING: {len(r['protocol_mismatch'])} log(s) were recorded under another protocol")
     return "\n".join(lines)
 
 def cmd_stats(args) -> int:
@@ -237,14 +288,17 @@ def cmd_capture_qa(args) -> int:
         c = session_calibration(s, cal) if (cal is not None or s.meta.get("calibration")) else None
         reps.append(session_qa(s, imgs, c))
     import pandas as pd
-    with pd.option_context("display.width", 200, "display.max_columns", 20): print(qa_table(reps).to_string(index=False))
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        print(qa_table(reps).to_string(index=False))
     return 0 if all(r["verdict"] == "ok" for r in reps) else 1
 
 def cmd_dataset_build(args) -> int:
     from gift.dataset import build_dataset
     from gift.glove_calibration import load_glove_calibration
     cal = load_glove_calibration(args.calibration) if args.calibration else None
-    rep = build_dataset(args.sessions, args.out, repo_id=args.repo_id, calibration=cal, include_flagged=args.include_flagged)
+    rep = build_dataset(
+        args.sessions, args.out, repo_id=args.repo_id, calibration=cal, include_flagged=args.include_flagged
+    )
     print(f"wrote {args.out}: {rep['episodes']} episodes, {rep['frames']} frames")
     for x in rep["excluded"]: print(f"left out {x['session']}: {x['reason']}")
     return 0
@@ -290,8 +344,11 @@ def cmd_rollout_register(args) -> int:
     ck = dict(_pair(kv, "--checkpoint", "POLICY=PATH") for kv in args.checkpoint)
     proto = Protocol(**_protocol_fields(args.set))
     probe = None if args.no_probe else (args.probe_dataset or _training_dataset(ck.get(proto.policy_a)))
-    if probe is None and not args.no_probe: print("no dataset to probe the force reliance on: pass --probe-dataset DIR (or --no-probe)")
-    p = register_protocol(proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe)
+    if probe is None and not args.no_probe:
+        print("no dataset to probe the force reliance on: pass --probe-dataset DIR (or --no-probe)")
+    p = register_protocol(
+        proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe
+    )
     from gift.protocol import protocol_hash
     print(f"froze {args.out}: sha256 {protocol_hash(p)[:12]} at {p.frozen_at}, {len(p.artefacts)} artefacts hashed")
     if probe is not None:
@@ -402,9 +459,14 @@ def cmd_rollout_status(args) -> int:
     bad = verify_artefacts(ses.p, args.protocol)
     print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout {t['next_rollout']}"
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
-    for k, v in t["policies"].items(): print(f"  {k}: run {v['run']}, completed {v['completed']}, held {v['held']}, excluded {v['excluded']}")
+    for k, v in t["policies"].items():
+        print(f"  {k}: run {v['run']}, completed {v['completed']}, held {v['held']}, excluded {v['excluded']}")
     for x in t["excluded"]: print(f"  excluded rollout {x['rollout']} ({x['policy']}): {x['reason']}")
-    for b in bad: print(f"gift rollout status: error: {b}. Fix: restore the registered file; the session cannot run with it", file=sys.stderr)
+    for b in bad:
+        print(
+            f"gift rollout status: error: {b}. Fix: restore the registered file; the session cannot run with it",
+            file=sys.stderr,
+        )
     return 2 if bad else 0
 
 # %% ../nbs/09_cli.ipynb #da60e412
@@ -482,7 +544,9 @@ def _teleop_devices(args, stack):
             "--retarget": args.retarget, "--force-calibration": args.force_calibration}
     missing = [k for k, v in need.items() if not v]
     if missing: raise ValueError(f"give {' '.join(missing)} (or --emulated)")
-    glove = GiftGlove(GiftGloveConfig(id="teleop", port=args.glove, calibration_path=Path(args.glove_calibration), rate_hz=args.rate))
+    glove = GiftGlove(
+        GiftGloveConfig(id="teleop", port=args.glove, calibration_path=Path(args.glove_calibration), rate_hz=args.rate)
+    )
     robot = GiftAeroSO101(GiftAeroSO101Config(id="teleop", hand_port=args.hand, arm_port=args.arm, retarget_path=Path(args.retarget),
                                               force_calibration_path=Path(args.force_calibration), arm_pose=args.arm_pose, control_hz=float(args.rate)))
     glove.connect(calibrate=False)
@@ -516,7 +580,11 @@ def cmd_teleop(args) -> int:
     sm = summary(steps)
     print(f"{sm['steps']} steps at {sm.get('rate_hz', 0):.1f} Hz, step time p99 {sm.get('work_ms_p99', 0):.1f} ms")
     for f, v in sm.get("fingers", {}).items():
-        d = "no contact" if v["mean_abs_diff_n"] is None else f"mean |glove - estimate| {v['mean_abs_diff_n']:.2f} N over {v['contact_steps']} steps"
+        d = (
+            "no contact"
+            if v["mean_abs_diff_n"] is None
+            else f"mean |glove - estimate| {v['mean_abs_diff_n']:.2f} N over {v['contact_steps']} steps"
+        )
         print(f"  {f:6s} glove peak {v['glove_peak_n']:.2f} N, estimate peak {v['estimate_peak_n']:.2f} N, {d}")
     return 0
 

@@ -38,10 +38,24 @@ def session_calibration(s: Session, calibration=None):
                           "pass that glove's own calibration (or none: the session names the one it was recorded with)", "glove_id")
     if calibration is not None: return calibration
     path = s.meta.get("calibration")
-    if not path: raise FileProblem(s.folder / "session.json", "the session names no glove calibration", "pass --calibration FILE, or record with a calibration loaded", "calibration")
-    if not Path(path).exists(): raise FileProblem(path, "the session's calibration file is missing", "restore it, or pass --calibration FILE", "calibration")
+    if not path:
+        raise FileProblem(
+            s.folder / "session.json",
+            "the session names no glove calibration",
+            "pass --calibration FILE, or record with a calibration loaded",
+            "calibration",
+        )
+    if not Path(path).exists():
+        raise FileProblem(
+            path, "the session's calibration file is missing", "restore it, or pass --calibration FILE", "calibration"
+        )
     if sha256_file(path) != s.meta.get("calibration_sha256"):
-        raise FileProblem(path, "this file is not the one the session was recorded with (its SHA-256 differs)", "use the calibration file the session names", "calibration_sha256")
+        raise FileProblem(
+            path,
+            "this file is not the one the session was recorded with (its SHA-256 differs)",
+            "use the calibration file the session names",
+            "calibration_sha256",
+        )
     return load_glove_calibration(path, glove_id=s.meta.get("glove_id"))
 
 def episode_arrays(s: Session, images: np.ndarray, cal) -> dict:
@@ -62,7 +76,12 @@ def episode_arrays(s: Session, images: np.ndarray, cal) -> dict:
     tt = t_frames[keep]
     state = np.stack([np.interp(tt, g["t_host"], sig[:, j]) for j in range(len(STATE_NAMES))], 1)
     state[:, 12] = (state[:, 12] + 180) % 360 - 180
-    return dict(state=state[:-1].astype(np.float32), action=state[1:, FLEX_DIMS].astype(np.float32), images=images[keep[:-1]], t=tt[:-1])
+    return dict(
+        state=state[:-1].astype(np.float32),
+        action=state[1:, FLEX_DIMS].astype(np.float32),
+        images=images[keep[:-1]],
+        t=tt[:-1],
+    )
 
 # %% ../nbs/01a_dataset.ipynb #cb2bc218
 def video_encoder():
@@ -89,7 +108,8 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
     final = Path(out)
     if final.exists():
-        if (final / "meta" / "info.json").exists(): raise FileExistsError(f"{final}: a dataset already exists here; choose a new --out")
+        if (final / "meta" / "info.json").exists():
+            raise FileExistsError(f"{final}: a dataset already exists here; choose a new --out")
         raise FileExistsError(f"{final}: exists and is not a dataset; choose a new --out (nothing there was touched)")
     dirs = list(session_dirs)
     quiet_datasets()
@@ -136,7 +156,10 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
         report["frames"] += len(ep["state"])
         report["sessions"].append(dict(session=str(d), frames=len(ep["state"]), qa=qa["verdict"]))
     pool.shutdown(wait=True)
-    if ds is None: raise ValueError("no session could be used: " + "; ".join(f"{x['session']}: {x['reason']}" for x in report["excluded"]))
+    if ds is None:
+        raise ValueError(
+            "no session could be used: " + "; ".join(f"{x['session']}: {x['reason']}" for x in report["excluded"])
+        )
     ds.finalize()
     out.rename(final)
     return report

@@ -123,7 +123,10 @@ def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
 def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> dict:
     "The training sessions, and held-out sessions (other people's grasps of other cups: other seeds) for the force-reliance probe."
     train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + k) for k in range(cfg.sessions)]
-    probe = [_capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + 900 + k) for k in range(cfg.probe_sessions)]
+    probe = [
+        _capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + 900 + k)
+        for k in range(cfg.probe_sessions)
+    ]
     return dict(train=train, probe=probe)
 
 def stage_dataset(out: Path, cfg: DemoConfig, sessions: dict) -> dict:
@@ -145,7 +148,9 @@ def stage_retarget(out: Path, cfg: DemoConfig) -> Path:
 def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
     from gift.sim.operator import calibrate_force_emulated
     from gift.force import fsr_range_from_dataset
-    return calibrate_force_emulated(out, out / "retarget.json", seed=cfg.seed + 1, fsr_range=fsr_range_from_dataset(out / "dataset"))
+    return calibrate_force_emulated(
+        out, out / "retarget.json", seed=cfg.seed + 1, fsr_range=fsr_range_from_dataset(out / "dataset")
+    )
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
 def stage_train(out: Path, cfg: DemoConfig, say=print) -> dict:
@@ -153,14 +158,17 @@ def stage_train(out: Path, cfg: DemoConfig, say=print) -> dict:
     base, runs = cfg.train_config(str(out / "dataset")), {}
     for v in VARIANTS:
         folder = out / "policies" / v
-        done = (folder / "checkpoints" / "last").exists() and json.loads((folder / "checkpoints" / "last" / "pretrained_model" / "gift_train.json").read_text())["step"] >= base.steps
+        done = (folder / "checkpoints" / "last").exists() and json.loads(
+            (folder / "checkpoints" / "last" / "pretrained_model" / "gift_train.json").read_text()
+        )["step"] >= base.steps
         if not done:
             t = time.monotonic()
             train(base.with_variant(v), folder, resume=(folder / "checkpoints" / "last").exists(), progress=False)
             say(f"  trained {v}: {base.steps} steps in {time.monotonic() - t:.0f} s")
         runs[v] = folder / "checkpoints" / "last"
     cmp = compare_checkpoints(runs["with_force"], runs["without_force"])
-    if not cmp["same_except_variant"]: raise RuntimeError(f"the variants differ in more than the variant: {cmp['differences']}")
+    if not cmp["same_except_variant"]:
+        raise RuntimeError(f"the variants differ in more than the variant: {cmp['differences']}")
     losses = {v: json.loads((runs[v] / "training_state.json").read_text())["losses"] for v in VARIANTS}
     (out / "figures").mkdir(parents=True, exist_ok=True)
     if all(losses.values()): loss_figure(losses, out / "figures" / "loss.png")
@@ -175,7 +183,9 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     world = "" if cfg.world == "default" else f", {cfg.world} world"
     p = Protocol(name=f"gift demo ({cfg.size}, seed {cfg.seed}{world})", **cfg.protocol_fields())
     probe = out / "probe_dataset" if (out / "probe_dataset" / "meta" / "info.json").exists() else out / "dataset"
-    frozen = register_protocol(p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe)
+    frozen = register_protocol(
+        p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe
+    )
     pre = json.loads((out / "evaluation" / PROBE_FILE).read_text())
     for r in pre["probes"].values(): say("  force reliance, " + probe_line(r))
     for w in pre["warnings"]: say("  WARNING: " + w)
@@ -216,7 +226,9 @@ def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     report = analyse_input(ev / "logs", ev / "protocol.json")
     write_report(report, out / "report.json")
     p = load_protocol(ev / "protocol.json")
-    figs = write_figures(report, out / "figures", p, logs_folder=ev / "logs", reporting=reporting_calibration(p, ev / "protocol.json"))
+    figs = write_figures(
+        report, out / "figures", p, logs_folder=ev / "logs", reporting=reporting_calibration(p, ev / "protocol.json")
+    )
     channel = force_channel_summary(ev, report, p)
     figs |= force_channel_figures(out, ev, report, p, channel)
     return dict(report=report, figures={k: str(v) for k, v in figs.items()}, channel=channel)
@@ -314,7 +326,8 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
         out.append(f"Distance of the hold median from the declared target {tc['target_n']:.2f} N: {a} {_n(tc['median_deviation_a_n'])} N, "
                    f"{b} {_n(tc['median_deviation_b_n'])} N (one-sided Mann-Whitney U = {_n(tc['u'], '.1f')}, p = {_n(tc['p'], '.3g')})"
                    + (" (the declared primary metric)." if report.get("primary_metric") == "target_deviation" else "."))
-    if report["excluded"]: out.append(f"{len(report['excluded'])} rollout(s) excluded by the declared rules (listed below).")
+    if report["excluded"]:
+        out.append(f"{len(report['excluded'])} rollout(s) excluded by the declared rules (listed below).")
     return out
 
 def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, str]:
@@ -383,7 +396,11 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     L += ["## Ablation table", "", ablation_table_markdown(r, p), ""]
     L += ["## Figures", ""] + [f"![{k}]({rel(v)})" for k, v in analysis["figures"].items() if v.endswith(".png")] + [""]
     if r["excluded"]:
-        L += ["## Exclusions (declared rules)", ""] + [f"- rollout {x['rollout']} ({x['policy']}): {x['reason']}" for x in r["excluded"]] + [""]
+        L += (
+            ["## Exclusions (declared rules)", ""]
+            + [f"- rollout {x['rollout']} ({x['policy']}): {x['reason']}" for x in r["excluded"]]
+            + [""]
+        )
     arts = [("glove calibration", out / "glove_calibration.json"), ("capture sessions", out / "sessions"), ("LeRobot dataset", out / "dataset"),
             ("retargeting fit", out / "retarget.json"), ("deployment force calibration", out / "force_deployment.json"),
             ("reporting force calibration", out / "force_reporting.json"), ("policies (checkpoints)", out / "policies"),
@@ -395,7 +412,17 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     return atomic_write(out / "report.md", "\n".join(L))
 
 # %% ../nbs/07_demo.ipynb #ae53ec33
-STAGES = ("glove calibration", "demonstrations", "dataset", "retargeting", "force instrument", "policies", "protocol", "rollouts", "analysis")
+STAGES = (
+    "glove calibration",
+    "demonstrations",
+    "dataset",
+    "retargeting",
+    "force instrument",
+    "policies",
+    "protocol",
+    "rollouts",
+    "analysis",
+)
 
 def default_out(cfg: DemoConfig) -> Path:
     return Path("runs") / f"demo-{cfg.size}-seed{cfg.seed}-{dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"

@@ -16,7 +16,11 @@ __all__ = ['LADDER_LABELS', 'TABLE_LABELS', 'ladder_order', 'ablation_chart', 'f
            'ablation_table_markdown', 'write_figures']
 
 # %% ../nbs/06a_figures.ipynb #bdcefeda
-LADDER_LABELS = {"vision_only": "Vision only", "without_force": "+ hand state\n(no touch)", "with_force": "+ fingertip\nforce"}
+LADDER_LABELS = {
+    "vision_only": "Vision only",
+    "without_force": "+ hand state\n(no touch)",
+    "with_force": "+ fingertip\nforce",
+}
 
 def ladder_order(policies, p: Protocol) -> list:
     first = [k for k in (p.vision_only, p.policy_b, p.policy_a) if k in policies]
@@ -88,7 +92,11 @@ def force_traces(logs: dict, report: dict, path=None, p: Protocol | None = None)
     return fig
 
 # %% ../nbs/06a_figures.ipynb #58d4c761
-TABLE_LABELS = {"vision_only": "Vision only", "without_force": "+ hand state (no touch)", "with_force": "+ fingertip force"}
+TABLE_LABELS = {
+    "vision_only": "Vision only",
+    "without_force": "+ hand state (no touch)",
+    "with_force": "+ fingertip force",
+}
 
 def _table_rows(report, p):
     pols = report["policies"]

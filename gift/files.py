@@ -66,7 +66,8 @@ def _reject_constant(name): raise ValueError(f"{name} is not allowed in a GIFT f
 def read_json_object(path, fix: str = "regenerate the file with this version of the kit") -> dict:
     "Load a file that must hold one JSON object (no NaN or Infinity)."
     path = Path(path)
-    if not path.exists(): raise FileProblem(path, "file not found", "check the path, or create it with the step that writes it")
+    if not path.exists():
+        raise FileProblem(path, "file not found", "check the path, or create it with the step that writes it")
     try: d = json.loads(path.read_text(), parse_constant=_reject_constant)
     except UnicodeDecodeError: raise FileProblem(path, "not a text file", fix) from None
     except ValueError as e: raise FileProblem(path, f"not valid JSON ({e})", fix) from None
@@ -98,6 +99,9 @@ def dataset_columns(root, columns) -> dict:
     "The named columns of a LeRobot dataset's data files, stacked into arrays (pandas only)."
     import numpy as np, pandas as pd
     files = sorted(Path(root).glob("data/*/*.parquet"))
-    if not files: raise FileProblem(root, "no data/*/*.parquet files: not a LeRobot dataset", "point at the folder `gift dataset build` wrote")
+    if not files:
+        raise FileProblem(
+            root, "no data/*/*.parquet files: not a LeRobot dataset", "point at the folder `gift dataset build` wrote"
+        )
     df = pd.concat([pd.read_parquet(f, columns=list(columns)) for f in files])
     return {c: np.stack(df[c].to_numpy()) for c in columns}

@@ -114,7 +114,10 @@ def fit_baseline(sweep: dict, rate_hz: float = 30.0, gate_s: float = 0.3, n_bins
         edges = np.linspace(q[m].min(), q[m].max(), n_bins + 1)
         centres = (edges[:-1] + edges[1:]) / 2
         def table(sel):
-            vals = [np.median(i[sel & (q >= lo) & (q <= hi)]) if (sel & (q >= lo) & (q <= hi)).any() else np.nan for lo, hi in zip(edges[:-1], edges[1:])]
+            vals = [
+                np.median(i[sel & (q >= lo) & (q <= hi)]) if (sel & (q >= lo) & (q <= hi)).any() else np.nan
+                for lo, hi in zip(edges[:-1], edges[1:])
+            ]
             v = np.array(vals)
             good = ~np.isnan(v)
             return np.interp(centres, centres[good], v[good]) if good.any() else np.full(n_bins, a)
@@ -263,7 +266,11 @@ class ForceEstimator:
         self.filter, self.cal, self.cap = ResidualFilter(baseline, rate_hz, **filter_kw), newtons, np.asarray(cap_ma, float)
         self.range = fsr_range
         self._tendons = list(TENDON_OF_FINGER)
-        self._al, self._r0l, self._deadl = list(map(float, newtons.a)), list(map(float, newtons.r0)), list(map(float, newtons.deadband_ma))
+        self._al, self._r0l, self._deadl = (
+            list(map(float, newtons.a)),
+            list(map(float, newtons.r0)),
+            list(map(float, newtons.deadband_ma)),
+        )
         self._capl = [CAP_MARGIN * float(c) for c in self.cap]
         self.set_normalisation(normalisation)
         self.newtons_n = np.zeros(5)
@@ -316,9 +323,21 @@ def instrument_figure(sweep, baseline: Baseline, contact_rows=None, actuators=(2
         for dname, dv in (("closing", 1), ("opening", -1)):
             dd = np.zeros(7)
             dd[k] = dv
-            ax.plot(q, [baseline.free_current(np.r_[[0.0] * k, [x], [0.0] * (6 - k)], dd)[k] for x in q], lw=1.2, label=f"baseline, {dname}")
+            ax.plot(
+                q,
+                [baseline.free_current(np.r_[[0.0] * k, [x], [0.0] * (6 - k)], dd)[k] for x in q],
+                lw=1.2,
+                label=f"baseline, {dname}",
+            )
         if contact_rows:
-            ax.plot([r["pos"][k] for r in contact_rows], [r["current"][k] for r in contact_rows], "o", ms=4, color="C3", label="contact log")
+            ax.plot(
+                [r["pos"][k] for r in contact_rows],
+                [r["current"][k] for r in contact_rows],
+                "o",
+                ms=4,
+                color="C3",
+                label="contact log",
+            )
         ax.set_title(ACTUATORS[k], fontsize=9)
         ax.set_xlabel("position (deg)")
         ax.set_ylabel("current (mA, tension +)")

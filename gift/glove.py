@@ -65,7 +65,15 @@ class GloveSamples:
 
     @classmethod
     def empty(cls):
-        return cls(np.zeros(0, np.uint32), np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 10), np.uint16), np.zeros((0, 3)), np.zeros(0, np.uint16))
+        return cls(
+            np.zeros(0, np.uint32),
+            np.zeros(0),
+            np.zeros(0),
+            np.zeros(0),
+            np.zeros((0, 10), np.uint16),
+            np.zeros((0, 3)),
+            np.zeros(0, np.uint16),
+        )
 
     @classmethod
     def concat(cls, parts):
@@ -79,12 +87,24 @@ class GloveSamples:
         d = dict(seq=self.seq, t_device=self.t_device, t_rx=self.t_rx, t_host=self.t_host)
         d |= {f"{c}_raw": self.adc[:, i] for i, c in enumerate(ADC_CHANNELS)}
         d |= {a: self.imu_deg[:, i] for i, a in enumerate(IMU_AXES)}
-        d |= dict(cue=(self.flags & FLAG_CUE) > 0, imu_stale=(self.flags & FLAG_IMU_STALE) > 0, adc_saturated=(self.flags & FLAG_ADC_SAT) > 0)
+        d |= dict(
+            cue=(self.flags & FLAG_CUE) > 0,
+            imu_stale=(self.flags & FLAG_IMU_STALE) > 0,
+            adc_saturated=(self.flags & FLAG_ADC_SAT) > 0,
+        )
         return pd.DataFrame(d)
 
 def samples_from_frames(s: np.ndarray, t_rx: float, clock: ClockMap) -> GloveSamples:
     td = s["t_us"] / 1e6
-    return GloveSamples(s["seq"].copy(), td, np.full(len(s), t_rx), clock.to_host(td), s["adc"].copy(), s["imu"] * IMU_LSB_DEG, s["flags"].copy())
+    return GloveSamples(
+        s["seq"].copy(),
+        td,
+        np.full(len(s), t_rx),
+        clock.to_host(td),
+        s["adc"].copy(),
+        s["imu"] * IMU_LSB_DEG,
+        s["flags"].copy(),
+    )
 
 # %% ../nbs/12_glove_driver.ipynb #b04e58a7
 class GloveError(RuntimeError): "The glove cannot be used; the message says why and what to do."
@@ -235,7 +255,8 @@ def cue(self: GloveDriver, duration_ms: int = 200, timeout: float = 1.0) -> floa
 @patch
 def set_rate(self: GloveDriver, hz: int, timeout: float = 1.0):
     payload, _ = self._command(C_RATE, int(hz), timeout=timeout)
-    if decode_ack(payload)["status"] != 0: raise ValueError(f"the glove refused a rate of {hz} Hz (it accepts 1 to 1000)")
+    if decode_ack(payload)["status"] != 0:
+        raise ValueError(f"the glove refused a rate of {hz} Hz (it accepts 1 to 1000)")
 
 @patch
 def close(self: GloveDriver):

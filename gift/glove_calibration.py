@@ -100,11 +100,16 @@ def _hysteresis_pct(g, f, loading):
 def fit_fsr(counts, newtons, loading, divider: Divider | None = None, min_force_n: float = 0.05) -> FSRFit:
     "Fit one finger's FSR from (counts, scale newtons, loading?) points."
     counts, newtons, loading = np.asarray(counts, float), np.asarray(newtons, float), np.asarray(loading, bool)
-    if not (len(counts) == len(newtons) == len(loading)): raise ValueError("counts, newtons and loading must have the same length")
-    if not np.isfinite(counts).all() or not np.isfinite(newtons).all(): raise ValueError("a calibration point is NaN or infinite: recapture it")
+    if not (len(counts) == len(newtons) == len(loading)):
+        raise ValueError("counts, newtons and loading must have the same length")
+    if not np.isfinite(counts).all() or not np.isfinite(newtons).all():
+        raise ValueError("a calibration point is NaN or infinite: recapture it")
     g = (divider or Divider()).conductance_us(counts)
     use = newtons >= min_force_n
-    if use.sum() < 6: raise ValueError(f"only {use.sum()} loaded points (>= {min_force_n} N); capture at least 6 across the working range")
+    if use.sum() < 6:
+        raise ValueError(
+            f"only {use.sum()} loaded points (>= {min_force_n} N); capture at least 6 across the working range"
+        )
     gu, fu = g[use], newtons[use]
     cv = {name: _cv_rmse(name, gu, fu) for name in MODELS}
     best = min(cv, key=cv.get)
@@ -135,10 +140,12 @@ MIN_FLEX_SPAN = 150
 def pose_stats(flex_counts, name: str) -> tuple[np.ndarray, np.ndarray]:
     "Median and IQR per finger of a held pose; refuses a pose that was not held still."
     x = np.asarray(flex_counts, float)
-    if x.ndim != 2 or x.shape[1] != 5 or len(x) < 20: raise ValueError(f"{name} pose: expected at least 20 samples of 5 flex channels, got shape {x.shape}")
+    if x.ndim != 2 or x.shape[1] != 5 or len(x) < 20:
+        raise ValueError(f"{name} pose: expected at least 20 samples of 5 flex channels, got shape {x.shape}")
     q1, med, q3 = np.percentile(x, [25, 50, 75], axis=0)
     moving = [FINGERS[i] for i in np.flatnonzero(q3 - q1 > MAX_POSE_IQR)]
-    if moving: raise ValueError(f"{name} pose was not held still ({', '.join(moving)} moved): hold the pose and capture again")
+    if moving:
+        raise ValueError(f"{name} pose was not held still ({', '.join(moving)} moved): hold the pose and capture again")
     return med, q3 - q1
 
 def fit_flex(open_counts, fist_counts) -> FlexCal:
@@ -174,7 +181,8 @@ class GloveCalibration:
         return dict(schema=SCHEMA, version=VERSION, glove_id=self.glove_id, user=self.user, date=self.date or dt.date.today().isoformat(),
                     divider=asdict(self.divider), fsr={k: asdict(v) for k, v in self.fsr.items()}, flex=asdict(self.flex), imu_zero_deg=list(self.imu_zero_deg))
 
-    def save(self, path) -> Path: return atomic_write(path, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
+    def save(self, path) -> Path:
+        return atomic_write(path, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
 
 # %% ../nbs/00_glove_calibration.ipynb #cd669009
 def load_glove_calibration(path, glove_id: str | None = None) -> GloveCalibration:
@@ -201,14 +209,23 @@ def calibrated_arrays(cal: GloveCalibration, adc, imu_deg) -> dict:
     g = cal.divider.conductance_us(adc[:, 5:])
     force, oor = np.zeros_like(g), np.zeros(g.shape, bool)
     for i, f in enumerate(FINGERS): force[:, i], oor[:, i] = cal.fsr[f].newtons_from_conductance(g[:, i])
-    return dict(flex=cal.flex.coords(adc[:, :5]), force=force, force_oor=oor, imu=wrap_deg(np.asarray(imu_deg, float).reshape(-1, 3) - np.asarray(cal.imu_zero_deg)))
+    return dict(
+        flex=cal.flex.coords(adc[:, :5]),
+        force=force,
+        force_oor=oor,
+        imu=wrap_deg(np.asarray(imu_deg, float).reshape(-1, 3) - np.asarray(cal.imu_zero_deg)),
+    )
 
 def calibrate_samples(cal: GloveCalibration, samples):
     "A DataFrame: the samples' raw columns plus flex coordinates, forces (N), out-of-range flags and zeroed IMU."
     df = samples.to_frame()
     a = calibrated_arrays(cal, samples.adc, samples.imu_deg)
     for i in range(5):
-        df[FLEX_COLUMNS[i]], df[FORCE_COLUMNS[i]], df[f"force_{FINGERS[i]}_out_of_range"] = a["flex"][:, i], a["force"][:, i], a["force_oor"][:, i]
+        df[FLEX_COLUMNS[i]], df[FORCE_COLUMNS[i]], df[f"force_{FINGERS[i]}_out_of_range"] = (
+            a["flex"][:, i],
+            a["force"][:, i],
+            a["force_oor"][:, i],
+        )
     for i, ax in enumerate(IMU_AXES): df[ax] = a["imu"][:, i]
     return df
 
@@ -229,7 +246,10 @@ def collect(driver, seconds: float, advance=None, rate_hz: float = 500, timeout:
         time.sleep(0.002)
         if len(got := driver.read()): parts.append(got)
     s = GloveSamples.concat(parts)
-    if len(s) < n * 0.9: raise TimeoutError(f"only {len(s)} of {n} samples arrived within {timeout} s: is the glove streaming? (check driver.faults)")
+    if len(s) < n * 0.9:
+        raise TimeoutError(
+            f"only {len(s)} of {n} samples arrived within {timeout} s: is the glove streaming? (check driver.faults)"
+        )
     return s
 
 # %% ../nbs/00_glove_calibration.ipynb #34bab6aa
@@ -257,7 +277,9 @@ def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advan
         collect(driver, 0.2, advance)
         c, f, l = zip(*pts)
         fits[name] = fit_fsr(c, f, l)
-    return GloveCalibration(driver.identity["glove_id"], user, fits, fit_flex(open_s.adc[:, :5], fist_s.adc[:, :5]), imu_zero(imu_s.imu_deg))
+    return GloveCalibration(
+        driver.identity["glove_id"], user, fits, fit_flex(open_s.adc[:, :5], fist_s.adc[:, :5]), imu_zero(imu_s.imu_deg)
+    )
 
 # %% ../nbs/00_glove_calibration.ipynb #da1dd253
 class CalibrationPanel(Panel):
@@ -276,7 +298,10 @@ class CalibrationPanel(Panel):
         self.finger = W.Dropdown(options=list(FINGERS), description="finger")
         self.scale_n = W.BoundedFloatText(value=0.0, min=0.0, max=50.0, step=0.01, description="scale (N)")
         self.branch = W.ToggleButtons(options=["loading", "unloading"])
-        self.point_btn, self.undo_btn = W.Button(description="capture point", button_style="primary"), W.Button(description="undo point")
+        self.point_btn, self.undo_btn = (
+            W.Button(description="capture point", button_style="primary"),
+            W.Button(description="undo point"),
+        )
         self.imu_btn = W.Button(description="zero IMU")
         self.path = W.Text(value=str(path), description="file")
         self.save_btn = W.Button(description="save", button_style="success")
@@ -299,7 +324,10 @@ def refresh(self: CalibrationPanel):
     "Show the latest reading of every channel."
     s = self._collect(0.1)
     last = s.adc[-1]
-    cells = "".join(f"<td>{c}<br><b>{int(v)}</b></td>" for c, v in zip([f"flex {f}" for f in FINGERS] + [f"fsr {f}" for f in FINGERS], last))
+    cells = "".join(
+        f"<td>{c}<br><b>{int(v)}</b></td>"
+        for c, v in zip([f"flex {f}" for f in FINGERS] + [f"fsr {f}" for f in FINGERS], last)
+    )
     imu = ", ".join(f"{a} {v:.1f}°" for a, v in zip(IMU_AXES, s.imu_deg[-1]))
     self.readout.value = f"<table><tr>{cells}</tr></table>IMU {imu} · faults {sum(self.driver.faults.values())}"
 
@@ -384,7 +412,9 @@ def calibration(self: CalibrationPanel) -> GloveCalibration:
     missing = [f for f in FINGERS if f not in self.fits]
     if self.flex is None: raise ValueError("capture the open and fist poses first")
     if missing: raise ValueError(f"no FSR fit yet for {', '.join(missing)}: capture at least 6 loaded points for each")
-    return GloveCalibration(self.driver.identity["glove_id"], self.user.value or "unknown", dict(self.fits), self.flex, self.imu)
+    return GloveCalibration(
+        self.driver.identity["glove_id"], self.user.value or "unknown", dict(self.fits), self.flex, self.imu
+    )
 
 @patch
 def save(self: CalibrationPanel):

@@ -60,8 +60,18 @@ def imu_to_raw(deg) -> np.ndarray:
     return np.clip(np.round(d / IMU_LSB_DEG), -32768, 32767).astype(np.int16)
 
 # %% ../nbs/10_glove_protocol.ipynb #32cc6bc0
-SAMPLE_DTYPE = np.dtype([("seq", "<u4"), ("t_us", "<u8"), ("adc", "<u2", (10,)), ("imu", "<i2", (3,)), ("flags", "<u2")])
-FAULT_KINDS = ("garbage_bytes", "bad_headers", "crc_errors", "lost_frames", "duplicate_frames", "device_restarts", "overflow_bytes")
+SAMPLE_DTYPE = np.dtype(
+    [("seq", "<u4"), ("t_us", "<u8"), ("adc", "<u2", (10,)), ("imu", "<i2", (3,)), ("flags", "<u2")]
+)
+FAULT_KINDS = (
+    "garbage_bytes",
+    "bad_headers",
+    "crc_errors",
+    "lost_frames",
+    "duplicate_frames",
+    "device_restarts",
+    "overflow_bytes",
+)
 
 class FrameDecoder:
     "Incremental, resynchronising decoder of the glove byte stream."
@@ -141,7 +151,13 @@ def feed(self: FrameDecoder, data: bytes) -> tuple[np.ndarray, list]:
 # %% ../nbs/10_glove_protocol.ipynb #4070154e
 def decode_ident(payload: bytes) -> dict:
     gid, ma, mi, pa, proto, rate, bits = _IDENT.unpack(payload)
-    return dict(glove_id=gid.rstrip(b"\0").decode("ascii", "replace"), firmware=f"{ma}.{mi}.{pa}", protocol=proto, rate_hz=rate, adc_bits=bits)
+    return dict(
+        glove_id=gid.rstrip(b"\0").decode("ascii", "replace"),
+        firmware=f"{ma}.{mi}.{pa}",
+        protocol=proto,
+        rate_hz=rate,
+        adc_bits=bits,
+    )
 
 def decode_ack(payload: bytes) -> dict: return dict(command=payload[0], status=payload[1])
 
@@ -159,7 +175,15 @@ def frame_test_vectors() -> list[dict]:
             (0xFFFFFFFF, 0x0123456789AB, [4095] * 10, [-32768, 1, -1], FLAG_ADC_SAT | FLAG_IMU_STALE),
             (42, 86_400_000_000, [1, 2, 3, 4, 5, 4091, 4092, 4093, 4094, 4095], [0xA5, 0x5A, 0x5AA5], 0)]):
         vecs.append(dict(kind="sample", seq=seq, t_us=t, adc=adc, imu=imu, flags=flags, hex=encode_sample(seq, t, adc, imu, flags).hex()))
-    vecs.append(dict(kind="ident", glove_id="GIFT-L-001", firmware=[1, 0, 0], rate_hz=500, hex=encode_ident("GIFT-L-001", (1, 0, 0), 500).hex()))
+    vecs.append(
+        dict(
+            kind="ident",
+            glove_id="GIFT-L-001",
+            firmware=[1, 0, 0],
+            rate_hz=500,
+            hex=encode_ident("GIFT-L-001", (1, 0, 0), 500).hex(),
+        )
+    )
     vecs.append(dict(kind="ack", command=C_CUE, status=ACK_OK, hex=encode_ack(C_CUE).hex()))
     for cmd, v in ((C_CUE, 200), (C_RATE, 500), (C_IDENTIFY, None)):
         vecs.append(dict(kind="command", command=cmd, value=v, hex=encode_command(cmd, v).hex()))

@@ -34,11 +34,14 @@ def limit_violations(limits: SafetyLimits, current_ma, temp_c, force_n=None) -> 
     "Which limits a reading breaks (empty if none)."
     out = []
     cur, tmp = np.asarray(current_ma, float), np.asarray(temp_c, float)
-    for i in np.flatnonzero(np.abs(cur) > limits.max_current_ma): out.append(f"{ACTUATORS[i]} current {cur[i]:.0f} mA > {limits.max_current_ma[i]:.0f} mA")
-    for i in np.flatnonzero(tmp > limits.max_temp_c): out.append(f"{ACTUATORS[i]} temperature {tmp[i]:.0f} °C > {limits.max_temp_c:.0f} °C")
+    for i in np.flatnonzero(np.abs(cur) > limits.max_current_ma):
+        out.append(f"{ACTUATORS[i]} current {cur[i]:.0f} mA > {limits.max_current_ma[i]:.0f} mA")
+    for i in np.flatnonzero(tmp > limits.max_temp_c):
+        out.append(f"{ACTUATORS[i]} temperature {tmp[i]:.0f} °C > {limits.max_temp_c:.0f} °C")
     if force_n is not None:
         f = np.asarray(force_n, float)
-        for i in np.flatnonzero(f > limits.max_force_n): out.append(f"finger {i} force {f[i]:.2f} N > {limits.max_force_n} N")
+        for i in np.flatnonzero(f > limits.max_force_n):
+            out.append(f"finger {i} force {f[i]:.2f} N > {limits.max_force_n} N")
     return out
 
 # %% ../nbs/15_hand_driver.ipynb #9c9afb65
@@ -144,7 +147,9 @@ def _check_fresh(self: HandDriver, pos, cur):
         self.counts["frozen"] += 1
         reason = f"telemetry frozen: {self._same + 1} identical readings (a servo stopped answering the firmware's bus)"
         self.trip(reason)
-        raise HandError(f"{self.port}: {reason}. Fix: power-cycle the hand, check the servo daisy chain, re-home (HandDriver.home)")
+        raise HandError(
+            f"{self.port}: {reason}. Fix: power-cycle the hand, check the servo daisy chain, re-home (HandDriver.home)"
+        )
 
 # %% ../nbs/15_hand_driver.ipynb #1dcee3f6
 @patch
@@ -155,7 +160,8 @@ def command(self: HandDriver, actuations_deg):
 @patch
 def _send(self: HandDriver, actuations_deg):
     a = np.asarray(actuations_deg, float)
-    if a.shape != (7,) or not np.isfinite(a).all(): raise ValueError(f"expected 7 finite actuator targets in degrees, got {a!r}")
+    if a.shape != (7,) or not np.isfinite(a).all():
+        raise ValueError(f"expected 7 finite actuator targets in degrees, got {a!r}")
     for attempt in range(3):
         buf = io.StringIO()
         with self.lock, contextlib.redirect_stdout(buf):

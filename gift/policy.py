@@ -23,7 +23,11 @@ __all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROCESSOR
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
-MASKED_DIMS = {"with_force": (), "without_force": tuple(range(13))[FORCE_DIMS], "vision_only": tuple(range(len(STATE_NAMES)))}
+MASKED_DIMS = {
+    "with_force": (),
+    "without_force": tuple(range(13))[FORCE_DIMS],
+    "vision_only": tuple(range(len(STATE_NAMES))),
+}
 
 @dataclass
 class TrainConfig:
@@ -75,7 +79,9 @@ def fsr_baselines(state: np.ndarray, episode: np.ndarray, open_below: float = 0.
     out = {}
     for e in np.unique(episode):
         s = state[episode == e]
-        out[int(e)] = np.array([np.median(s[s[:, f] < open_below, 5 + f]) if (s[:, f] < open_below).any() else 0.0 for f in range(5)])
+        out[int(e)] = np.array(
+            [np.median(s[s[:, f] < open_below, 5 + f]) if (s[:, f] < open_below).any() else 0.0 for f in range(5)]
+        )
     return out
 
 CONTACT_N = 0.3          # the paper's contact threshold on the grip pair (Protocol.contact_threshold_n)
@@ -143,7 +149,16 @@ def _lerobot():
     from lerobot.policies.factory import make_pre_post_processors
     from lerobot.utils.feature_utils import dataset_to_policy_features
     from lerobot.configs.types import FeatureType
-    return torch, LeRobotDataset, LeRobotDatasetMetadata, ACTConfig, ACTPolicy, make_pre_post_processors, dataset_to_policy_features, FeatureType
+    return (
+        torch,
+        LeRobotDataset,
+        LeRobotDatasetMetadata,
+        ACTConfig,
+        ACTPolicy,
+        make_pre_post_processors,
+        dataset_to_policy_features,
+        FeatureType,
+    )
 
 def act_config(cfg: TrainConfig, meta):
     torch, _, _, ACTConfig, _, _, to_pf, FT = _lerobot()
@@ -166,7 +181,8 @@ class TrainingSet:
         torch, LeRobotDataset, LeRobotDatasetMetadata, *_ = _lerobot()
         from lerobot.transforms.transforms import ImageTransforms, ImageTransformsConfig
         root = Path(cfg.dataset_root)
-        if not (root / "meta" / "info.json").exists(): raise FileProblem(root, "not a LeRobot dataset (no meta/info.json)", "build one with `gift dataset build`")
+        if not (root / "meta" / "info.json").exists():
+            raise FileProblem(root, "not a LeRobot dataset (no meta/info.json)", "build one with `gift dataset build`")
         self.meta = LeRobotDatasetMetadata(cfg.repo_id, root=root)
         fps = self.meta.fps
         aug = cfg.image_augmentation if augment is None else augment
@@ -195,7 +211,13 @@ class TrainingSet:
         per_frame = sum(int(np.prod(self.meta.features[k]["shape"])) for k in keys) * 4
         if not keys or not hasattr(reader, "_query_videos") or per_frame * len(self.ds) > limit_bytes: return None
         query = reader._query_videos
-        cache = _FRAME_CACHES.setdefault((str(Path(self.cfg.dataset_root).resolve()), (Path(self.cfg.dataset_root) / "meta" / "info.json").stat().st_mtime_ns), {})
+        cache = _FRAME_CACHES.setdefault(
+            (
+                str(Path(self.cfg.dataset_root).resolve()),
+                (Path(self.cfg.dataset_root) / "meta" / "info.json").stat().st_mtime_ns,
+            ),
+            {},
+        )
         def cached(query_timestamps, ep_idx):
             key = (int(ep_idx), tuple((k, tuple(round(float(t), 6) for t in v)) for k, v in sorted(query_timestamps.items())))
             if key not in cache: cache[key] = query(query_timestamps, ep_idx)
@@ -223,7 +245,13 @@ def dataset_identity(root) -> dict:
         h.update(f.relative_to(root).as_posix().encode())
         h.update(sha256_file(f).encode())
     info = json.loads((root / "meta" / "info.json").read_text())
-    return dict(root=str(root), sha256=h.hexdigest(), total_frames=info.get("total_frames"), total_episodes=info.get("total_episodes"), fps=info.get("fps"))
+    return dict(
+        root=str(root),
+        sha256=h.hexdigest(),
+        total_frames=info.get("total_frames"),
+        total_episodes=info.get("total_episodes"),
+        fps=info.get("fps"),
+    )
 
 def code_version() -> dict:
     import importlib.metadata as md, subprocess
@@ -297,7 +325,8 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
     gen, start, losses = torch.Generator().manual_seed(cfg.seed + acc.process_index), 0, []
     if resume:
         last = out / "checkpoints" / "last"
-        if not last.exists(): raise FileProblem(out, "nothing to resume (no checkpoints/last)", "train without --resume first")
+        if not last.exists():
+            raise FileProblem(out, "nothing to resume (no checkpoints/last)", "train without --resume first")
         from safetensors.torch import load_file
         from safetensors.torch import load_model
         prev = json.loads((last / "pretrained_model" / "gift_train.json").read_text())
@@ -314,7 +343,13 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
     policy, opt = acc.prepare(policy, opt)
     policy.train()
     from tqdm.auto import tqdm
-    bar = tqdm(range(start, cfg.steps), desc=f"train {cfg.variant}", disable=not progress or not acc.is_main_process, initial=start, total=cfg.steps)
+    bar = tqdm(
+        range(start, cfg.steps),
+        desc=f"train {cfg.variant}",
+        disable=not progress or not acc.is_main_process,
+        initial=start,
+        total=cfg.steps,
+    )
     ckpt = None
     for step in bar:
         idx = torch.randint(len(tset), (cfg.batch_size,), generator=gen).tolist()
@@ -328,7 +363,8 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
         losses.append(dict(step=step + 1, loss=float(loss.detach()), **{k: float(v) for k, v in info.items()}))
         if (step + 1) % log_every == 0: bar.set_postfix(loss=f"{losses[-1]['loss']:.3f}")
         if (step + 1) % cfg.save_every == 0 or step + 1 == cfg.steps:
-            if acc.is_main_process: ckpt = save_checkpoint(out, step + 1, acc.unwrap_model(policy), pre, post, opt, gen, cfg, tset, losses)
+            if acc.is_main_process:
+                ckpt = save_checkpoint(out, step + 1, acc.unwrap_model(policy), pre, post, opt, gen, cfg, tset, losses)
     if ckpt is None: ckpt = out / "checkpoints" / "last"
     return dict(checkpoint=ckpt, losses=losses)
 
@@ -339,7 +375,9 @@ def pretrained_dir(ckpt) -> Path:
 
 def read_train_meta(ckpt) -> dict:
     "The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, masked and constant dims."
-    return read_json(pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)")
+    return read_json(
+        pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)"
+    )
 
 # the steps an ACT checkpoint of this kit has, and their config keys
 PROCESSOR_STEPS = {
@@ -354,13 +392,20 @@ def vet_checkpoint(ckpt) -> Path:
     "Refuse a checkpoint whose files could make LeRobot import or call anything but the known ACT processor steps (before LeRobot reads them)."
     pm = pretrained_dir(ckpt)
     fix = "use a checkpoint written by gift's training (04_train_act); never load processor files from an untrusted source"
-    if not (pm / "model.safetensors").exists(): raise FileProblem(pm, "no model.safetensors: not a policy checkpoint", "point at checkpoints/NNNNNN or checkpoints/last of a training run")
+    if not (pm / "model.safetensors").exists():
+        raise FileProblem(
+            pm,
+            "no model.safetensors: not a policy checkpoint",
+            "point at checkpoints/NNNNNN or checkpoints/last of a training run",
+        )
     cfg = read_json_object(pm / "config.json", fix)
-    if cfg.get("type") != "act": raise FileProblem(pm / "config.json", f"policy type {cfg.get('type')!r} is not 'act'", fix, "type")
+    if cfg.get("type") != "act":
+        raise FileProblem(pm / "config.json", f"policy type {cfg.get('type')!r} is not 'act'", fix, "type")
     for name in ("policy_preprocessor", "policy_postprocessor"):
         q = pm / f"{name}.json"
         d = read_json_object(q, fix)
-        if set(d) - {"name", "steps"} or not isinstance(d.get("steps"), list): raise FileProblem(q, "not a processor pipeline (name, steps)", fix)
+        if set(d) - {"name", "steps"} or not isinstance(d.get("steps"), list):
+            raise FileProblem(q, "not a processor pipeline (name, steps)", fix)
         for i, st in enumerate(d["steps"]):
             fld = f"steps[{i}]"
             if not isinstance(st, dict) or set(st) - {"registry_name", "config", "state_file"}:
@@ -399,7 +444,8 @@ def compare_checkpoints(a, b) -> dict:
             if sect == "code" and k == "git_commit": continue
             if ma[sect].get(k) != mb[sect].get(k): diff[f"{sect}.{k}"] = (ma[sect].get(k), mb[sect].get(k))
     if ma["step"] != mb["step"]: diff["step"] = (ma["step"], mb["step"])
-    if ma.get("constant_dims") != mb.get("constant_dims"): diff["constant_dims"] = (ma.get("constant_dims"), mb.get("constant_dims"))
+    if ma.get("constant_dims") != mb.get("constant_dims"):
+        diff["constant_dims"] = (ma.get("constant_dims"), mb.get("constant_dims"))
     return dict(variants=(ma["config"]["variant"], mb["config"]["variant"]), same_except_variant=not diff, differences=diff,
                 constant_dims=[STATE_NAMES[d] for d in ma.get("constant_dims", [])])
 
@@ -429,7 +475,11 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
     pred, demo = [], []
     for i in range(0, len(ds), every):
         it = ds[i]
-        obs = {"observation.images.head": it["observation.images.head"], "observation.state": it["observation.state"], "task": it["task"]}
+        obs = {
+            "observation.images.head": it["observation.images.head"],
+            "observation.state": it["observation.state"],
+            "task": it["task"],
+        }
         with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))[0, 0]
         pred.append(a.numpy())
         demo.append(it["action"].numpy())
@@ -460,7 +510,9 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     episode = np.array(ds.hf_dataset["episode_index"])
     shift, impute = (cfg or {}).get("fsr_baseline_shift", True), (cfg or {}).get("pinch_imputation", True)
     base = fsr_baselines(states, episode) if shift else {}
-    pre = np.concatenate([preprocess_state(states[episode == e], base.get(int(e)), shift, impute) for e in np.unique(episode)])
+    pre = np.concatenate(
+        [preprocess_state(states[episode == e], base.get(int(e)), shift, impute) for e in np.unique(episode)]
+    )
     order = np.concatenate([np.flatnonzero(episode == e) for e in np.unique(episode)])
     pre = pre[np.argsort(order)]
     idx = np.flatnonzero(grip_frames(pre, threshold_n))
@@ -499,7 +551,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
     import torch
     policy, pre, post, meta = load_policy(ckpt)
     chunk = meta["config"]["chunk_size"]
-    if not 0 <= step < chunk: raise ValueError(f"step {step} is outside the policy's chunk (0..{chunk - 1}): 0 is the next target")
+    if not 0 <= step < chunk:
+        raise ValueError(f"step {step} is outside the policy's chunk (0..{chunk - 1}): 0 is the next target")
     fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)
     levels = np.linspace(0.0, fr["force_hi_n"], n_levels)
     n, rng, probes = fr["frames"], np.random.default_rng(seed), {}
@@ -510,7 +563,10 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
                "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
         a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step).reshape(n, n_levels, -1)
         grip = a[:, :, list(GRIP_FINGERS)].mean(2)
-        s = {"grip pair target": _slopes(levels, grip), **{FINGERS[k]: _slopes(levels, a[:, :, k]) for k in range(len(FINGERS))}}
+        s = {
+            "grip pair target": _slopes(levels, grip),
+            **{FINGERS[k]: _slopes(levels, a[:, :, k]) for k in range(len(FINGERS))},
+        }
         probes[name] = dict(slope_flex_per_n={k: _mean_ci(v, n_boot, rng) for k, v in s.items()},
                             curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]

@@ -104,11 +104,22 @@ def _check_fields(d, path, model=ProtocolFile):
     "Every field by its declared schema (`gift.schemas.ProtocolFields`), then the rules that tie two fields together."
     validate(model, d, path, "correct the value (see gift.schemas.ProtocolFields for every field's type and range)")
     if d.get("primary_metric") == "target_deviation" and d.get("force_target_n") is None:
-        raise FileProblem(path, "primary_metric is 'target_deviation' but no force_target_n is declared", "declare the target grip force in newtons", "force_target_n")
-    if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"): raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
+        raise FileProblem(
+            path,
+            "primary_metric is 'target_deviation' but no force_target_n is declared",
+            "declare the target grip force in newtons",
+            "force_target_n",
+        )
+    if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"):
+        raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
     roi = d.get("probe_roi", [0.0, 0.25, 0.0, 1.0])
     if roi[0] >= roi[1] or roi[2] >= roi[3]:
-        raise FileProblem(path, f"{roi!r} is not [top, bottom, left, right] as fractions of the image with top < bottom, left < right", "e.g. [0, 0.25, 0, 1]: the top quarter", "probe_roi")
+        raise FileProblem(
+            path,
+            f"{roi!r} is not [top, bottom, left, right] as fractions of the image with top < bottom, left < right",
+            "e.g. [0, 0.25, 0, 1]: the top quarter",
+            "probe_roi",
+        )
 
 def load_protocol(path) -> Protocol:
     "Read and validate a protocol file; a stored `sha256` that does not match the content is an error."

@@ -45,7 +45,8 @@ def anchor(name, flex, actuations) -> Anchor:
 
 def pin_hold(anchors: list, hold_flex) -> list:
     "Move the `hold` anchor's flex values to the median demonstrated hold command (per finger)."
-    if not any(a.name == "hold" for a in anchors): raise ValueError("there is no 'hold' anchor to pin: capture the task hold pose first")
+    if not any(a.name == "hold" for a in anchors):
+        raise ValueError("there is no 'hold' anchor to pin: capture the task hold pose first")
     return [anchor(a.name, hold_flex, a.actuations) if a.name == "hold" else a for a in anchors]
 
 # %% ../nbs/02_retarget_fit.ipynb #99fd30c8
@@ -62,7 +63,8 @@ def validate_anchors(anchors: list, samples: int = 201) -> dict:
     from scipy.interpolate import PchipInterpolator
     if len(anchors) < 2: raise RetargetError("at least 2 anchors are needed (the open pose and the hold pose)")
     A = np.array([a.actuations for a in anchors])
-    if A.shape[1] != 7 or not np.isfinite(A).all(): raise RetargetError("every anchor needs 7 finite actuator positions")
+    if A.shape[1] != 7 or not np.isfinite(A).all():
+        raise RetargetError("every anchor needs 7 finite actuator positions")
     out = np.flatnonzero((A < ACT_LO - 1e-6) | (A > ACT_HI + 1e-6))
     if out.size:
         i, k = divmod(out[0], 7)
@@ -70,8 +72,10 @@ def validate_anchors(anchors: list, samples: int = 201) -> dict:
     report = {}
     for f in range(5):
         x, y, names = _finger_points(anchors, f)
-        if (x < 0).any() or (x > 1).any(): raise RetargetError(f"{FINGERS[f]}: flex values must be in [0, 1], got {x.tolist()}")
-        if (np.diff(x) <= 1e-6).any(): raise RetargetError(f"{FINGERS[f]}: two anchors share flex value(s) {x.tolist()}: give each anchor its own")
+        if (x < 0).any() or (x > 1).any():
+            raise RetargetError(f"{FINGERS[f]}: flex values must be in [0, 1], got {x.tolist()}")
+        if (np.diff(x) <= 1e-6).any():
+            raise RetargetError(f"{FINGERS[f]}: two anchors share flex value(s) {x.tolist()}: give each anchor its own")
         for j, k in enumerate(OUTPUTS_OF_FINGER[f]):
             d = np.diff(y[:, j])
             if (d > 1e-9).any() and (d < -1e-9).any():
@@ -134,7 +138,10 @@ def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
     c = dataset_columns(dataset_root, ["observation.state", "action"])
     st, ac = c["observation.state"], c["action"]
     hold = (st[:, 5] + st[:, 6]) / 2 > contact_threshold_n
-    if not hold.any(): raise ValueError(f"{dataset_root}: no frame has a grip above {contact_threshold_n} N: the demonstrations never held the cup")
+    if not hold.any():
+        raise ValueError(
+            f"{dataset_root}: no frame has a grip above {contact_threshold_n} N: the demonstrations never held the cup"
+        )
     return np.median(ac[hold], axis=0).tolist()
 
 def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
@@ -155,7 +162,11 @@ def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
             i = z[-1]
             df_, dx = s_[j, 5 + f] - s_[i, 5 + f], s_[j, f] - s_[i, f]
             slope = df_ / dx if dx > 1e-6 else np.inf                          # N per flex over the closing step
-            at.append(float(s_[j, f] - (s_[j, 5 + f] / slope if np.isfinite(slope) and slope > 0 else 0.0)) if (i + 1 == j) else float(s_[i + 1, f]))
+            at.append(
+                float(s_[j, f] - (s_[j, 5 + f] / slope if np.isfinite(slope) and slope > 0 else 0.0))
+                if (i + 1 == j)
+                else float(s_[i + 1, f])
+            )
         out.append(float(np.median(at)) if at else None)
     return out
 
@@ -185,7 +196,10 @@ class RetargetPanel(Panel):
         for s in self.sliders: s.observe(lambda ch: self.send(), names="value")
         self.flex = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="flex")
         self.name = W.Text(value="open", description="anchor")
-        self.capture_btn, self.fit_btn = W.Button(description="capture anchor", button_style="primary"), W.Button(description="fit")
+        self.capture_btn, self.fit_btn = (
+            W.Button(description="capture anchor", button_style="primary"),
+            W.Button(description="fit"),
+        )
         self.hold = W.Text(value="", description="hold flex", placeholder="5 values or one")
         self.pin_btn, self.path = W.Button(description="pin hold"), W.Text(value=str(path), description="file")
         self.save_btn, self.load_btn = W.Button(description="save", button_style="success"), W.Button(description="load")

@@ -183,14 +183,18 @@ def _valid_step(r):
 
 def _unverified(seal, key) -> str | None:
     if seal == SEAL_KEYED and key is not None: return None
-    if seal == SEAL_KEYED: return "unverified: sealed with the session key, which was not given (protocol.key beside the protocol)"
+    if seal == SEAL_KEYED:
+        return "unverified: sealed with the session key, which was not given (protocol.key beside the protocol)"
     return "unverified: sealed without a session key"
 
 def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
     "Read a rollout log (final or `.part`), recovering everything before any damage; `key` verifies a keyed seal."
     path = Path(path)
     m = _NAME.match(path.name)
-    if not m: raise FileProblem(path, "not a rollout log name (rollout-NNNN.jsonl)", "point at a folder of rollout logs written by gift")
+    if not m:
+        raise FileProblem(
+            path, "not a rollout log name (rollout-NNNN.jsonl)", "point at a folder of rollout logs written by gift"
+        )
     data = path.read_bytes()
     header = dict(rollout=int(m.group(1)), session="", policy="")
     log = RolloutLog(path, header, _empty_steps(), truncated=bool(m.group(2)))
@@ -211,7 +215,12 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
             if kind != "header" or r.get("schema") != SCHEMA:
                 raise FileProblem(path, "first line is not a gift.rollout_log header", "point at a folder of rollout logs written by gift")
             if r.get("version") != VERSION:
-                raise FileProblem(path, f"rollout log version {r.get('version')!r} is not supported (this kit reads {VERSION})", "analyse it with the kit version that wrote it", "version")
+                raise FileProblem(
+                    path,
+                    f"rollout log version {r.get('version')!r} is not supported (this kit reads {VERSION})",
+                    "analyse it with the kit version that wrote it",
+                    "version",
+                )
             validate(LogHeaderFile, r, path, "point at a folder of rollout logs written by gift")
             log.header = {**header, **r}
             seal = r.get("seal", SEAL_PLAIN)

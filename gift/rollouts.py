@@ -26,7 +26,8 @@ def artefact_sha256(path) -> str:
     "SHA-256 of a file, or of a folder's files (relative names and contents)."
     path = Path(path).resolve()
     if path.is_file(): return sha256_file(path)
-    if not path.is_dir(): raise FileProblem(path, "not found", "point at the file or checkpoint folder the protocol names")
+    if not path.is_dir():
+        raise FileProblem(path, "not found", "point at the file or checkpoint folder the protocol names")
     h = hashlib.sha256()
     for f in sorted(q for q in path.rglob("*") if q.is_file()):
         h.update(str(f.relative_to(path)).encode() + b"\0" + sha256_file(f).encode() + b"\n")
@@ -63,7 +64,8 @@ def artefact_path(protocol_path, rel) -> Path: return Path(protocol_path).parent
 def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
     "Problems with the files the protocol names (missing, or changed since it was frozen); empty if none."
     out = []
-    if not p.artefacts: return [f"{protocol_path}: the protocol names no artefacts (register it with register_protocol)"]
+    if not p.artefacts:
+        return [f"{protocol_path}: the protocol names no artefacts (register it with register_protocol)"]
     for rel, sha in p.artefacts.items():
         q = artefact_path(protocol_path, rel)
         if not q.exists(): out.append(f"{q}: missing (the protocol was frozen with it)")
@@ -77,7 +79,13 @@ def force_preflight(checkpoints: dict, dataset, out) -> dict:
     frames = probe_frames(dataset, cfg=read_train_meta(next(iter(checkpoints.values())))["config"])
     results = {k: force_probe(ck, frames=frames) for k, ck in checkpoints.items()}
     first = next(iter(results))
-    res = dict(schema="gift.force_probe_set", version=1, dataset=str(dataset), probes=results, warnings=preflight_warnings(results, first))
+    res = dict(
+        schema="gift.force_probe_set",
+        version=1,
+        dataset=str(dataset),
+        probes=results,
+        warnings=preflight_warnings(results, first),
+    )
     atomic_write(out, json.dumps(res, indent=1) + "\n")
     return res
 
@@ -156,7 +164,14 @@ class RolloutVideo:
     "Encode one rollout's camera frames in the background (each frame once, by its index)."
     def __init__(self, folder, fps: float = 30.0):
         from gift.capture import VideoSegments
-        self.folder, self.segments, self.q, self.last, self.frames, self.error = Path(folder), VideoSegments(folder, fps), queue.Queue(), None, 0, None
+        self.folder, self.segments, self.q, self.last, self.frames, self.error = (
+            Path(folder),
+            VideoSegments(folder, fps),
+            queue.Queue(),
+            None,
+            0,
+            None,
+        )
         self._thread = threading.Thread(target=self._run, daemon=True, name="rollout-video")
         self._thread.start()
 
@@ -239,7 +254,8 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
                 status, note = "limit", hand.tripped
                 break
             frame, age = rig.frames()
-            if frame is None: raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
+            if frame is None:
+                raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
             if video is not None: video.add(frame)
             action = runner.step(frame.image, force)
             cmd = retargeter.decode(action.tolist())
@@ -261,7 +277,16 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     unsafe = _hold_still(rig, note) if status != "completed" else []
     p99 = float(np.percentile(np.array(work) * 1000, 99)) if work else None
     vid = dict(video_frames=video.close(), video_error=video.error) if video is not None else {}
-    writer.end(status, note, lift=lift.fired, lift_at_s=lift.fired_at_s, missed=runner.missed, work_ms_p99=p99, unsafe=unsafe, **vid)
+    writer.end(
+        status,
+        note,
+        lift=lift.fired,
+        lift_at_s=lift.fired_at_s,
+        missed=runner.missed,
+        work_ms_p99=p99,
+        unsafe=unsafe,
+        **vid,
+    )
     return RolloutResult(writer.header["rollout"], writer.header.get("slot", 0), writer.header["policy"], status, note, steps,
                          lift.fired, lift.fired_at_s, runner.missed, p99, writer.part, unsafe=unsafe)
 
@@ -280,7 +305,10 @@ def release(rig: Rig, trajectory, seconds: float = 2.0) -> str | None:
 def image_shift(ref: np.ndarray, img: np.ndarray, roi=(0.0, 0.25, 0.0, 1.0)) -> tuple[int, int]:
     "(rows, cols) by which `img` is shifted against `ref`, inside the region `roi` (fractions top, bottom, left, right)."
     h, w = ref.shape[:2]
-    sl = (slice(int(roi[0] * h), max(int(roi[0] * h) + 2, int(roi[1] * h))), slice(int(roi[2] * w), max(int(roi[2] * w) + 2, int(roi[3] * w))))
+    sl = (
+        slice(int(roi[0] * h), max(int(roi[0] * h) + 2, int(roi[1] * h))),
+        slice(int(roi[2] * w), max(int(roi[2] * w) + 2, int(roi[3] * w))),
+    )
     def grad(a):
         a = np.asarray(a, float)
         a = a.mean(2) if a.ndim == 3 else a
@@ -340,7 +368,13 @@ class RolloutSession:
         if self.p.frozen_at is None:
             raise FileProblem(self.protocol_path, "the protocol is not frozen", "register it (gift.rollouts.register_protocol or `gift rollout register`) before the first scored rollout", "frozen_at")
         bad = verify_artefacts(self.p, self.protocol_path)
-        if bad: raise FileProblem(self.protocol_path, "; ".join(bad), "restore the registered files, or register a new protocol before scoring anything with other files", "artefacts")
+        if bad:
+            raise FileProblem(
+                self.protocol_path,
+                "; ".join(bad),
+                "restore the registered files, or register a new protocol before scoring anything with other files",
+                "artefacts",
+            )
         self.hash, self.slots = protocol_hash(self.p), schedule(self.p)
         self.key = read_session_key(self.protocol_path)
         if self.key is None:
@@ -364,7 +398,8 @@ class RolloutSession:
         self.protocol_path, self.p = Path(protocol_path), load_protocol(protocol_path)
         self.hash, self.slots, self.folder = protocol_hash(self.p), schedule(self.p), Path(folder)
         self.key = read_session_key(self.protocol_path)                 # None: the logs read as unverified
-        if not self.folder.is_dir(): raise FileProblem(self.folder, "no such log folder", "run the session first (gift rollout run)")
+        if not self.folder.is_dir():
+            raise FileProblem(self.folder, "no such log folder", "run the session first (gift rollout run)")
         self.pending = self.paused = self.interrupted = None
         self._runners, self.results = {}, []
         return self.scan()
@@ -382,7 +417,8 @@ def _check_identity(log, verify: bool):
     fix = "restore the log as it was recorded (a backup), or move it out and report it"
     if log.tampered: raise FileProblem(log.path, "; ".join(log.problems), fix)
     if log.misfiled: raise FileProblem(log.path, log.misfiled, fix, "rollout")
-    if verify and log.unverified: raise FileProblem(log.path, f"{log.unverified}: not sealed by this session", fix, "seal")
+    if verify and log.unverified:
+        raise FileProblem(log.path, f"{log.unverified}: not sealed by this session", fix, "seal")
 
 @patch
 def scan(self: RolloutSession):
@@ -398,21 +434,40 @@ def scan(self: RolloutSession):
         _check_identity(log, self.key is not None)
         slot = log.header.get("slot")
         if not isinstance(slot, int) or not 1 <= slot <= len(self.slots) or self.slots[slot - 1].policy != log.policy:
-            raise FileProblem(log.path, f"slot {slot!r} with policy {log.policy!r} is not in this protocol's schedule", "move logs from another evaluation out of this folder", "slot")
+            raise FileProblem(
+                log.path,
+                f"slot {slot!r} with policy {log.policy!r} is not in this protocol's schedule",
+                "move logs from another evaluation out of this folder",
+                "slot",
+            )
         complete = not log.truncated and log.status == "completed" and log.label is not None
         if complete or (log.label is not None and not self.p.rerun_interrupted):
-            if slot in done: raise FileProblem(log.path, f"slot {slot} was already completed by rollout {done[slot]}", "one completed rollout per slot: move the extra log out and report it", "slot")
+            if slot in done:
+                raise FileProblem(
+                    log.path,
+                    f"slot {slot} was already completed by rollout {done[slot]}",
+                    "one completed rollout per slot: move the extra log out and report it",
+                    "slot",
+                )
             done[slot] = log.rollout
         else: interrupted.append(log.rollout)
     order = sorted(done)
     if order != list(range(1, len(order) + 1)):
         gap = next(k for k in range(1, len(order) + 2) if k not in done)
-        raise FileProblem(self.folder, f"slot {gap} has no completed rollout but later slots do (out of order)", "the order is pre-registered: report the deviation; do not fill it in afterwards")
+        raise FileProblem(
+            self.folder,
+            f"slot {gap} has no completed rollout but later slots do (out of order)",
+            "the order is pre-registered: report the deviation; do not fill it in afterwards",
+        )
     self.done, self.interrupted_rollouts = done, interrupted
     self.next_rollout = max(numbers, default=0) + 1
     self.n_done = len(done)
     self.next_slot = self.slots[self.n_done] if self.n_done < len(self.slots) else None
-    self.probes = [json.loads(l) for l in (self.folder / "probes.jsonl").read_text().splitlines() if l.strip()] if (self.folder / "probes.jsonl").exists() else []
+    self.probes = (
+        [json.loads(l) for l in (self.folder / "probes.jsonl").read_text().splitlines() if l.strip()]
+        if (self.folder / "probes.jsonl").exists()
+        else []
+    )
     return self
 
 # %% ../nbs/05_rollouts.ipynb #1c1b8527
@@ -421,7 +476,9 @@ def runner(self: RolloutSession, policy: str):
     if policy not in self._runners:
         from gift.runner import PolicyRunner
         ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
-        self._runners[policy] = PolicyRunner(ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps)
+        self._runners[policy] = PolicyRunner(
+            ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps
+        )
     return self._runners[policy]
 
 def _check_image(runner, frame, policy):
@@ -460,7 +517,8 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     if self.paused: raise SessionError(f"the session is paused ({self.paused}). Fix the cause, then call resume()")
     if self.interrupted: raise SessionError(f"the last rollout was interrupted ({self.interrupted}). Make the rig safe, then call resume()")
     slot = self.next_slot
-    if slot is None: raise SessionError(f"all {len(self.slots)} rollouts of the protocol are done: there are no extensions")
+    if slot is None:
+        raise SessionError(f"all {len(self.slots)} rollouts of the protocol are done: there are no extensions")
     if self.probe_due():
         res = self.probe()
         if not res.passed: return res
@@ -601,7 +659,10 @@ def refresh(self: RolloutPanel):
     nxt = f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, {s.next_slot.session}, <b>{s.next_slot.policy}</b>" if s.next_slot else "the protocol is complete"
     flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
     self.info.value = f"<b>{s.p.name}</b> (sha256 {s.hash[:12]}, frozen {s.p.frozen_at}) · next: {nxt}{flags}"
-    rows = "".join(f"<tr><td>{k}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td><td>{v['excluded']}</td></tr>" for k, v in t["policies"].items())
+    rows = "".join(
+        f"<tr><td>{k}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td><td>{v['excluded']}</td></tr>"
+        for k, v in t["policies"].items()
+    )
     ex = "".join(f"<li>rollout {x['rollout']} ({x['policy']}): {x['reason']}</li>" for x in t["excluded"])
     self.tally.value = f"<table><tr><th>policy</th><th>run</th><th>completed</th><th>held</th><th>excluded</th></tr>{rows}</table><ul>{ex}</ul>"
     self.label_btn.disabled = s.pending is None

@@ -64,7 +64,8 @@ def step(self: PolicyRunner, image, force_n=None) -> np.ndarray:
     if self.synchronous and self.k >= len(self.chunk): self._predict_now(obs)
     if self.pending is not None and self.pending.done(): self._swap()
     left = len(self.chunk) - self.k
-    if not self.synchronous and self.pending is None and left <= self.margin: self.pending = self.pool.submit(self._predict, obs, self.t)
+    if not self.synchronous and self.pending is None and left <= self.margin:
+        self.pending = self.pool.submit(self._predict, obs, self.t)
     if left <= 0:
         t = time.perf_counter()
         self.pending.result()

@@ -62,7 +62,9 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
                         fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None):
     "A plausible rollout log with a given hold force (for tests, examples and benchmarks; not a simulation)."
     rng = np.random.default_rng(seed)
-    w = RolloutLogWriter(folder, rollout, session, policy, protocol_sha256=protocol_sha256, fps=fps, sync_every_s=1e9, key=key)
+    w = RolloutLogWriter(
+        folder, rollout, session, policy, protocol_sha256=protocol_sha256, fps=fps, sync_every_s=1e9, key=key
+    )
     h = hold_n or 0.0
     t, peak = 0.0, 2 * h if peak_n is None else peak_n
     for phase, secs in zip(("approach", "grasp", "lift", "settle"), seconds):
@@ -80,7 +82,18 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
     return w.part
 
 # %% ../nbs/06_stats.ipynb #8838e53b
-ROW_COLUMNS = ["rollout", "session", "policy", "outcome", "hold_median_n", "peak_n", "peak_censored", "status", "excluded", "source"]
+ROW_COLUMNS = [
+    "rollout",
+    "session",
+    "policy",
+    "outcome",
+    "hold_median_n",
+    "peak_n",
+    "peak_censored",
+    "status",
+    "excluded",
+    "source",
+]
 
 def exclusion_reason(log: RolloutLog, p: Protocol, count_unverified: bool = False) -> str | None:
     "The declared rule that excludes this rollout, with its evidence, or None (an unverified log only if `count_unverified`)."
@@ -140,11 +153,21 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
     "One row per rollout log in `folder` (`key`: the session key that verifies their seals)."
     folder = Path(folder)
     paths = sorted(q for q in folder.iterdir() if _NAME.match(q.name))
-    if not paths: raise FileProblem(folder, "no rollout logs (rollout-NNNN.jsonl) in this folder", "point at the folder 05_rollouts wrote, or at a summary CSV")
+    if not paths:
+        raise FileProblem(
+            folder,
+            "no rollout logs (rollout-NNNN.jsonl) in this folder",
+            "point at the folder 05_rollouts wrote, or at a summary CSV",
+        )
     seen = {}
     for q in paths:
         k = int(_NAME.match(q.name).group(1))
-        if k in seen: raise FileProblem(q, f"rollout {k} has two logs ({seen[k].name} and {q.name})", "keep one log per rollout: move the other out of the folder")
+        if k in seen:
+            raise FileProblem(
+                q,
+                f"rollout {k} has two logs ({seen[k].name} and {q.name})",
+                "keep one log per rollout: move the other out of the folder",
+            )
         seen[k] = q
     logs = [read_rollout_log(q, key=key) for q in paths]
     one_recording_once(logs)
@@ -166,7 +189,8 @@ def _num(v, path, line, col, fix):
     if v.strip() == "": return None
     try: x = float(v)
     except ValueError: raise FileProblem(path, f"line {line}: {v!r} is not a number", fix, col) from None
-    if not math.isfinite(x) or x < 0: raise FileProblem(path, f"line {line}: {v!r} is not a finite non-negative number", fix, col)
+    if not math.isfinite(x) or x < 0:
+        raise FileProblem(path, f"line {line}: {v!r} is not a finite non-negative number", fix, col)
     return x
 
 EXCLUSION_RULES = ("truncated log", "log edited after recording", "misfiled", "unverified", "interrupted", "unlabelled",
@@ -185,23 +209,39 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
     "Validated per-rollout rows from a summary CSV (its policies must be the protocol's, if one is given)."
     path = Path(path)
     if not path.exists(): raise FileProblem(path, "file not found", "check the path")
-    if path.stat().st_size == 0: raise FileProblem(path, "the file is empty", "export the per-rollout summary with a header line and one line per rollout")
+    if path.stat().st_size == 0:
+        raise FileProblem(
+            path, "the file is empty", "export the per-rollout summary with a header line and one line per rollout"
+        )
     try: df = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
     except (pd.errors.ParserError, UnicodeDecodeError) as e: raise FileProblem(path, f"not a readable CSV ({e})", "save it as comma-separated UTF-8 text") from None
     missing = [c for c in SUMMARY_COLUMNS if c not in df.columns]
-    if missing: raise FileProblem(path, f"missing column(s) {missing} (found {list(df.columns)})", f"the header must have {list(SUMMARY_COLUMNS)}", missing[0])
+    if missing:
+        raise FileProblem(
+            path,
+            f"missing column(s) {missing} (found {list(df.columns)})",
+            f"the header must have {list(SUMMARY_COLUMNS)}",
+            missing[0],
+        )
     if df.empty: raise FileProblem(path, "no rollouts (header only)", "add one line per rollout")
     rows = []
     for i, r in enumerate(df.to_dict("records"), start=2):
         try: k = int(r["rollout"])
         except ValueError: raise FileProblem(path, f"line {i}: rollout {r['rollout']!r} is not a whole number", "number rollouts 1, 2, ... in run order", "rollout") from None
         if r["outcome"] not in OUTCOMES: raise FileProblem(path, f"line {i}: unknown outcome {r['outcome']!r}", f"use one of {list(OUTCOMES)}", "outcome")
-        if not r["policy"]: raise FileProblem(path, f"line {i}: empty policy", "name the policy of every rollout", "policy")
+        if not r["policy"]:
+            raise FileProblem(path, f"line {i}: empty policy", "name the policy of every rollout", "policy")
         named = (p.policy_a, p.policy_b, p.vision_only) if p is not None else None
         if named and r["policy"] not in named:
             raise FileProblem(path, f"line {i}: policy {r['policy']!r} is not one of the protocol's {list(named)}",
                               "name each rollout's policy as the protocol does, or analyse it under its own protocol", "policy")
-        med = _num(r["hold_median_n"], path, i, "hold_median_n", "write the median in newtons, or leave it empty where there was no hold")
+        med = _num(
+            r["hold_median_n"],
+            path,
+            i,
+            "hold_median_n",
+            "write the median in newtons, or leave it empty where there was no hold",
+        )
         peak = _num(r.get("peak_n", ""), path, i, "peak_n", "write the peak in newtons, or leave it empty")
         cens = str(r.get("peak_censored", "")).strip().lower() in ("1", "true", "yes")
         validate(SummaryRowFile, dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med, peak_n=peak),
@@ -251,7 +291,8 @@ def drift_corr(runs, values) -> float | None:
 
 # %% ../nbs/06_stats.ipynb #3db14726
 def decide_headline(fisher_p, difference_pp, force_p, p: Protocol) -> str:
-    if fisher_p is not None and fisher_p < p.fisher_alpha and abs(difference_pp) >= p.min_difference_pp: return "reliability"
+    if fisher_p is not None and fisher_p < p.fisher_alpha and abs(difference_pp) >= p.min_difference_pp:
+        return "reliability"
     if force_p is not None and force_p < p.alpha: return "force_regulation"
     return "no_difference"
 
@@ -268,9 +309,18 @@ def _force_session(inc: pd.DataFrame, p: Protocol) -> str | None:
 def _arm(df: pd.DataFrame) -> dict:
     succ = df[df.outcome.map(is_success).astype(bool)]
     meds = [m for m in succ.hold_median_n if m is not None and not pd.isna(m)]
-    return dict(n=int(len(df)), grasps=int(df.outcome.map(is_grasp).astype(bool).sum()), successes=int(len(succ)), n_medians=len(meds), **arm_summary(meds))
+    return dict(
+        n=int(len(df)),
+        grasps=int(df.outcome.map(is_grasp).astype(bool).sum()),
+        successes=int(len(succ)),
+        n_medians=len(meds),
+        **arm_summary(meds),
+    )
 
-def _medians(df): return [float(m) for m in df[df.outcome.map(is_success).astype(bool)].hold_median_n if m is not None and not pd.isna(m)]
+def _medians(df):
+    return [
+        float(m) for m in df[df.outcome.map(is_success).astype(bool)].hold_median_n if m is not None and not pd.isna(m)
+    ]
 
 def _policies(inc, p, fs):
     out = {}
@@ -405,7 +455,14 @@ def paper_consistent_rows() -> pd.DataFrame:
         pol, m = controls.get(k, ("vision_only", None))
         rows.append(dict(rollout=k, session="S2", policy=pol, outcome="held" if m else "no_grasp", hold_median_n=m))
     df = pd.DataFrame(rows)
-    return df.assign(peak_n=None, peak_censored=False, status="completed", excluded=None, source="paper_consistent_rows", protocol_sha256=None)
+    return df.assign(
+        peak_n=None,
+        peak_censored=False,
+        status="completed",
+        excluded=None,
+        source="paper_consistent_rows",
+        protocol_sha256=None,
+    )
 
 # %% ../nbs/06_stats.ipynb #a905d422
 def example_dir() -> Path:
@@ -419,18 +476,34 @@ def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None, count
     path = Path(path)
     if path.is_dir(): return rows_from_logs(path, p, reporting, key, count_unverified)
     if path.suffix.lower() == ".csv": return read_summary_csv(path, p)
-    if not path.exists(): raise FileProblem(path, "not found", "pass a folder of rollout logs or a per-rollout summary CSV")
-    raise FileProblem(path, "neither a folder of rollout logs nor a .csv summary", "pass a folder of rollout logs or a per-rollout summary CSV")
+    if not path.exists():
+        raise FileProblem(path, "not found", "pass a folder of rollout logs or a per-rollout summary CSV")
+    raise FileProblem(
+        path,
+        "neither a folder of rollout logs nor a .csv summary",
+        "pass a folder of rollout logs or a per-rollout summary CSV",
+    )
 
 def reporting_calibration(p: Protocol, protocol_path) -> Path | None:
     "The protocol's declared reporting calibration, checked against the hash it was frozen with."
     if not p.reporting_calibration: return None
     from gift.files import sha256_file
     q = Path(protocol_path).parent / p.reporting_calibration
-    if not q.exists(): raise FileProblem(q, "the protocol's reporting calibration is missing", "restore the file the protocol was frozen with", "reporting_calibration")
+    if not q.exists():
+        raise FileProblem(
+            q,
+            "the protocol's reporting calibration is missing",
+            "restore the file the protocol was frozen with",
+            "reporting_calibration",
+        )
     want = p.artefacts.get(p.reporting_calibration)
     if want is not None and sha256_file(q) != want:
-        raise FileProblem(q, "the reporting calibration changed after the protocol was frozen", "restore the declared file: reported forces use only the pre-declared calibration", "reporting_calibration")
+        raise FileProblem(
+            q,
+            "the reporting calibration changed after the protocol was frozen",
+            "restore the declared file: reported forces use only the pre-declared calibration",
+            "reporting_calibration",
+        )
     return q
 
 def analyse_input(path, protocol_path=None, count_unverified: bool = False) -> dict:
@@ -442,7 +515,9 @@ def analyse_input(path, protocol_path=None, count_unverified: bool = False) -> d
     elif rep is None: src = "logged deployment estimate (the protocol declares no reporting calibration)"
     else: src = f"reporting calibration {rep} (sha256 {p.artefacts.get(p.reporting_calibration, '?')[:12]})"
     rows = load_rows(path, p, rep, key, count_unverified)
-    report = analyse(rows, p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src)
+    report = analyse(
+        rows, p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src
+    )
     report["force_reliance"] = force_reliance(p, protocol_path) if protocol_path else None
     report["verification"] = verification(rows, key, count_unverified)
     return report
@@ -450,7 +525,9 @@ def analyse_input(path, protocol_path=None, count_unverified: bool = False) -> d
 def verification(rows: pd.DataFrame, key, count_unverified: bool) -> dict:
     "Whether the logs' seals were checked with the session key, and which rollouts could not be."
     unverified = [int(r.rollout) for r in rows.itertuples() if getattr(r, "verified", True) is False]
-    return dict(session_key=key is not None, unverified=unverified, unverified_counted=bool(count_unverified and unverified))
+    return dict(
+        session_key=key is not None, unverified=unverified, unverified_counted=bool(count_unverified and unverified)
+    )
 
 def force_reliance(p: Protocol, protocol_path) -> dict | None:
     "The registration's force-reliance probe (its file checked against the frozen hash), summarised; None if none was run."
@@ -458,7 +535,11 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
     if PROBE_FILE not in p.artefacts: return None
     q = Path(protocol_path).parent / PROBE_FILE
     if not q.exists() or sha256_file(q) != p.artefacts[PROBE_FILE]:
-        raise FileProblem(q, "the force-reliance probe is missing or changed after the protocol was frozen", "restore the file registration wrote")
+        raise FileProblem(
+            q,
+            "the force-reliance probe is missing or changed after the protocol was frozen",
+            "restore the file registration wrote",
+        )
     d = json.loads(q.read_text())
     return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []),
                 policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"], force_range_n=v["force_range_n"])

@@ -44,6 +44,8 @@ class GiftAeroSO101Config(RobotConfig):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.action_space not in ACTION_SPACES: raise ValueError(f"action_space must be one of {ACTION_SPACES}, got {self.action_space!r}")
-        if self.arm_pose not in ARM_POSES: raise ValueError(f"arm_pose must be one of {ARM_POSES}, got {self.arm_pose!r}")
+        if self.action_space not in ACTION_SPACES:
+            raise ValueError(f"action_space must be one of {ACTION_SPACES}, got {self.action_space!r}")
+        if self.arm_pose not in ARM_POSES:
+            raise ValueError(f"arm_pose must be one of {ARM_POSES}, got {self.arm_pose!r}")
         if not self.control_hz > 0: raise ValueError(f"control_hz must be positive, got {self.control_hz}")

@@ -23,5 +23,6 @@ class GiftGloveConfig(TeleoperatorConfig):
     cue_ms: int = 200                    # how long the start cue lasts when feedback asks for it
 
     def __post_init__(self):
-        if self.rate_hz is not None and not 1 <= self.rate_hz <= 1000: raise ValueError(f"rate_hz must be 1..1000, got {self.rate_hz}")
+        if self.rate_hz is not None and not 1 <= self.rate_hz <= 1000:
+            raise ValueError(f"rate_hz must be 1..1000, got {self.rate_hz}")
         if not self.stale_s > 0: raise ValueError(f"stale_s must be positive, got {self.stale_s}")

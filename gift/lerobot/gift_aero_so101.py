@@ -40,9 +40,11 @@ class GiftAeroSO101(Robot):
         self.arm_goal, self.reading, self.sent = None, None, None
 
     @property
-    def retarget_path(self) -> Path: return Path(self.config.retarget_path or self.calibration_dir / f"{self.id}.retarget.json")
+    def retarget_path(self) -> Path:
+        return Path(self.config.retarget_path or self.calibration_dir / f"{self.id}.retarget.json")
     @property
-    def force_path(self) -> Path: return Path(self.config.force_calibration_path or self.calibration_dir / f"{self.id}.force.json")
+    def force_path(self) -> Path:
+        return Path(self.config.force_calibration_path or self.calibration_dir / f"{self.id}.force.json")
 
     @property
     def observation_features(self) -> dict:
@@ -218,7 +220,8 @@ def _targets(self: GiftAeroSO101, action: dict) -> np.ndarray:
     missing = [k for k in keys if k not in action]
     if missing: raise ValueError(f"{self}: the action lacks {missing} (action_space={self.config.action_space!r} expects {keys})")
     v = np.array([float(action[k]) for k in keys])
-    if not np.isfinite(v).all(): raise ValueError(f"{self}: non-finite action {dict(zip(keys, v))}: refusing to command the hand")
+    if not np.isfinite(v).all():
+        raise ValueError(f"{self}: non-finite action {dict(zip(keys, v))}: refusing to command the hand")
     if self.config.action_space == "glove": return np.array(self.retargeter.decode(np.clip(v, 0.0, 1.0).tolist()))
     return v
 
@@ -236,7 +239,8 @@ def send_action(self: GiftAeroSO101, action: dict) -> dict:
     self.hand.command(cmd)
     self.arm.move(self.arm_goal)
     self.sent = cmd
-    if self.config.action_space == "glove": return {k: float(np.clip(action[k], 0.0, 1.0)) for k in self.action_features}
+    if self.config.action_space == "glove":
+        return {k: float(np.clip(action[k], 0.0, 1.0)) for k in self.action_features}
     return dict(zip(POS_KEYS, map(float, cmd)))
 
 @patch

@@ -95,7 +95,8 @@ def connect(self: GiftGlove, calibrate: bool = True) -> None:
     self.driver = GloveDriver(self.config.port).connect()
     try:
         if not self.is_calibrated and calibrate: self.calibrate()
-        if self.is_calibrated: self.glove_cal = load_glove_calibration(self.calibration_file, glove_id=self.driver.identity["glove_id"])
+        if self.is_calibrated:
+            self.glove_cal = load_glove_calibration(self.calibration_file, glove_id=self.driver.identity["glove_id"])
         else: log.warning(f"{self} is connected but not calibrated: no {self.calibration_file}")
         self.configure()
     except BaseException:

@@ -41,7 +41,11 @@ def summary(steps: list, contact_n: float = 0.3) -> dict:
 
 def format_step(s: TeleopStep) -> str:
     "One line: per finger the glove's force and the estimate, N."
-    return f"{s.t:6.1f} s  " + "  ".join(f"{f} {g:4.1f}/{e:4.1f}" for f, g, e in zip(FINGERS, s.glove_n, s.estimate_n)) + "   (glove N / estimate N)"
+    return (
+        f"{s.t:6.1f} s  "
+        + "  ".join(f"{f} {g:4.1f}/{e:4.1f}" for f, g, e in zip(FINGERS, s.glove_n, s.estimate_n))
+        + "   (glove N / estimate N)"
+    )
 
 # %% ../../nbs/19d_teleop.ipynb #aabfb285
 def teleoperate(robot, glove, seconds: float | None = None, rate_hz: float = 50.0, on_step=None, stop: threading.Event | None = None) -> list:
@@ -72,7 +76,10 @@ class TeleopPanel(Panel):
         import ipywidgets as W
         super().__init__()
         self.robot, self.glove, self.rate_hz = robot, glove, rate_hz
-        self.start_btn, self.stop_btn = W.Button(description="start", button_style="success"), W.Button(description="stop", button_style="danger")
+        self.start_btn, self.stop_btn = (
+            W.Button(description="start", button_style="success"),
+            W.Button(description="stop", button_style="danger"),
+        )
         self.start_btn.on_click(lambda _: self.start())
         self.stop_btn.on_click(lambda _: self.stop())
         self.glove_bars = [W.FloatProgress(min=0.0, max=max_n, description=f"{f} glove") for f in FINGERS]

@@ -15,7 +15,15 @@ __all__ = ['INST_PING', 'INST_READ', 'INST_WRITE', 'INST_REG_WRITE', 'INST_ACTIO
            'TICKS_PER_DEG', 'status_packet', 'Servo', 'ArmEmulator']
 
 # %% ../../nbs/16a_arm_emulator.ipynb #95b78b4f
-INST_PING, INST_READ, INST_WRITE, INST_REG_WRITE, INST_ACTION, INST_SYNC_READ, INST_SYNC_WRITE = 1, 2, 3, 4, 5, 0x82, 0x83
+INST_PING, INST_READ, INST_WRITE, INST_REG_WRITE, INST_ACTION, INST_SYNC_READ, INST_SYNC_WRITE = (
+    1,
+    2,
+    3,
+    4,
+    5,
+    0x82,
+    0x83,
+)
 TICKS_PER_DEG = 4095 / 360
 
 def _sm(v, bit):  # sign-magnitude encode
@@ -51,7 +59,13 @@ class ArmEmulator:
         self.index = {i: k for k, i in enumerate(ids)}
         self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-arm-"))
         self.port = str(self.link_dir / "arm")
-        self.rng, self.muted, self.corrupt_replies, self.late_replies, self.held = np.random.default_rng(seed), set(), 0.0, 0, bytearray()
+        self.rng, self.muted, self.corrupt_replies, self.late_replies, self.held = (
+            np.random.default_rng(seed),
+            set(),
+            0.0,
+            0,
+            bytearray(),
+        )
         self.rx, self.out, self.pending, self.realtime, self.dt = bytearray(), bytearray(), {}, realtime, dt
         self.counts = dict(packets=0, bad_checksums=0, corrupted_replies=0, late_replies=0)
         self._stop, self._fd, self._thread = threading.Event(), None, None
@@ -67,7 +81,9 @@ def _refresh(self: ArmEmulator, sid: int):
     s, k, arm = self.servos[sid], self.index[sid], self.world.arm
     off = _unsm(s.u16(31), 11)
     ticks = int(round(2047.5 + arm.q[k] * TICKS_PER_DEG)) - off
-    speed = int(round((arm.goal[k] - arm.q[k] != 0) * np.clip(arm.goal[k] - arm.q[k], -1, 1) * arm.max_speed * TICKS_PER_DEG))
+    speed = int(
+        round((arm.goal[k] - arm.q[k] != 0) * np.clip(arm.goal[k] - arm.q[k], -1, 1) * arm.max_speed * TICKS_PER_DEG)
+    )
     s.put16(56, _sm(ticks, 15))
     s.put16(58, _sm(speed, 15))
     load = int(np.clip(abs(arm.goal[k] - arm.q[k]) * 20, 0, 1000))

@@ -32,7 +32,10 @@ def _disc(img, cy, cx, r, colour):
 def _fiducial(img, r0, c0, n):
     "A 2 x 2 checker target taped to the wall: static texture for the alignment probe."
     for i in range(2):
-        for j in range(2): img[r0 + i * n:r0 + (i + 1) * n, c0 + j * n:c0 + (j + 1) * n] = (30, 30, 30) if (i + j) % 2 == 0 else (240, 240, 240)
+        for j in range(2):
+            img[r0 + i * n : r0 + (i + 1) * n, c0 + j * n : c0 + (j + 1) * n] = (
+                (30, 30, 30) if (i + j) % 2 == 0 else (240, 240, 240)
+            )
 
 def render_scene(s: Scene, size=(96, 128), rng=None) -> np.ndarray:
     "Draw the scene as an RGB uint8 image."

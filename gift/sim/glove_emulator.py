@@ -150,7 +150,9 @@ class GloveEmulator:
         self.ppm = self.rng.uniform(-40, 40) if clock_ppm is None else clock_ppm
         self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-glove-"))
         self.port = str(self.link_dir / "glove")
-        self.injected = {k: 0 for k in ("garbage", "drop_byte", "corrupt", "duplicate", "unplug", "stall_s", "outbox_dropped_frames")}
+        self.injected = {
+            k: 0 for k in ("garbage", "drop_byte", "corrupt", "duplicate", "unplug", "stall_s", "outbox_dropped_frames")
+        }
         self.t_sim, self.seq, self.boot_t, self.cue_until, self.cues, self.commands = 0.0, 0, 0.0, -1.0, [], []
         self._imu_next, self._outbox, self._outbox_bytes, self.max_outbox = 0.0, deque(), 0, max_outbox
         self._lock, self._stop, self._stall_until, self._fd = threading.RLock(), threading.Event(), 0.0, None
@@ -308,7 +310,12 @@ def close(self: GloveEmulator):
 def truth(self: GloveEmulator):
     "Ground truth per generated sample: seq, t_sim, closure x5, force_n x5, wrist_deg x3, flags (a DataFrame)."
     import pandas as pd
-    cols = ["seq", "t_sim"] + [f"closure_{i}" for i in range(5)] + [f"force_{i}" for i in range(5)] + ["roll", "pitch", "yaw", "flags"]
+    cols = (
+        ["seq", "t_sim"]
+        + [f"closure_{i}" for i in range(5)]
+        + [f"force_{i}" for i in range(5)]
+        + ["roll", "pitch", "yaw", "flags"]
+    )
     with self._lock: return pd.DataFrame(self._truth, columns=cols)
 
 @patch

@@ -42,7 +42,8 @@ def calibrate_glove_emulated(path, seed: int = 0) -> Path:
     hand = PosedHand()
     e = GloveEmulator(hand=hand, seed=seed, realtime=False).start()
     try:
-        with GloveDriver(e.port) as g: return calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(path)
+        with GloveDriver(e.port) as g:
+            return calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(path)
     finally: e.close()
 
 # %% ../../nbs/18a_operator.ipynb #50564bd3
@@ -106,7 +107,12 @@ def operator_anchors(dataset_root, params=None) -> list:
             if cu < 1.0: h_act[k] = max(min(h_act[k], act(k, cu)), a1[k] + 2.0)
             c_flex.append((x1 + hold[f]) / 2)
             c_act[k] = (a1[k] + h_act[k]) / 2
-    return [base["open"], base["aperture-1"], anchor("contact", c_flex, c_act.tolist()), anchor("hold", hold.tolist(), h_act.tolist())]
+    return [
+        base["open"],
+        base["aperture-1"],
+        anchor("contact", c_flex, c_act.tolist()),
+        anchor("hold", hold.tolist(), h_act.tolist()),
+    ]
 
 # %% ../../nbs/18a_operator.ipynb #11b60904
 def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None, period_s: float = 4.0,
@@ -157,7 +163,11 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
     robot = GiftAeroSO101(GiftAeroSO101Config(id="emulated", calibration_dir=d, hand_port=lab.ports["hand"], arm_port=lab.ports["arm"],
                                               retarget_path=kit["retarget"], force_calibration_path=kit["force"], arm_pose="grasp",
                                               arm_speed_deg_s=60.0, control_hz=float(rate_hz)))
-    glove = GiftGlove(GiftGloveConfig(id="emulated", calibration_dir=d, port=lab.ports["glove"], calibration_path=kit["glove"], rate_hz=rate_hz))
+    glove = GiftGlove(
+        GiftGloveConfig(
+            id="emulated", calibration_dir=d, port=lab.ports["glove"], calibration_path=kit["glove"], rate_hz=rate_hz
+        )
+    )
     try:
         glove.connect()
         robot.connect()
