@@ -527,6 +527,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                'gift.protocol.protocol_dict': ('protocol.html#protocol_dict', 'gift/protocol.py'),
                                'gift.protocol.protocol_hash': ('protocol.html#protocol_hash', 'gift/protocol.py'),
                                'gift.protocol.read_session_key': ('protocol.html#read_session_key', 'gift/protocol.py'),
+                               'gift.protocol.refuse_frozen': ('protocol.html#refuse_frozen', 'gift/protocol.py'),
                                'gift.protocol.save_protocol': ('protocol.html#save_protocol', 'gift/protocol.py'),
                                'gift.protocol.schedule': ('protocol.html#schedule', 'gift/protocol.py')},
             'gift.retarget': { 'gift.retarget.Anchor': ('retarget_fit.html#anchor', 'gift/retarget.py'),

@@ -12,7 +12,8 @@ from .schemas import ProtocolFields, ProtocolFile, validate
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol',
-           'freeze_protocol', 'load_protocol', 'key_path', 'create_session_key', 'read_session_key', 'Slot', 'schedule']
+           'refuse_frozen', 'freeze_protocol', 'load_protocol', 'key_path', 'create_session_key', 'read_session_key',
+           'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
@@ -87,12 +88,16 @@ def save_protocol(p: Protocol, path) -> Path:
     d = {"schema": SCHEMA, "version": VERSION, "sha256": protocol_hash(p), **protocol_dict(p)}
     return atomic_write(path, json.dumps(d, indent=2) + "\n")
 
+def refuse_frozen(path):
+    "A frozen protocol is never replaced: refuse `path` if one is there."
+    if Path(path).exists():
+        raise FileProblem(path, "a protocol is already frozen here (rollouts may have been scored under it)",
+                          "register the new evaluation at a new path; a frozen protocol is never replaced")
+
 def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
     "Check every field, stamp `p` as frozen now and write it to `path` (never over a frozen one); returns the frozen protocol."
     path = Path(path)
-    if path.exists() and not overwrite:
-        raise FileProblem(path, "a protocol is already frozen here (rollouts may have been scored under it)",
-                          "register the new evaluation at a new path; a frozen protocol is never replaced")
+    if not overwrite: refuse_frozen(path)
     # alpha=2 or 0 rollouts are refused now, not at rollout 1
     _check_fields(protocol_dict(p), path, ProtocolFields)
     frozen = dataclasses.replace(p, frozen_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, sha256_file
-from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_protocol, key_path, load_protocol, protocol_hash,
+from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_protocol, key_path, refuse_frozen, load_protocol, protocol_hash,
                            read_session_key, schedule)
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
@@ -39,6 +39,7 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
                       probe_dataset=None) -> Protocol:
     "Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, given a dataset), and freeze the protocol to `path`."
     path = Path(path)
+    refuse_frozen(path)                                                # before the probe rewrites anything beside it
     base = path.parent
     base.mkdir(parents=True, exist_ok=True)
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
