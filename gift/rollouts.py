@@ -581,20 +581,22 @@ def tallies(self: RolloutSession) -> dict:
     from gift.stats import exclusion_reason
     from gift.rollout_log import is_grasp, is_success
     out, excluded = {}, []
+    awaiting = self.pending[1].rollout if self.pending else None          # run, not yet labelled: neither counted nor excluded
     for q in sorted(self.folder.iterdir()):
         if not _NAME.match(q.name): continue
         log = read_rollout_log(q, key=self.key)
-        t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0))
+        t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0, awaiting_label=0))
         t["run"] += 1
-        why = exclusion_reason(log, self.p)
-        if why:
+        why = None if log.rollout == awaiting else exclusion_reason(log, self.p)
+        if log.rollout == awaiting: t["awaiting_label"] += 1
+        elif why:
             t["excluded"] += 1
             excluded.append(dict(rollout=log.rollout, policy=log.policy, reason=why))
         else:
             t["completed"] += 1
             t["held"] += is_success(log.outcome)
             t["grasped"] += is_grasp(log.outcome)
-    return dict(policies=out, excluded=excluded, next_rollout=self.next_rollout, next_slot=asdict(self.next_slot) if self.next_slot else None,
+    return dict(policies=out, excluded=excluded, awaiting_label=awaiting, next_rollout=self.next_rollout, next_slot=asdict(self.next_slot) if self.next_slot else None,
                 slots_done=self.n_done, slots=len(self.slots), paused=self.paused, interrupted=self.interrupted)
 
 # %% ../nbs/05_rollouts.ipynb #a0a2caf7
@@ -657,7 +659,9 @@ class RolloutPanel(Panel):
 @patch
 def refresh(self: RolloutPanel):
     s, t = self.s, self.s.tallies()
-    nxt = f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, {s.next_slot.session}, <b>{s.next_slot.policy}</b>" if s.next_slot else "the protocol is complete"
+    if s.pending: nxt = f"rollout {t['awaiting_label']} awaits its label: choose an outcome and save it"
+    elif s.next_slot: nxt = f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, {s.next_slot.session}, <b>{s.next_slot.policy}</b>"
+    else: nxt = "the protocol is complete"
     flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
     self.info.value = f"<b>{s.p.name}</b> (sha256 {s.hash[:12]}, frozen {s.p.frozen_at}) · next: {nxt}{flags}"
     rows = "".join(
