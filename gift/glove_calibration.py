@@ -11,7 +11,7 @@ import numpy as np
 from .files import FileProblem, atomic_write, read_json
 from .schemas import GloveCalibrationFile, validate
 from .spec import ADC_MAX, FINGERS, IMU_AXES
-from .panel import Panel
+from .panel import Panel, show_figure
 
 # %% auto #0
 __all__ = ['MODELS', 'MAX_POSE_IQR', 'MIN_FLEX_SPAN', 'SCHEMA', 'VERSION', 'FLEX_COLUMNS', 'FORCE_COLUMNS', 'IMU_COLUMNS',
@@ -352,6 +352,7 @@ def _try_flex(self: CalibrationPanel):
 @patch
 def capture_point(self: CalibrationPanel):
     "Record (FSR count, scale reading, branch) for the selected finger and refit."
+    if self.flex is None: raise ValueError("capture the open and fist poses first: the flex fit comes before the scale points")
     i = FINGERS.index(self.finger.value)
     count = fsr_count(self._collect(0.3), i)
     self.points[self.finger.value].append((count, float(self.scale_n.value), self.branch.value == "loading"))
@@ -402,9 +403,7 @@ def figure(self: CalibrationPanel):
 
 @patch
 def draw(self: CalibrationPanel):
-    from IPython.display import display
-    self.plot.clear_output(wait=True)
-    with self.plot: display(self.figure())
+    show_figure(self.plot, self.figure())
 
 @patch
 def calibration(self: CalibrationPanel) -> GloveCalibration:

@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 # %% auto #0
-__all__ = ['Panel']
+__all__ = ['Panel', 'figure_png', 'show_figure']
 
 # %% ../nbs/002_panel.ipynb #92a0b59d
 class Panel:
@@ -39,3 +39,18 @@ class Panel:
         b = W.Button(description=description, **kw)
         b.on_click(lambda _: self._safe(fn))
         return b
+
+# %% ../nbs/002_panel.ipynb #e0fbecb6
+def figure_png(fig, dpi: int = 100) -> bytes:
+    "A matplotlib figure as PNG bytes."
+    import io
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return buf.getvalue()
+
+def show_figure(output, fig):
+    "Replace what an `Output` widget shows with `fig`, as a PNG image (set as the widget's output, so no kernel context is needed)."
+    import base64
+    png = base64.b64encode(figure_png(fig)).decode()
+    output.outputs = ({"output_type": "display_data", "metadata": {},
+                       "data": {"image/png": png, "text/plain": f"<figure: {len(png)} bytes of PNG>"}},)

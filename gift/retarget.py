@@ -11,7 +11,7 @@ import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .schemas import RetargetFile, validate
 from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, OUTPUTS_OF_FINGER, THUMB_JOINT_HI
-from .panel import Panel
+from .panel import Panel, show_figure
 
 # %% auto #0
 __all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'RetargetError',
@@ -259,9 +259,7 @@ def figure(self: RetargetPanel):
 
 @patch
 def draw(self: RetargetPanel):
-    from IPython.display import display
-    self.plot.clear_output(wait=True)
-    with self.plot: display(self.figure())
+    show_figure(self.plot, self.figure())
 
 @patch
 def save(self: RetargetPanel):
