@@ -19,12 +19,13 @@ from ..spec import ACT_HI, ACT_LO, TENDON_OF_FINGER
 from .camera import Scene, SimCamera
 from .glove_emulator import GloveEmulator, GraspCycle, PosedHand, VirtualScale
 from .hand_emulator import HandEmulator
+from ..policy import VARIANTS, TrainConfig, train
 from .lab import Lab
 from .world import HumanDemonstrator, World, WorldParams, fingertip_scale
 
 # %% auto #0
 __all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'lockstep_glove', 'human_scene_fn', 'capture_emulated',
-           'operator_anchors', 'calibrate_force_emulated', 'emulated_kit', 'emulated_teleop']
+           'operator_anchors', 'calibrate_force_emulated', 'emulated_kit', 'emulated_teleop', 'tiny_policy_kit']
 
 # %% ../../nbs/18a_operator.ipynb #438cc586
 def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator", levels=LEVELS_N) -> GloveCalibration:
@@ -175,3 +176,16 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
         lab.close()
         raise
     return lab, robot, glove
+
+# %% ../../nbs/18a_operator.ipynb #d0618977
+def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
+    "Every artefact a rollout session needs, made on the emulators in a minute: tiny policies, retargeting, force calibrations."
+    d = Path(out_dir)
+    cal = calibrate_glove_emulated(d / "glove.json", seed=0)
+    size = {} if camera_size is None else dict(camera_size=camera_size)
+    build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, **size)], d / "ds", progress=False)
+    base = TrainConfig.small(dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10)
+    ck = {v: train(base.with_variant(v), d / v, progress=False)["checkpoint"] for v in VARIANTS}
+    rt = save_retarget(Retargeter(default_anchors()), d / "retarget.json")
+    dep, rep = calibrate_force_emulated(d, rt, seed=1)
+    return dict(dir=d, glove=cal, dataset=d / "ds", checkpoints=ck, retarget=rt, deployment=dep, reporting=rep)
