@@ -117,7 +117,7 @@ def _check_fields(d, path, model=ProtocolFile):
         )
     if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"):
         raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
-    roi = d.get("probe_roi", [0.0, 0.25, 0.0, 1.0])
+    roi = d.get("probe_roi", Protocol.probe_roi)
     if roi[0] >= roi[1] or roi[2] >= roi[3]:
         raise FileProblem(
             path,

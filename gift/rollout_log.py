@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, fsync_dir
-from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, validate
+from typing import get_args
+from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, Outcome, Status, validate
 from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
@@ -20,8 +21,7 @@ __all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VE
 # %% ../nbs/05b_rollout_log.ipynb #f77b908a
 SCHEMA, VERSION = "gift.rollout_log", 1
 PHASES = ("approach", "grasp", "lift", "settle")
-STATUSES = ("completed", "estop", "watchdog", "limit", "crashed")
-OUTCOMES = ("no_grasp", "grasped", "crushed", "dropped", "held")
+STATUSES, OUTCOMES = get_args(Status), get_args(Outcome)               # declared once, in gift.schemas
 GRASPED = ("grasped", "crushed", "dropped", "held")
 VECTORS = dict(action=len(FINGERS), cmd=len(ACTUATORS), pos=len(ACTUATORS), current=len(ACTUATORS), force=len(FINGERS))
 # the newton estimate before the protocol's normalisation (`force` is the policy's input)

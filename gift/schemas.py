@@ -11,11 +11,11 @@ from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
-           'Range', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile', 'FlexFile', 'DividerFile',
-           'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile', 'RetargetFile', 'BaselineFile',
-           'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'ProtocolFields', 'ProtocolFile', 'LogHeaderFile',
-           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'BenchTableFile',
-           'BenchRowFile', 'DemoConfigFile']
+           'Range', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile',
+           'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile',
+           'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'ProtocolFields',
+           'ProtocolFile', 'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile',
+           'TrajectoryFile', 'BenchTableFile', 'BenchRowFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -199,6 +199,9 @@ class ProtocolFile(ProtocolFields):
     sha256: Sha256
 
 # %% ../nbs/000a_schemas.ipynb #7c7514e8
+Outcome = Literal["no_grasp", "grasped", "crushed", "dropped", "held"]        # the operator's labels (05b_rollout_log.OUTCOMES)
+Status = Literal["completed", "estop", "watchdog", "limit", "crashed"]    # how a rollout ended
+
 class LogHeaderFile(Schema):
     kind: Literal["header"]
     rollout: Annotated[int, Field(ge=1)]
@@ -214,22 +217,22 @@ class LogHeaderFile(Schema):
 
 class LogEndFile(Schema):
     kind: Literal["end"]
-    status: Literal["completed", "estop", "watchdog", "limit", "crashed"]
+    status: Status
     note: str
     n_steps: Annotated[int, Field(ge=0)]
-    sha256: Annotated[str, Field(pattern="^[0-9a-f]{64}$")]
+    sha256: Sha256
 
 class LogLabelFile(Schema):
     kind: Literal["label"]
-    outcome: Literal["no_grasp", "grasped", "crushed", "dropped", "held"]
+    outcome: Outcome
     note: str
-    sha256: Annotated[str, Field(pattern="^[0-9a-f]{64}$")]
+    sha256: Sha256
 
 class SummaryRowFile(Schema):
     rollout: Annotated[int, Field(ge=1)]
     session: str
     policy: Name
-    outcome: Literal["no_grasp", "grasped", "crushed", "dropped", "held"]
+    outcome: Outcome
     hold_median_n: NonNegative | None
     peak_n: NonNegative | None = None
 
