@@ -131,12 +131,13 @@ class ArmDriver:
         with self.bus.torque_disabled():
             self.bus.write_calibration(self.bus.calibration)
             self.bus.configure_motors()
+            # a configuration write that meets a dropped packet is sent again, as the reads are
             for m in self.bus.motors:
-                self.bus.write("Operating_Mode", m, OperatingMode.POSITION.value)
-                self.bus.write("P_Coefficient", m, self.gains[0])
-                self.bus.write("I_Coefficient", m, self.gains[1])
-                self.bus.write("D_Coefficient", m, self.gains[2])
-        self.bus.enable_torque()
+                self.bus.write("Operating_Mode", m, OperatingMode.POSITION.value, num_retry=3)
+                self.bus.write("P_Coefficient", m, self.gains[0], num_retry=3)
+                self.bus.write("I_Coefficient", m, self.gains[1], num_retry=3)
+                self.bus.write("D_Coefficient", m, self.gains[2], num_retry=3)
+        self.bus.enable_torque(num_retry=3)
         return self
 
     def pose(self) -> np.ndarray:

@@ -419,21 +419,20 @@ class CapturePanel(Panel):
         )
         self.advance, self.clock, self.session, self.reports, self.k = advance, clock, None, [], 0
         self.operator = W.Text(value=operator, description="operator")
-        self.info, self.qa_out = W.HTML(), W.HTML()
-        self.preview_img = W.Image(format="png")
+        # the QA table scrolls sideways rather than off the page; the preview is a thumbnail, not the full frame
+        self.info, self.qa_out = W.HTML(), W.HTML(layout=W.Layout(overflow="auto", max_width="100%"))
+        self.preview_img = W.Image(format="png", layout=W.Layout(width="320px", max_width="100%", object_fit="contain"))
         self.seconds = W.FloatText(value=6.0, description="record (s)")
-        self.check_btn, self.preview_btn = W.Button(description="check calibration"), W.Button(description="preview")
-        self.start_btn, self.stop_btn = (
-            W.Button(description="start (cue)", button_style="success"),
-            W.Button(description="stop", button_style="danger"),
-        )
-        self.record_btn, self.next_btn = W.Button(description="record"), W.Button(description="next session")
+        self.check_btn, self.preview_btn = self.button("check calibration", self.check), self.button("preview", self.preview)
+        self.start_btn = self.button("start (cue)", self.start, button_style="success")
+        self.stop_btn = self.button("stop", self.stop, button_style="danger")
+        self.record_btn, self.next_btn = self.button("record", self.record), self.button("next session", self.next_session)
         self.end_cue = W.Checkbox(value=True, description="end cue")
-        for b, fn in ((self.check_btn, self.check), (self.preview_btn, self.preview), (self.start_btn, self.start), (self.stop_btn, self.stop),
-                      (self.record_btn, self.record), (self.next_btn, self.next_session)):
-            b.on_click(lambda _, fn=fn: self._safe(fn))
-        self.box = W.VBox([W.HBox([self.operator, self.check_btn, self.preview_btn]), self.info, self.preview_img,
-                           W.HBox([self.start_btn, self.seconds, self.record_btn, self.stop_btn, self.end_cue, self.next_btn]), self.status, self.qa_out])
+        self.seconds.layout.width = "200px"
+        buttons = W.HBox([self.start_btn, self.seconds, self.record_btn, self.stop_btn, self.end_cue, self.next_btn],
+                         layout=W.Layout(flex_flow="row wrap"))
+        self.box = W.VBox([W.HBox([self.operator, self.check_btn, self.preview_btn]), self.info, self.preview_img, buttons,
+                           self.status, self.qa_out])
         self.info.value = f"glove {glove.identity}"
 
     @property

@@ -153,7 +153,7 @@ def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
     )
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
-def stage_train(out: Path, cfg: DemoConfig, say=print) -> dict:
+def stage_train(out: Path, cfg: DemoConfig, say=print, progress: bool | None = None) -> dict:
     from gift.policy import VARIANTS, compare_checkpoints, loss_figure, train
     base, runs = cfg.train_config(str(out / "dataset")), {}
     for v in VARIANTS:
@@ -163,7 +163,7 @@ def stage_train(out: Path, cfg: DemoConfig, say=print) -> dict:
         )["step"] >= base.steps
         if not done:
             t = time.monotonic()
-            train(base.with_variant(v), folder, resume=(folder / "checkpoints" / "last").exists(), progress=False)
+            train(base.with_variant(v), folder, resume=(folder / "checkpoints" / "last").exists(), progress=progress)
             say(f"  trained {v}: {base.steps} steps in {time.monotonic() - t:.0f} s")
         runs[v] = folder / "checkpoints" / "last"
     cmp = compare_checkpoints(runs["with_force"], runs["without_force"])
@@ -191,7 +191,7 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     for w in pre["warnings"]: say("  WARNING: " + w)
     return frozen
 
-def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
+def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None = None) -> dict:
     from gift.sim.lab import Lab, lab_rig, physics_outcome
     from gift.hand import HandDriver
     from gift.arm import ArmDriver
@@ -212,7 +212,7 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print) -> dict:
             said.append(m)
             say("  " + m)
         try:
-            run_protocol(ses, label, on_interrupt=lambda r: True, say=tell)
+            run_protocol(ses, label, on_interrupt=lambda r: True, say=tell, progress_bar=progress)
             if ses.next_slot is None: return ses.tallies()
             return dict(ses.tallies(), stopped=f"stopped before slot {ses.next_slot.slot} of {len(ses.slots)}: {said[-1] if said else ses}")
         finally: ses.close()
@@ -452,11 +452,11 @@ def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
     log.stage(STAGES[3], lambda: stage_retarget(out, cfg), done=(out / "retarget.json").exists())
     done_force = (out / "force_deployment.json").exists() and (out / "force_reporting.json").exists()
     log.stage(STAGES[4], lambda: stage_force(out, cfg), done=done_force)
-    runs = log.stage(STAGES[5], lambda: stage_train(out, cfg, log.say))
+    runs = log.stage(STAGES[5], lambda: stage_train(out, cfg, log.say, False if quiet else None))
     proto = out / "evaluation" / "protocol.json"
     log.stage(STAGES[6], lambda: stage_protocol(out, cfg, runs, out / "force_deployment.json", out / "force_reporting.json", log.say),
               done=proto.exists())
-    tallies = log.stage(STAGES[7], lambda: stage_rollouts(out, cfg, log.say))
+    tallies = log.stage(STAGES[7], lambda: stage_rollouts(out, cfg, log.say, False if quiet else None))
     analysis = log.stage(STAGES[8], lambda: stage_analysis(out, cfg))
     md = write_markdown_report(out, cfg, analysis, log.times, tallies)
     for line in findings(analysis["report"]): log.say(line.replace("**", ""))

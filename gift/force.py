@@ -10,12 +10,15 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .schemas import ForceCalibrationFile, validate
-from .spec import ACTUATORS, FORCE_DIMS, TENDON_OF_FINGER
+from .spec import ACTUATORS, FINGERS, FORCE_DIMS, TENDON_OF_FINGER
+from .panel import Panel, show_figure
+from fastcore.basics import patch
 
 # %% auto #0
 __all__ = ['CAP_MARGIN', 'NORMALISATIONS', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline',
            'ResidualFilter', 'contact_log', 'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch',
-           'instrument_figure', 'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset']
+           'instrument_figure', 'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset',
+           'ForcePanel']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
 def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None, flex_max: float = 1.0) -> dict:
@@ -380,3 +383,56 @@ def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:
     "Per finger, the training set's glove-force range (N)."
     st = dataset_columns(dataset_root, ["observation.state"])["observation.state"]
     return FSRRange([float(x) for x in np.percentile(st[:, FORCE_DIMS], q, axis=0)])
+
+# %% ../nbs/03_free_space_baseline.ipynb #a5da872b
+class ForcePanel(Panel):
+    "ipywidgets procedure for a hand's force calibration: free-space sweep, contact log against a scale, save.\n\n    `scale` has `readings()` (N per finger); on an emulated hand it may be a function that puts the scale in the hand\n    and returns it, called when the contact log starts (the sweep must run with the hand empty)."
+    def __init__(self, hand, retargeter, scale, path="force_deployment.json", cap_ma=None, fsr_range: FSRRange | None = None,
+                 advance=None, period_s: float = 8.0):
+        import ipywidgets as W
+        super().__init__()
+        self.hand, self.rt, self.scale, self.advance, self.period_s = hand, retargeter, scale, advance, period_s
+        self.cap_ma = list(hand.limits.cap_ma) if cap_ma is None else list(cap_ma)
+        self.fsr_range, self.sweep, self.baseline, self.rows, self.newtons = fsr_range, None, None, None, None
+        self.sweep_btn = self.button("free-space sweep", self.run_sweep, button_style="primary")
+        self.contact_btn = self.button("contact log", self.run_contact)
+        # the closure range of the contact log: from just before contact to a firm grip, short of the torque cap
+        self.closure = W.FloatRangeSlider(value=(0.45, 0.8), min=0.2, max=1.0, step=0.01, description="closure")
+        self.n_steps = W.BoundedIntText(value=25, min=6, max=200, description="steps")
+        self.path = W.Text(value=str(path), description="file", layout=W.Layout(width="420px"))
+        self.save_btn = self.button("save", self.save, button_style="success")
+        self.plot = W.Output()
+        self.box = W.VBox([W.HBox([self.sweep_btn, self.closure, self.n_steps, self.contact_btn]), self.plot, W.HBox([self.path, self.save_btn]), self.status])
+
+# %% ../nbs/03_free_space_baseline.ipynb #70806840
+@patch
+def run_sweep(self: ForcePanel):
+    "The free-space sweep and its baseline (nothing in the hand)."
+    self.say("sweeping: keep the hand empty ...")
+    self.sweep = free_space_sweep(self.hand, self.rt, period_s=self.period_s, cycles=2, advance=self.advance)
+    self.baseline, self.rows, self.newtons = fit_baseline(self.sweep), None, None
+    self.draw()
+    sd = ", ".join(f"{v[m]:.0f}" for v, m in zip(self.baseline.residual_sd_ma.values(), self.baseline.model))
+    self.say(f"baseline fitted: residual noise {sd} mA per actuator. Now put the scale in the hand: contact log")
+
+@patch
+def run_contact(self: ForcePanel):
+    "The contact log against the scale, and the newton fit."
+    if self.baseline is None: raise ValueError("run the free-space sweep first: the contact residual needs its baseline")
+    self.say("closing onto the scale ...")
+    steps = np.linspace(*self.closure.value, int(self.n_steps.value))
+    scale = self.scale if hasattr(self.scale, "readings") else self.scale()
+    self.rows = contact_log(self.hand, self.rt, scale, flex_steps=steps, advance=self.advance)
+    self.newtons = fit_newtons(self.rows, self.baseline, self.cap_ma)
+    self.draw()
+    self.say("newton fit R² " + ", ".join(f"{f} {r:.3f}" for f, r in zip(FINGERS, self.newtons.r2)) + ": save it")
+
+@patch
+def save(self: ForcePanel):
+    if self.newtons is None: raise ValueError("nothing to save yet: run the free-space sweep, then the contact log")
+    p = save_force_calibration(self.path.value, self.baseline, self.newtons, self.cap_ma, self.sweep, self.rows, self.fsr_range)
+    self.say(f"saved {p}")
+
+@patch
+def draw(self: ForcePanel):
+    show_figure(self.plot, instrument_figure(self.sweep, self.baseline, self.rows))

@@ -11,7 +11,7 @@ import numpy as np
 from .files import FileProblem, atomic_write, read_json
 from .schemas import GloveCalibrationFile, validate
 from .spec import ADC_MAX, FINGERS, IMU_AXES
-from .panel import Panel, show_figure
+from .panel import Panel, Ticker, show_figure
 
 # %% auto #0
 __all__ = ['MODELS', 'MAX_POSE_IQR', 'MIN_FLEX_SPAN', 'SCHEMA', 'VERSION', 'FLEX_COLUMNS', 'FORCE_COLUMNS', 'IMU_COLUMNS',
@@ -284,7 +284,7 @@ def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advan
 # %% ../nbs/00_glove_calibration.ipynb #da1dd253
 class CalibrationPanel(Panel):
     "ipywidgets procedure for calibrating one glove (pass `advance` for an emulated glove in lockstep)."
-    def __init__(self, driver, user: str = "", path="glove_calibration.json", advance=None):
+    def __init__(self, driver, user: str = "", path="glove_calibration.json", advance=None, live_hz: float = 4.0):
         import ipywidgets as W
         super().__init__()
         self.driver, self.advance = driver, advance
@@ -292,27 +292,25 @@ class CalibrationPanel(Panel):
         self.open_s = self.fist_s = None
         self.fits, self.flex, self.imu = {}, None, [0.0, 0.0, 0.0]
         self.user = W.Text(value=user, description="user")
-        self.readout = W.HTML()
-        self.refresh_btn = W.Button(description="refresh readout")
-        self.open_btn, self.fist_btn = W.Button(description="capture open"), W.Button(description="capture fist")
+        self.readout = W.HTML(layout=W.Layout(overflow="auto", max_width="100%"))
+        self.refresh_btn = self.button("refresh readout", self.refresh)
+        self.live = W.ToggleButton(value=False, description="live readout", icon="play")
+        self.ticker = Ticker(self.refresh, live_hz, self.lock, on_error=self._live_failed)
+        self.live.observe(lambda ch: self._set_live(ch["new"]), names="value")
+        self.open_btn, self.fist_btn = self.button("capture open", self.capture_open), self.button("capture fist", self.capture_fist)
         self.finger = W.Dropdown(options=list(FINGERS), description="finger")
         self.scale_n = W.BoundedFloatText(value=0.0, min=0.0, max=50.0, step=0.01, description="scale (N)")
         self.branch = W.ToggleButtons(options=["loading", "unloading"])
-        self.point_btn, self.undo_btn = (
-            W.Button(description="capture point", button_style="primary"),
-            W.Button(description="undo point"),
-        )
-        self.imu_btn = W.Button(description="zero IMU")
-        self.path = W.Text(value=str(path), description="file")
-        self.save_btn = W.Button(description="save", button_style="success")
+        self.point_btn = self.button("capture point", self.capture_point, button_style="primary")
+        self.undo_btn = self.button("undo point", self.undo_point)
+        self.imu_btn = self.button("zero IMU", self.zero_imu)
+        self.path = W.Text(value=str(path), description="file", layout=W.Layout(width="420px"))
+        self.save_btn = self.button("save", self.save, button_style="success")
         self.plot = W.Output()
-        for b, fn in ((self.refresh_btn, self.refresh), (self.open_btn, self.capture_open), (self.fist_btn, self.capture_fist),
-                      (self.point_btn, self.capture_point), (self.undo_btn, self.undo_point), (self.imu_btn, self.zero_imu), (self.save_btn, self.save)):
-            b.on_click(lambda _, fn=fn: self._safe(fn))
         self.finger.observe(lambda ch: self.draw(), names="value")
-        self.box = W.VBox([W.HBox([self.user, self.refresh_btn]), self.readout, W.HBox([self.open_btn, self.fist_btn, self.imu_btn]),
-                           W.HBox([self.finger, self.scale_n, self.branch]), W.HBox([self.point_btn, self.undo_btn]), self.plot,
-                           W.HBox([self.path, self.save_btn]), self.status])
+        self.box = W.VBox([W.HBox([self.user, self.live, self.refresh_btn]), self.readout,
+                           W.HBox([self.open_btn, self.fist_btn, self.imu_btn]), W.HBox([self.finger, self.scale_n, self.branch]),
+                           W.HBox([self.point_btn, self.undo_btn]), self.plot, W.HBox([self.path, self.save_btn]), self.status])
 
     def _collect(self, seconds): return collect(self.driver, seconds, self.advance)
 
@@ -329,7 +327,25 @@ def refresh(self: CalibrationPanel):
         for c, v in zip([f"flex {f}" for f in FINGERS] + [f"fsr {f}" for f in FINGERS], last)
     )
     imu = ", ".join(f"{a} {v:.1f}°" for a, v in zip(IMU_AXES, s.imu_deg[-1]))
-    self.readout.value = f"<table><tr>{cells}</tr></table>IMU {imu} · faults {sum(self.driver.faults.values())}"
+    faults = ", ".join(f"{k} {v}" for k, v in self.driver.faults.items() if v) or "none"
+    self.readout.value = f"<table><tr>{cells}</tr></table>IMU {imu} · faults: {faults}"
+
+@patch
+def _set_live(self: CalibrationPanel, on: bool):
+    "The live readout toggle: refresh a few times a second while on."
+    if on: self.ticker.start()
+    else: self.ticker.stop()
+
+@patch
+def _live_failed(self: CalibrationPanel, e: Exception):
+    self.say(f"live readout stopped: {e}", ok=False)
+    self.live.value = False
+
+@patch
+def close(self: CalibrationPanel):
+    "Stop the live readout (the driver stays yours to close)."
+    self.live.value = False
+    self.ticker.stop()
 
 @patch
 def capture_open(self: CalibrationPanel):

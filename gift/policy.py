@@ -4,13 +4,15 @@
 
 # %% ../nbs/04_train_act.ipynb #69a73b11
 from __future__ import annotations
-import contextlib, dataclasses, hashlib, io, json, math, os, time
+import contextlib, dataclasses, hashlib, io, json, math, os, threading, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
 from .dataset import quiet_datasets
 from .files import FileProblem, atomic_write, read_json, read_json_object, sha256_file
+from .panel import Panel, Ticker, progress as progress_bar, show_figure
+from fastcore.basics import patch
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
@@ -19,7 +21,7 @@ __all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROCESSOR
            'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train',
            'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints', 'loss_figure',
            'heldout_actions', 'heldout_figure', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line',
-           'probe_figure']
+           'probe_figure', 'StopTraining', 'TrainPanel']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
@@ -308,8 +310,8 @@ def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: Trai
     last.symlink_to(d.name)
     return d
 
-def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, log_every: int = 10) -> dict:
-    "Train one variant into `out`; returns {'checkpoint': path, 'losses': [...]}."
+def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = None, log_every: int = 10, on_step=None) -> dict:
+    "Train one variant into `out` (a progress bar with the loss where a person watches: `gift.panel.progress`; `on_step(step, loss)` after each step); returns {'checkpoint': path, 'losses': [...]}."
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     from accelerate import Accelerator
     out = Path(out)
@@ -342,14 +344,8 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
         start, losses = st["step"], st["losses"]
     policy, opt = acc.prepare(policy, opt)
     policy.train()
-    from tqdm.auto import tqdm
-    bar = tqdm(
-        range(start, cfg.steps),
-        desc=f"train {cfg.variant}",
-        disable=not progress or not acc.is_main_process,
-        initial=start,
-        total=cfg.steps,
-    )
+    bar = progress_bar(range(start, cfg.steps), total=cfg.steps, desc=f"train {cfg.variant}", initial=start, unit="step",
+                       enabled=False if not acc.is_main_process else progress)
     ckpt = None
     for step in bar:
         idx = torch.randint(len(tset), (cfg.batch_size,), generator=gen).tolist()
@@ -362,6 +358,7 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool = True, lo
         opt.zero_grad()
         losses.append(dict(step=step + 1, loss=float(loss.detach()), **{k: float(v) for k, v in info.items()}))
         if (step + 1) % log_every == 0: bar.set_postfix(loss=f"{losses[-1]['loss']:.3f}")
+        if on_step is not None: on_step(step + 1, losses[-1]["loss"])
         if (step + 1) % cfg.save_every == 0 or step + 1 == cfg.steps:
             if acc.is_main_process:
                 ckpt = save_checkpoint(out, step + 1, acc.unwrap_model(policy), pre, post, opt, gen, cfg, tset, losses)
@@ -600,3 +597,72 @@ def probe_figure(results: list, path=None):
     ax.legend(fontsize=7)
     if path: fig.savefig(path, dpi=120)
     return fig
+
+# %% ../nbs/04_train_act.ipynb #223ed039
+class StopTraining(Exception): "Raised from `on_step` to end a training run at the step just done."
+
+class TrainPanel(Panel):
+    "ipywidgets procedure for training the variants of one config into `out_dir/<variant>`, with progress and the loss."
+    def __init__(self, cfg: TrainConfig, out_dir):
+        import ipywidgets as W
+        super().__init__()
+        self.cfg, self.out, self.thread, self.losses, self.stop_asked, self.t0 = cfg, Path(out_dir), None, {}, False, 0.0
+        self.variant = W.ToggleButtons(options=list(VARIANTS), value=cfg.variant, description="variant")
+        self.steps = W.BoundedIntText(value=cfg.steps, min=1, max=10_000_000, description="steps")
+        self.train_btn = self.button("train", self.start, button_style="primary")
+        self.stop_btn = W.Button(description="stop", button_style="danger")
+        self.stop_btn.on_click(lambda _: setattr(self, "stop_asked", True))
+        self.bar = W.IntProgress(value=0, min=0, max=cfg.steps, layout=W.Layout(width="420px"))
+        self.progress_text, self.plot = W.HTML(), W.Output()
+        self.plotter = Ticker(self.draw, 1.0)
+        self.box = W.VBox([W.HBox([self.variant, self.steps]), W.HBox([self.train_btn, self.stop_btn]),
+                           W.HBox([self.bar, self.progress_text]), self.plot, self.status])
+
+# %% ../nbs/04_train_act.ipynb #91bcd602
+@patch
+def start(self: TrainPanel):
+    "Train the chosen variant on a background thread (resuming its last checkpoint if there is one)."
+    if self.thread is not None and self.thread.is_alive(): raise RuntimeError("a training run is going: wait, or press stop")
+    v, n = self.variant.value, int(self.steps.value)
+    cfg, folder = dataclasses.replace(self.cfg.with_variant(v), steps=n), self.out / v
+    resume = (folder / "checkpoints" / "last").exists()
+    self.stop_asked, self.t0, self.bar.max, self.losses[v] = False, time.monotonic(), n, []
+    self.say(f"training {v} for {n} steps" + (" (resuming its last checkpoint)" if resume else "") + " ...")
+    self.thread = threading.Thread(target=self._work, args=(cfg, folder, resume), daemon=True, name="train")
+    self.thread.start()
+    self.plotter.start()
+
+@patch
+def _work(self: TrainPanel, cfg, folder, resume):
+    try:
+        r = train(cfg, folder, resume=resume, progress=False, on_step=lambda k, loss: self._step(cfg.variant, k, loss))
+        self.losses[cfg.variant] = [x["loss"] for x in r["losses"]]
+        self.say(f"{cfg.variant}: {cfg.steps} steps done, checkpoint {r['checkpoint']}")
+    except StopTraining: self.say(f"{cfg.variant}: stopped at step {self.bar.value}; " + _resume_hint(folder, cfg.save_every), ok=False)
+    except Exception as e: self.say(f"{cfg.variant}: {e}", ok=False)
+    finally:
+        self.plotter.stop()
+        self.draw()
+
+def _resume_hint(folder: Path, save_every: int) -> str:
+    last = folder / "checkpoints" / "last"
+    if not last.exists(): return f"no checkpoint yet (one every {save_every} steps): train again starts over"
+    return f"train again to resume from its step-{read_train_meta(last)['step']} checkpoint"
+
+@patch
+def _step(self: TrainPanel, variant: str, k: int, loss: float):
+    self.losses[variant].append(loss)
+    self.bar.value = k
+    left = (time.monotonic() - self.t0) / len(self.losses[variant]) * (self.bar.max - k)
+    self.progress_text.value = f"step {k}/{self.bar.max} · loss {loss:.3f} · {left:.0f} s left"
+    if self.stop_asked: raise StopTraining()
+
+@patch
+def wait(self: TrainPanel, timeout: float | None = None):
+    "Block until the training run ends (for scripts and tests)."
+    if self.thread is not None: self.thread.join(timeout)
+
+@patch
+def draw(self: TrainPanel):
+    runs = {v: [dict(step=i + 1, loss=x) for i, x in enumerate(l)] for v, l in self.losses.items() if l}
+    if runs: show_figure(self.plot, loss_figure(runs))

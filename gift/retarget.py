@@ -191,22 +191,20 @@ class RetargetPanel(Panel):
         import ipywidgets as W
         super().__init__()
         self.hand, self.advance, self.anchors, self.fit = hand, advance, list(anchors or []), None
-        self.sliders = [W.FloatSlider(value=float(lo), min=float(lo), max=float(hi), step=0.5, description=n.replace('_', ' ')[:14])
+        # the full actuator name, readable: a label column wide enough for "thumb cmc flex (°)"
+        wide = dict(style={"description_width": "150px"}, layout=W.Layout(width="520px"))
+        self.sliders = [W.FloatSlider(value=float(lo), min=float(lo), max=float(hi), step=0.5, description=f"{n.replace('_', ' ')} (°)", **wide)
                         for n, lo, hi in zip(ACTUATORS, ACT_LO, ACT_HI)]
         for s in self.sliders: s.observe(lambda ch: self.send(), names="value")
-        self.flex = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="flex")
+        self.flex = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="glove flex")
         self.name = W.Text(value="open", description="anchor")
-        self.capture_btn, self.fit_btn = (
-            W.Button(description="capture anchor", button_style="primary"),
-            W.Button(description="fit"),
-        )
+        self.capture_btn = self.button("capture anchor", self.capture, button_style="primary")
+        self.fit_btn = self.button("fit", self.refit)
         self.hold = W.Text(value="", description="hold flex", placeholder="5 values or one")
-        self.pin_btn, self.path = W.Button(description="pin hold"), W.Text(value=str(path), description="file")
-        self.save_btn, self.load_btn = W.Button(description="save", button_style="success"), W.Button(description="load")
+        self.pin_btn, self.path = self.button("pin hold", self.pin), W.Text(value=str(path), description="file", layout=W.Layout(width="420px"))
+        self.save_btn = self.button("save", self.save, button_style="success")
+        self.load_btn = self.button("load", self.load)
         self.plot = W.Output()
-        for b, fn in ((self.capture_btn, self.capture), (self.fit_btn, self.refit), (self.pin_btn, self.pin),
-                      (self.save_btn, self.save), (self.load_btn, self.load)):
-            b.on_click(lambda _, fn=fn: self._safe(fn))
         self.box = W.VBox([W.VBox(self.sliders), W.HBox([self.flex, self.name, self.capture_btn]), W.HBox([self.hold, self.pin_btn, self.fit_btn]),
                            self.plot, W.HBox([self.path, self.save_btn, self.load_btn]), self.status])
 

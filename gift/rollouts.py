@@ -13,7 +13,7 @@ from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_pr
                            read_session_key, schedule)
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
-from .panel import Panel
+from .panel import Panel, Ticker, progress, show_figure
 
 # %% auto #0
 __all__ = ['artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight', 'preflight_warnings',
@@ -601,9 +601,19 @@ def tallies(self: RolloutSession) -> dict:
 
 # %% ../nbs/05_rollouts.ipynb #a0a2caf7
 def run_protocol(session: RolloutSession, labeller, count: int | None = None, on_interrupt=lambda r: False, say=print,
-                 max_interruptions: int = 3) -> list[RolloutResult]:
-    "Run up to `count` rollouts (default: the rest of the schedule). Returns the results."
-    out, streak = [], 0
+                 max_interruptions: int = 3, progress_bar: bool | None = None) -> list[RolloutResult]:
+    "Run up to `count` rollouts (default: the rest of the schedule), with a progress bar of the slots. Returns the results."
+    out = []
+    bar = progress(total=len(session.slots), initial=session.n_done, desc="rollouts", unit="slot", enabled=progress_bar)
+    def tell(msg):
+        with bar.external_write_mode(): say(msg)
+    try:
+        _run_slots(session, labeller, count, on_interrupt, tell, max_interruptions, bar, out)
+    finally: bar.close()
+    return out
+
+def _run_slots(session, labeller, count, on_interrupt, say, max_interruptions, bar, out):
+    streak = 0
     while session.next_slot is not None and (count is None or len(out) < count):
         slot = session.next_slot
         r = session.run_next()
@@ -615,6 +625,8 @@ def run_protocol(session: RolloutSession, labeller, count: int | None = None, on
         out.append(r)
         say(f"rollout {r.rollout} (slot {slot.slot}/{len(session.slots)}, {slot.session}, {r.policy}): {r.status}, lift {r.lift}, {outcome}"
             + (f" ({note})" if note else ""))
+        bar.n = session.n_done
+        bar.set_postfix_str(_tally_line(session.tallies()))
         streak = streak + 1 if r.status != "completed" else 0
         if r.status != "completed":
             if streak >= max_interruptions:
@@ -624,7 +636,10 @@ def run_protocol(session: RolloutSession, labeller, count: int | None = None, on
                 say(f"stopped after the interruption: {r.note}. Make the rig safe and run again to resume.")
                 break
             session.resume()
-    return out
+
+def _tally_line(t: dict) -> str:
+    "Held / completed per policy, for the progress bar."
+    return " · ".join(f"{k} {v['held']}/{v['completed']} held" for k, v in t["policies"].items())
 
 def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     "(height, width) of the images a checkpoint was trained on (read from its config, without loading it)."
@@ -636,24 +651,58 @@ def checkpoint_image_shape(ckpt) -> tuple[int, int]:
 
 # %% ../nbs/05_rollouts.ipynb #e019ad87
 class RolloutPanel(Panel):
-    "ipywidgets procedure for a rollout session."
-    def __init__(self, session: RolloutSession):
+    "ipywidgets procedure for a rollout session, with the live force-estimate trace of the rollout that runs."
+    def __init__(self, session: RolloutSession, plot_hz: float = 2.0):
         import ipywidgets as W
         super().__init__()
-        self.s, self.thread, self.last = session, None, None
-        self.info, self.tally = W.HTML(), W.HTML()
-        self.run_btn = W.Button(description="run next rollout", button_style="primary")
+        self.s, self.thread, self.last, self.trace, self.rolling = session, None, None, [], False
+        self.info, self.tally = W.HTML(), W.HTML(layout=W.Layout(overflow="auto", max_width="100%"))
+        self.run_btn = self.button("run next rollout", self.run, button_style="primary")
         self.estop_btn = W.Button(description="E-STOP", button_style="danger")
         self.outcome = W.ToggleButtons(options=list(OUTCOMES), value=None, description="outcome")
         self.note = W.Text(description="note", placeholder="what you saw")
-        self.label_btn = W.Button(description="save label", button_style="success")
-        self.probe_btn, self.resume_btn = W.Button(description="probe now"), W.Button(description="resume")
-        for b, fn in ((self.run_btn, self.run), (self.label_btn, self.save_label), (self.probe_btn, self.probe), (self.resume_btn, self.resume)):
-            b.on_click(lambda _, fn=fn: self._safe(fn))
+        self.label_btn = self.button("save label", self.save_label, button_style="success")
+        self.probe_btn, self.resume_btn = self.button("probe now", self.probe), self.button("resume", self.resume)
         self.estop_btn.on_click(lambda _: self.s.estop.press("e-stop button"))
-        self.box = W.VBox([self.info, W.HBox([self.run_btn, self.estop_btn, self.probe_btn, self.resume_btn]),
+        self.plot = W.Output()
+        self.plotter = Ticker(self.draw, plot_hz)
+        self._record_steps()
+        self.box = W.VBox([self.info, W.HBox([self.run_btn, self.estop_btn, self.probe_btn, self.resume_btn]), self.plot,
                            W.HBox([self.outcome]), W.HBox([self.note, self.label_btn]), self.status, self.tally])
         self.refresh()
+        self.draw()
+
+# %% ../nbs/05_rollouts.ipynb #9a2d0f9a
+@patch
+def _record_steps(self: RolloutPanel):
+    "Keep each control step's force estimate (chained before any `on_step` the rig already had)."
+    rig, before = self.s.rig, self.s.rig.on_step
+    def on_step(force, newtons):
+        self.trace.append(np.asarray(newtons, float).copy())
+        if before is not None: before(force, newtons)
+    rig.on_step = on_step
+
+@patch
+def figure(self: RolloutPanel):
+    "The force estimate per finger against time in the rollout, with the lift rule's threshold."
+    from matplotlib.figure import Figure
+    p, tr = self.s.p, np.array(self.trace) if self.trace else np.zeros((0, len(FINGERS)))
+    fig = Figure(figsize=(6, 2.6), layout="constrained")
+    ax = fig.add_subplot()
+    t = np.arange(len(tr)) / self.s.rig.rate_hz
+    for i, f in enumerate(FINGERS): ax.plot(t, tr[:, i], lw=1.2 if f in p.grip_fingers else 0.8, label=f)
+    ax.axhline(p.lift_force_n, color="k", ls="--", lw=0.8,
+               label=f"lift: mean of {', '.join(p.grip_fingers)} > {p.lift_force_n:g} N for {p.lift_hold_s:g} s")
+    ax.set_xlabel("time in rollout (s)")
+    ax.set_ylabel("force estimate (N)")
+    ax.set_ylim(bottom=0.0, top=max(1.5 * p.lift_force_n, float(tr.max()) * 1.1 if len(tr) else 0.0))
+    ax.legend(fontsize=7, ncol=3, loc="upper left")
+    ax.set_title(f"rollout {self.last.rollout}: {self.last.status}" if self.last is not None and not self.rolling
+                 else ("running" if self.rolling else "no rollout yet"), fontsize=9)
+    return fig
+
+@patch
+def draw(self: RolloutPanel): show_figure(self.plot, self.figure())
 
 # %% ../nbs/05_rollouts.ipynb #49532cab
 @patch
@@ -679,11 +728,18 @@ def run(self: RolloutPanel):
     if self.thread is not None and self.thread.is_alive(): raise SessionError("a rollout is running")
     def work():
         try:
+            self.trace.clear()
+            self.rolling = True
+            self.plotter.start()
             self.last = self.s.run_next()
             if isinstance(self.last, ProbeResult): self.say("probe failed: " + "; ".join(self.last.reasons), ok=False)
             else: self.say(f"rollout {self.last.rollout} {self.last.status}" + (f" ({self.last.note})" if self.last.note else "") + ": label it", ok=self.last.status == "completed")
         except Exception as e: self.say(str(e), ok=False)
+        finally:
+            self.rolling = False
+            self.plotter.stop()
         self.refresh()
+        self.draw()
     self.run_btn.disabled = True
     self.say("running ...")
     self.thread = threading.Thread(target=work, daemon=True, name="rollout")

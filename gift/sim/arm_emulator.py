@@ -7,7 +7,7 @@ from __future__ import annotations
 import os, select, sys, tempfile, threading, time
 from pathlib import Path
 import numpy as np
-from .ptylink import close_pty_link, open_pty_link
+from .ptylink import PtyEmulator, read_available, write_some
 from .world import World
 
 # %% auto #0
@@ -49,16 +49,17 @@ class Servo:
     def put16(self, a, v): self.mem[a], self.mem[a + 1] = v & 0xFF, (v >> 8) & 0xFF
 
 # %% ../../nbs/16a_arm_emulator.ipynb #c4eecef6
-class ArmEmulator:
+class ArmEmulator(PtyEmulator):
     "Five STS3215 servos behind a pty, moving `world.arm`."
+    device = "arm"
+
     def __init__(self, world=None, link_dir=None, ids=(1, 2, 3, 4, 5), seed=0, realtime=True, dt=0.002):
         self.world = world or World()
         self.lock = getattr(self.world, "lock", None) or threading.RLock()
         self.world.lock = self.lock
         self.servos = {i: Servo(i) for i in ids}
         self.index = {i: k for k, i in enumerate(ids)}
-        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-arm-"))
-        self.port = str(self.link_dir / "arm")
+        self._init_link(link_dir)
         self.rng, self.muted, self.corrupt_replies, self.late_replies, self.held = (
             np.random.default_rng(seed),
             set(),
@@ -68,10 +69,6 @@ class ArmEmulator:
         )
         self.rx, self.out, self.pending, self.realtime, self.dt = bytearray(), bytearray(), {}, realtime, dt
         self.counts = dict(packets=0, bad_checksums=0, corrupted_replies=0, late_replies=0)
-        self._stop, self._fd, self._thread = threading.Event(), None, None
-
-    def __enter__(self): return self.start()
-    def __exit__(self, *a): self.close()
 
 # %% ../../nbs/16a_arm_emulator.ipynb #f9bb63eb
 from fastcore.basics import patch
@@ -183,13 +180,9 @@ def _parse(self: ArmEmulator):
 
 # %% ../../nbs/16a_arm_emulator.ipynb #839c6d9d
 @patch
-def start(self: ArmEmulator):
-    self._fd, self._slave = open_pty_link(self.port)
-    # answer within the bus timeout while the host spins
+def _on_start(self: ArmEmulator):
+    "Answer within the bus timeout while the host spins (`start()` is `PtyEmulator`'s)."
     sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
-    self._thread = threading.Thread(target=self._run, daemon=True, name="arm-emulator")
-    self._thread.start()
-    return self
 
 @patch
 def _run(self: ArmEmulator):
@@ -210,15 +203,9 @@ def _run(self: ArmEmulator):
 @patch
 def _service(self: ArmEmulator, fd):
     "Take in whatever the host sent, answer it, and send what is queued."
-    try:
-        while chunk := os.read(fd, 4096): self.rx += chunk
-    except (BlockingIOError, OSError): pass
+    read_available(fd, self.rx)
     self._parse()
-    if self.out:
-        try:
-            k = os.write(fd, self.out)
-            del self.out[:k]
-        except (BlockingIOError, OSError): pass
+    write_some(fd, self.out)
 
 @patch
 def advance(self: ArmEmulator, seconds: float):
@@ -232,9 +219,4 @@ def mute(self: ArmEmulator, sid: int, muted: bool = True):
     "Motor `sid` stops answering (a loose daisy-chain cable)."
     (self.muted.add if muted else self.muted.discard)(sid)
 
-@patch
-def close(self: ArmEmulator):
-    self._stop.set()
-    if self._thread: self._thread.join(timeout=2)
-    close_pty_link(self.port, self._fd, getattr(self, "_slave", None))
-    self._fd = None
+

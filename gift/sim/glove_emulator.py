@@ -9,7 +9,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
-from .ptylink import close_pty_link, open_pty_link
+from .ptylink import PtyEmulator, close_pty_link
 from ..spec import ADC_MAX
 from ..glove_protocol import C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample, imu_to_raw
 from .world import HandState
@@ -136,8 +136,10 @@ def _mangle(frame: bytes, f: GloveFaults, rng, injected: dict) -> bytes:
     return out
 
 # %% ../../nbs/11_glove_emulator.ipynb #a81b34d3
-class GloveEmulator:
+class GloveEmulator(PtyEmulator):
     "A protocol-v1 glove behind a pty, driven by a hand model."
+    device = "glove"
+
     def __init__(self, hand=None, seed=0, rate_hz=500, glove_id="GIFT-EMU-0001", realtime=True, faults: GloveFaults | None = None,
                  link_dir=None, clock_ppm=None, max_outbox=1 << 20, unit_seed=None):
         self.hand = hand if hand is not None else GraspCycle(seed)
@@ -148,18 +150,14 @@ class GloveEmulator:
         self._owed = 0.0                                                 # samples due but not yet emitted (a fraction)
         self.faults = faults or GloveFaults()
         self.ppm = self.rng.uniform(-40, 40) if clock_ppm is None else clock_ppm
-        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-glove-"))
-        self.port = str(self.link_dir / "glove")
+        self._init_link(link_dir)
         self.injected = {
             k: 0 for k in ("garbage", "drop_byte", "corrupt", "duplicate", "unplug", "stall_s", "outbox_dropped_frames")
         }
         self.t_sim, self.seq, self.boot_t, self.cue_until, self.cues, self.commands = 0.0, 0, 0.0, -1.0, [], []
         self._imu_next, self._outbox, self._outbox_bytes, self.max_outbox = 0.0, deque(), 0, max_outbox
-        self._lock, self._stop, self._stall_until, self._fd = threading.RLock(), threading.Event(), 0.0, None
-        self._truth, self._decoder, self._thread = [], FrameDecoder(), None
-
-    def __enter__(self): return self.start()
-    def __exit__(self, *a): self.close()
+        self._lock, self._stall_until = threading.RLock(), 0.0
+        self._truth, self._decoder = [], FrameDecoder()
 
 # %% ../../nbs/11_glove_emulator.ipynb #f54575b9
 from fastcore.basics import patch
@@ -205,17 +203,9 @@ def advance(self: GloveEmulator, seconds: float) -> int:
 
 # %% ../../nbs/11_glove_emulator.ipynb #b8fc83d0
 @patch
-def _open_pty(self: GloveEmulator):
-    self._fd, self._slave = open_pty_link(self.port)
-
-@patch
-def start(self: GloveEmulator):
-    "Open the port and start the glove. Returns self."
-    self._open_pty()
+def _on_start(self: GloveEmulator):
+    "The glove's clock starts when its port appears (`start()` is `PtyEmulator`'s)."
     self._t0 = time.monotonic()
-    self._thread = threading.Thread(target=self._run, name="glove-emulator", daemon=True)
-    self._thread.start()
-    return self
 
 @patch
 def _run(self: GloveEmulator):
@@ -300,9 +290,8 @@ def stall(self: GloveEmulator, seconds: float):
     self.injected["stall_s"] += seconds
 
 @patch
-def close(self: GloveEmulator):
-    self._stop.set()
-    if self._thread: self._thread.join(timeout=2)
+def _close_link(self: GloveEmulator):
+    "Closing is a pull of the cable that is not counted as an injected fault."
     self.unplug()
     self.injected["unplug"] -= 1
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from ..spec import ACT_HI, ACT_LO
 from .world import World
-from .ptylink import close_pty_link, open_pty_link
+from .ptylink import PtyEmulator, close_pty_link, read_available, write_some
 
 # %% auto #0
 __all__ = ['HOMING', 'SET_ID', 'TRIM', 'CTRL_POS', 'CTRL_TOR', 'GET_ALL', 'GET_POS', 'GET_VEL', 'GET_CURR', 'GET_TEMP', 'SET_SPE',
@@ -41,24 +41,22 @@ def telemetry_words(world: World, speed_rpm_of):
 def _rpm(h): return h.v * (ACT_HI - ACT_LO) / 6.0       # u/s -> shaft deg/s -> rpm
 
 # %% ../../nbs/14_hand_emulator.ipynb #0797a25d
-class HandEmulator:
+class HandEmulator(PtyEmulator):
     "Aero Hand Open firmware v0.1.0 behind a pty, backed by `world.hand`."
+    device = "hand"
+
     def __init__(self, world: World | None = None, realtime: bool = True, link_dir=None, homing_s: float = 7.0, dt: float = 0.002):
         self.world = world or World()
         self.lock = getattr(self.world, "lock", None) or threading.RLock()
         self.world.lock = self.lock
         self.realtime, self.homing_s, self.dt = realtime, homing_s, dt
-        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-hand-"))
-        self.port = str(self.link_dir / "hand")
+        self._init_link(link_dir)
         self.speed_raw, self.torque_raw = [32766] * 7, [1023] * 7
         self.extend = [e for _, e, _ in RIGHT_HAND_SERVOS]
         self.cache, self._t_cache, self.frozen = telemetry_words(self.world, _rpm), -1.0, set()
         self.rx, self.out, self.frames, self.unanswered = bytearray(), bytearray(), [], 0
-        self._stop, self._fd, self._thread, self._homing_until, self._wake_w = threading.Event(), None, None, None, None
+        self._homing_until, self._wake_r, self._wake_w = None, None, None
         self._apply_limits()
-
-    def __enter__(self): return self.start()
-    def __exit__(self, *a): self.close()
 
     def _apply_limits(self):
         h = self.world.hand
@@ -151,16 +149,13 @@ def freeze_servo(self: HandEmulator, k: int, frozen: bool = True):
 
 # %% ../../nbs/14_hand_emulator.ipynb #fc7ade11
 @patch
-def start(self: HandEmulator):
-    self._fd, self._slave = open_pty_link(self.port)
+def _on_start(self: HandEmulator):
+    "A wake-up pipe for injected bytes, and the firmware's boot text (`start()` is `PtyEmulator`'s)."
     self._wake_r, self._wake_w = os.pipe()
     os.set_blocking(self._wake_r, False)
     self.boot_text()
     # answer inside the SDK's 10 ms timeouts while the host spins
     sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
-    self._thread = threading.Thread(target=self._run, name="hand-emulator", daemon=True)
-    self._thread.start()
-    return self
 
 @patch
 def boot_text(self: HandEmulator):
@@ -199,21 +194,13 @@ def _run(self: HandEmulator):
 @patch
 def _service(self: HandEmulator, fd):
     "Take in what the host sent, handle whole frames (one at a time, no resync, as the firmware), send replies."
-    try:
-        while chunk := os.read(fd, 4096): self.rx += chunk
-    except (BlockingIOError, OSError): pass
+    read_available(fd, self.rx)
     while len(self.rx) >= 16 and self._homing_until is None:
         msg, self.rx = bytes(self.rx[:16]), self.rx[16:]
         self._handle(msg)
-    if self.out:
-        try:
-            k = os.write(fd, self.out)
-            del self.out[:k]
-        except (BlockingIOError, OSError): pass
+    write_some(fd, self.out)
 
 @patch
-def close(self: HandEmulator):
-    self._stop.set()
-    if self._thread: self._thread.join(timeout=2)
-    close_pty_link(self.port, self._fd, getattr(self, "_slave", None), getattr(self, "_wake_r", None), self._wake_w)
-    self._fd = self._wake_w = None
+def _close_link(self: HandEmulator):
+    close_pty_link(self.port, self._fd, self._slave, self._wake_r, self._wake_w)
+    self._fd = self._wake_r = self._wake_w = None

@@ -15,7 +15,7 @@ from ..glove_calibration import LEVELS_N, GloveCalibration, run_calibration
 from ..hand import HandDriver, SafetyLimits
 from ..retarget import (Retargeter, anchor, contact_onset_flex, default_anchors, load_retarget, median_hold_command,
                            save_retarget)
-from ..spec import ACT_HI, ACT_LO, TENDON_OF_FINGER
+from ..spec import ACT_HI, ACT_LO, FINGERS, TENDON_OF_FINGER
 from .camera import Scene, SimCamera
 from .glove_emulator import GloveEmulator, GraspCycle, PosedHand, VirtualScale
 from .hand_emulator import HandEmulator
@@ -24,8 +24,9 @@ from .lab import Lab
 from .world import HumanDemonstrator, World, WorldParams, fingertip_scale
 
 # %% auto #0
-__all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'lockstep_glove', 'human_scene_fn', 'capture_emulated',
-           'operator_anchors', 'calibrate_force_emulated', 'emulated_kit', 'emulated_teleop', 'tiny_policy_kit']
+__all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'WearerPanel', 'lockstep_glove', 'human_scene_fn',
+           'capture_emulated', 'operator_anchors', 'calibrate_force_emulated', 'emulated_kit', 'emulated_teleop',
+           'tiny_policy_kit']
 
 # %% ../../nbs/18a_operator.ipynb #438cc586
 def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator", levels=LEVELS_N) -> GloveCalibration:
@@ -46,6 +47,41 @@ def calibrate_glove_emulated(path, seed: int = 0) -> Path:
         with GloveDriver(e.port) as g:
             return calibrate_emulated(g, hand, VirtualScale(hand), advance=e.advance).save(path)
     finally: e.close()
+
+# %% ../../nbs/18a_operator.ipynb #b8d01125
+class WearerPanel:
+    "The emulated wearer's pose and fingertip press, for rehearsing a `CalibrationPanel` on an emulated glove."
+    POSES = {"open": 0.0, "neutral": 0.6, "fist": 1.0}
+
+    def __init__(self, hand: PosedHand, scale: VirtualScale, calibration_panel=None):
+        import ipywidgets as W
+        self.hand, self.scale, self.cal = hand, scale, calibration_panel
+        self.pose = W.ToggleButtons(options=list(self.POSES), value=None, description="wearer")
+        self.pose.observe(lambda ch: ch["new"] and hand.pose(self.POSES[ch["new"]]), names="value")
+        self.finger = W.Dropdown(options=list(FINGERS), description="press with")
+        self.newtons = W.BoundedFloatText(value=1.0, min=0.0, max=20.0, step=0.1, description="press (N)")
+        self.press_btn, self.release_btn = W.Button(description="press"), W.Button(description="lift finger")
+        self.press_btn.on_click(lambda _: self.press())
+        self.release_btn.on_click(lambda _: self.release())
+        self.reading = W.HTML("scale: nothing on it")
+        if calibration_panel is not None: W.link((calibration_panel.finger, "value"), (self.finger, "value"))
+        self.box = W.VBox([self.pose, W.HBox([self.finger, self.newtons, self.press_btn, self.release_btn]), self.reading])
+
+    def _ipython_display_(self):
+        from IPython.display import display
+        display(self.box)
+
+    def press(self):
+        self.scale.press(FINGERS.index(self.finger.value), float(self.newtons.value))
+        n = self.scale.reading()
+        self.reading.value = f"scale reads <b>{n:.2f} N</b> under the {self.finger.value}"
+        if self.cal is not None: self.cal.scale_n.value = n
+        return n
+
+    def release(self):
+        self.scale.release()
+        self.reading.value = "scale: nothing on it"
+        if self.cal is not None: self.cal.scale_n.value = 0.0
 
 # %% ../../nbs/18a_operator.ipynb #50564bd3
 def lockstep_glove(emu, driver, timeout: float = 5.0):

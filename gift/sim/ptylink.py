@@ -4,11 +4,11 @@
 
 # %% ../../nbs/10a_ptylink.ipynb #2f22f769
 from __future__ import annotations
-import os, tty
+import os, tempfile, threading, tty
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['open_pty_link', 'close_pty_link']
+__all__ = ['open_pty_link', 'close_pty_link', 'read_available', 'write_some', 'PtyEmulator']
 
 # %% ../../nbs/10a_ptylink.ipynb #98022643
 def open_pty_link(link) -> tuple[int, int]:
@@ -31,3 +31,54 @@ def close_pty_link(link, *fds):
         try: os.close(fd)
         except OSError: pass
     Path(link).unlink(missing_ok=True)
+
+# %% ../../nbs/10a_ptylink.ipynb #329edce9
+def read_available(fd, buf: bytearray) -> bytearray:
+    "Append everything readable on non-blocking `fd` to `buf` (nothing, if nothing is there or the pty is gone)."
+    try:
+        while chunk := os.read(fd, 4096): buf += chunk
+    except (BlockingIOError, OSError): pass
+    return buf
+
+def write_some(fd, buf: bytearray) -> int:
+    "Send as much of `buf` as `fd` takes now and drop it from `buf`; returns the bytes sent."
+    if not buf: return 0
+    try: k = os.write(fd, buf)
+    except (BlockingIOError, OSError): return 0
+    del buf[:k]
+    return k
+
+# %% ../../nbs/10a_ptylink.ipynb #ff0ace4c
+class PtyEmulator:
+    "The life cycle every device emulator shares: a pty at `port`, a service thread running `_run` until `close()`."
+    device = "device"
+
+    def _init_link(self, link_dir=None):
+        self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix=f"gift-{self.device}-"))
+        self.port = str(self.link_dir / self.device)
+        self._stop, self._fd, self._slave, self._thread = threading.Event(), None, None, None
+
+    def __enter__(self): return self.start()
+    def __exit__(self, *a): self.close()
+
+    def _open_pty(self): self._fd, self._slave = open_pty_link(self.port)
+    def _on_start(self): "Work once the port exists and before the service thread runs (a subclass's)."
+    def _run(self): raise NotImplementedError(f"{type(self).__name__} has no service loop (_run)")
+
+    def start(self):
+        "Publish the port and start servicing it. Returns self."
+        self._open_pty()
+        self._on_start()
+        self._thread = threading.Thread(target=self._run, name=f"{self.device}-emulator", daemon=True)
+        self._thread.start()
+        return self
+
+    def _close_link(self):
+        close_pty_link(self.port, self._fd, self._slave)
+        self._fd = None
+
+    def close(self):
+        "Stop the service thread and remove the port (a driver that opens it now fails as for a pulled cable)."
+        self._stop.set()
+        if self._thread is not None: self._thread.join(timeout=2)
+        self._close_link()
