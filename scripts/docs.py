@@ -42,7 +42,8 @@ def mkdocs_config(out: Path) -> dict:
         "docs_dir": str(NBS), "site_dir": str(out), "use_directory_urls": False,
         "theme": {"name": "material", "font": False},                          # no web fonts: the site works offline
         "plugins": [{"mkdocs-jupyter": {"execute": False, "include_source": True, "ignore_h1_titles": False,
-                                         "include_requirejs": False, "mathjax_version": 2}}],
+                                         "include_requirejs": False, "mathjax_version": 2,
+                                         "cache_dir": str(ROOT / "build" / "mkdocs-jupyter")}}],
         "markdown_extensions": ["tables", "admonition", {"toc": {"permalink": True}}],
         "exclude_docs": ".ipynb_checkpoints/\n*.py\n", "nav": nav(),
     }
