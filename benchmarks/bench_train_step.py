@@ -1,14 +1,21 @@
 """Training step time: the kit's `train` against LeRobot's own trainer (lerobot_train.train) on the same data and
 ACT config (target: ours/theirs steps per second >= 0.95). Startup is cancelled by timing N and 2N steps.
-Default: the CPU configuration, N=20; --quick: N=5.
+Ours and theirs are measured interleaved (gift.bench.interleaved): the ratio is the median of the pairs', with its
+spread. Default: the CPU configuration, N=20, 5 pairs; --quick: N=5, 2 pairs (a smoke run, not a verdict).
 Run: .venv/bin/python benchmarks/bench_train_step.py [--quick] [--json OUT]
 """
+
 import argparse, json, os, tempfile, time
 from pathlib import Path
+
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 
+
 def main(argv=None):
-    ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--json"); a = ap.parse_args(argv)
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--json")
+    a = ap.parse_args(argv)
     n = 5 if a.quick else 20
     from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
@@ -17,22 +24,57 @@ def main(argv=None):
     from lerobot.configs.default import DatasetConfig
     from lerobot.configs.train import TrainPipelineConfig
     from lerobot.scripts.lerobot_train import train as lr_train
+
     d = Path(tempfile.mkdtemp(prefix="gift-bench-train-"))
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
-    build_dataset([capture_emulated(d / f"s{k}", seed=k, seconds=4.0, calibration_path=cal) for k in range(2)], d / "ds", progress=False)
+    build_dataset(
+        [capture_emulated(d / f"s{k}", seed=k, seconds=4.0, calibration_path=cal) for k in range(2)],
+        d / "ds",
+        progress=False,
+    )
     base = TrainConfig.small(dataset_root=str(d / "ds"), image_augmentation=False, save_every=10**9)
+
     def ours(steps):
-        t = time.perf_counter(); train(TrainConfig(**{**base.__dict__, "steps": steps}), d / f"ours{steps}", progress=False); return time.perf_counter() - t
+        t = time.perf_counter()
+        train(TrainConfig(**{**base.__dict__, "steps": steps}), d / f"ours{steps}", progress=False)
+        return time.perf_counter() - t
+
     def theirs(steps):
         pol = act_config(base, TrainingSet(base, augment=False).meta)
-        cfg = TrainPipelineConfig(dataset=DatasetConfig(repo_id=base.repo_id, root=base.dataset_root, video_backend="pyav", use_imagenet_stats=False), policy=pol,
-                                  output_dir=d / f"lr{steps}", steps=steps, batch_size=base.batch_size, num_workers=0, log_freq=10**9, save_checkpoint=False, seed=base.seed)
-        t = time.perf_counter(); lr_train(cfg); return time.perf_counter() - t
-    o = (ours(2 * n) - ours(n)) / n; r = (theirs(2 * n) - theirs(n)) / n
-    row = dict(figure="training step time (s), CPU configuration", ours=o, reference=r, reference_name="LeRobot's own trainer, same data and config",
-               ratio=r / o, target="ratio (theirs/ours time) >= 0.95", met=r / o >= 0.95)
-    print(f"step time: ours {o * 1000:.0f} ms, LeRobot's trainer {r * 1000:.0f} ms; ratio {r / o:.2f} (target 0.95: {'met' if row['met'] else 'NOT met'})")
-    if a.json: open(a.json, "w").write(json.dumps(row, indent=1))
+        cfg = TrainPipelineConfig(
+            dataset=DatasetConfig(
+                repo_id=base.repo_id, root=base.dataset_root, video_backend="pyav", use_imagenet_stats=False
+            ),
+            policy=pol,
+            output_dir=d / f"lr{steps}",
+            steps=steps,
+            batch_size=base.batch_size,
+            num_workers=0,
+            log_freq=10**9,
+            save_checkpoint=False,
+            seed=base.seed,
+        )
+        t = time.perf_counter()
+        lr_train(cfg)
+        return time.perf_counter() - t
+
+    from gift.bench import interleaved, interleaved_row, verdict
+
+    res = interleaved(
+        lambda: (ours(2 * n) - ours(n)) / n, lambda: (theirs(2 * n) - theirs(n)) / n, pairs=2 if a.quick else 5
+    )
+    o, r = res["ours"], res["reference"]
+    row = interleaved_row("training step time (s), CPU configuration", res, "ratio (theirs/ours time) >= 0.95",
+                          verdict(res["ratio_each"], lambda q: q >= 0.95),
+                          reference_name="LeRobot's own trainer, same data and config")
+    print(
+        f"step time: ours {o * 1000:.0f} ms, LeRobot's trainer {r * 1000:.0f} ms; ratio {res['ratio']:.2f} "
+        f"(pairs {res['spread'][0]:.2f}-{res['spread'][1]:.2f}; target 0.95: {row['met']})"
+    )
+    if a.json:
+        open(a.json, "w").write(json.dumps(row, indent=1))
     return row
 
-if __name__ == "__main__": main()
+
+if __name__ == "__main__":
+    main()

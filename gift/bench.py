@@ -10,7 +10,8 @@ from .files import FileProblem, atomic_write, read_json_object
 from .schemas import BenchRowFile, validate
 
 # %% auto #0
-__all__ = ['SUITE', 'benchmarks_dir', 'run_benchmark', 'format_table', 'machine', 'run_suite']
+__all__ = ['SUITE', 'WIDE', 'benchmarks_dir', 'interleaved', 'verdict', 'interleaved_row', 'run_benchmark', 'format_table',
+           'machine', 'run_suite']
 
 # %% ../nbs/08_bench.ipynb #37b9d701
 SUITE = (("bench_glove_decode", []), ("bench_adapters", []), ("bench_control_loop", []), ("bench_capture", ["--seconds", "30"]),
@@ -31,13 +32,43 @@ def _table_row(name: str, row: dict) -> dict:
     else:
         t = dict(figure=row.get("figure", name), ours=row.get("ours"), reference=f"{row.get('reference_name', 'reference')}: {_fmt(row.get('reference'))}",
                  ratio=row.get("ratio"), target=row.get("target"), met=row.get("met"))
-    return dict(name=name, **{k: t.get(k) for k in ("figure", "ours", "reference", "ratio", "target", "met")})
+    t.setdefault("spread", row.get("spread"))
+    return dict(name=name, **{k: t.get(k) for k in ("figure", "ours", "reference", "ratio", "spread", "target", "met")})
 
 def _fmt(x) -> str:
     if x is None: return "n/a"
     if isinstance(x, bool): return str(x)
     if isinstance(x, (int, float)): return f"{x:,.0f}" if abs(x) >= 1000 else f"{x:.3g}"
     return str(x)
+
+# %% ../nbs/08_bench.ipynb #2e4fff43
+WIDE = 0.25                                                # a spread beyond this share of the median is `wide`
+
+def interleaved(ours, reference, pairs: int = 5, ratio=lambda o, r: r / o) -> dict:
+    "Measure `ours()` and `reference()` alternately `pairs` times; medians, the median pair ratio and its spread."
+    import statistics
+    if pairs < 1: raise ValueError(f"pairs={pairs}: at least one pair")
+    o, r = [], []
+    for _ in range(pairs):
+        o.append(float(ours()))
+        r.append(float(reference()))
+    q = [ratio(a, b) for a, b in zip(o, r)]
+    med = statistics.median(q)
+    spread = [min(q), max(q)]
+    return dict(ours=statistics.median(o), reference=statistics.median(r), ratio=med, spread=spread, pairs=pairs,
+                ours_each=o, reference_each=r, ratio_each=q, wide=bool((spread[1] - spread[0]) > WIDE * abs(med)))
+
+def verdict(values, ok) -> bool | None:
+    "True where every pair's value meets the target (`ok`), False where none does, None where they straddle it."
+    got = [bool(ok(v)) for v in values]
+    if all(got): return True
+    return False if not any(got) else None
+
+def interleaved_row(figure: str, res: dict, target: str, met, **extra) -> dict:
+    "A benchmark's JSON row from an `interleaved` result: medians, the ratio with its spread, target and verdict."
+    each = dict(ours=res["ours_each"], reference=res["reference_each"])
+    return dict(figure=figure, ours=res["ours"], reference=res["reference"], ratio=res["ratio"], spread=res["spread"],
+                pairs=res["pairs"], target=target, met=met, each=each, **extra)
 
 # %% ../nbs/08_bench.ipynb #b02c1ab9
 def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) -> dict:
@@ -69,10 +100,17 @@ def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) ->
 
 def format_table(rows: list) -> str:
     "The suite's table, as Markdown."
-    L = ["| figure | ours | reference (same run) | ratio | target | met |", "|---|---|---|---|---|---|"]
+    L = [
+        "| figure | ours | reference (same run) | ratio | spread (pairs) | target | met |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        met = "ERROR: " + r["error"] if r.get("error") else ("yes" if r["met"] else "**no**")
-        L.append(f"| {r['figure']} | {_fmt(r['ours'])} | {_fmt(r['reference'])} | {_fmt(r['ratio'])} | {_fmt(r['target'])} | {met} |")
+        if r.get("error"): met = "ERROR: " + r["error"]
+        elif r["met"] is None: met = "too noisy to judge"
+        else: met = "yes" if r["met"] else "**no**"
+        sp = f"{_fmt(r['spread'][0])}-{_fmt(r['spread'][1])}" if r.get("spread") else "n/a"
+        cells = (r["figure"], _fmt(r["ours"]), _fmt(r["reference"]), _fmt(r["ratio"]), sp, _fmt(r["target"]), met)
+        L.append("| " + " | ".join(cells) + " |")
     return "\n".join(L)
 
 def machine() -> dict:

@@ -423,16 +423,18 @@ class CapturePanel(Panel):
         self.info, self.qa_out = W.HTML(), W.HTML(layout=W.Layout(overflow="auto", max_width="100%"))
         self.preview_img = W.Image(format="png", layout=W.Layout(width="320px", max_width="100%", object_fit="contain"))
         self.seconds = W.FloatText(value=6.0, description="record (s)")
-        self.check_btn, self.preview_btn = self.button("check calibration", self.check), self.button("preview", self.preview)
+        self.check_btn = self.button("check calibration", self.check)
+        self.preview_btn = self.button("preview", self.preview)
         self.start_btn = self.button("start (cue)", self.start, button_style="success")
         self.stop_btn = self.button("stop", self.stop, button_style="danger")
-        self.record_btn, self.next_btn = self.button("record", self.record), self.button("next session", self.next_session)
+        self.record_btn = self.button("record", self.record)
+        self.next_btn = self.button("next session", self.next_session)
         self.end_cue = W.Checkbox(value=True, description="end cue")
         self.seconds.layout.width = "200px"
         buttons = W.HBox([self.start_btn, self.seconds, self.record_btn, self.stop_btn, self.end_cue, self.next_btn],
                          layout=W.Layout(flex_flow="row wrap"))
-        self.box = W.VBox([W.HBox([self.operator, self.check_btn, self.preview_btn]), self.info, self.preview_img, buttons,
-                           self.status, self.qa_out])
+        top = W.HBox([self.operator, self.check_btn, self.preview_btn])
+        self.box = W.VBox([top, self.info, self.preview_img, buttons, self.status, self.qa_out])
         self.info.value = f"glove {glove.identity}"
 
     @property

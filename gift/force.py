@@ -386,9 +386,12 @@ def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:
 
 # %% ../nbs/03_free_space_baseline.ipynb #a5da872b
 class ForcePanel(Panel):
-    "ipywidgets procedure for a hand's force calibration: free-space sweep, contact log against a scale, save.\n\n    `scale` has `readings()` (N per finger); on an emulated hand it may be a function that puts the scale in the hand\n    and returns it, called when the contact log starts (the sweep must run with the hand empty)."
-    def __init__(self, hand, retargeter, scale, path="force_deployment.json", cap_ma=None, fsr_range: FSRRange | None = None,
-                 advance=None, period_s: float = 8.0):
+    """ipywidgets procedure for a hand's force calibration: free-space sweep, contact log against a scale, save.
+
+    `scale` has `readings()` (N per finger); on an emulated hand it may be a function that puts the scale in the hand
+    and returns it, called when the contact log starts (the sweep must run with the hand empty)."""
+    def __init__(self, hand, retargeter, scale, path="force_deployment.json", cap_ma=None,
+                 fsr_range: FSRRange | None = None, advance=None, period_s: float = 8.0):
         import ipywidgets as W
         super().__init__()
         self.hand, self.rt, self.scale, self.advance, self.period_s = hand, retargeter, scale, advance, period_s
@@ -402,7 +405,14 @@ class ForcePanel(Panel):
         self.path = W.Text(value=str(path), description="file", layout=W.Layout(width="420px"))
         self.save_btn = self.button("save", self.save, button_style="success")
         self.plot = W.Output()
-        self.box = W.VBox([W.HBox([self.sweep_btn, self.closure, self.n_steps, self.contact_btn]), self.plot, W.HBox([self.path, self.save_btn]), self.status])
+        self.box = W.VBox(
+            [
+                W.HBox([self.sweep_btn, self.closure, self.n_steps, self.contact_btn]),
+                self.plot,
+                W.HBox([self.path, self.save_btn]),
+                self.status,
+            ]
+        )
 
 # %% ../nbs/03_free_space_baseline.ipynb #70806840
 @patch
@@ -418,7 +428,8 @@ def run_sweep(self: ForcePanel):
 @patch
 def run_contact(self: ForcePanel):
     "The contact log against the scale, and the newton fit."
-    if self.baseline is None: raise ValueError("run the free-space sweep first: the contact residual needs its baseline")
+    if self.baseline is None:
+        raise ValueError("run the free-space sweep first: the contact residual needs its baseline")
     self.say("closing onto the scale ...")
     steps = np.linspace(*self.closure.value, int(self.n_steps.value))
     scale = self.scale if hasattr(self.scale, "readings") else self.scale()
@@ -430,7 +441,9 @@ def run_contact(self: ForcePanel):
 @patch
 def save(self: ForcePanel):
     if self.newtons is None: raise ValueError("nothing to save yet: run the free-space sweep, then the contact log")
-    p = save_force_calibration(self.path.value, self.baseline, self.newtons, self.cap_ma, self.sweep, self.rows, self.fsr_range)
+    p = save_force_calibration(
+        self.path.value, self.baseline, self.newtons, self.cap_ma, self.sweep, self.rows, self.fsr_range
+    )
     self.say(f"saved {p}")
 
 @patch

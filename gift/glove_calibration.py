@@ -297,7 +297,10 @@ class CalibrationPanel(Panel):
         self.live = W.ToggleButton(value=False, description="live readout", icon="play")
         self.ticker = Ticker(self.refresh, live_hz, self.lock, on_error=self._live_failed)
         self.live.observe(lambda ch: self._set_live(ch["new"]), names="value")
-        self.open_btn, self.fist_btn = self.button("capture open", self.capture_open), self.button("capture fist", self.capture_fist)
+        self.open_btn, self.fist_btn = (
+            self.button("capture open", self.capture_open),
+            self.button("capture fist", self.capture_fist),
+        )
         self.finger = W.Dropdown(options=list(FINGERS), description="finger")
         self.scale_n = W.BoundedFloatText(value=0.0, min=0.0, max=50.0, step=0.01, description="scale (N)")
         self.branch = W.ToggleButtons(options=["loading", "unloading"])
@@ -308,9 +311,10 @@ class CalibrationPanel(Panel):
         self.save_btn = self.button("save", self.save, button_style="success")
         self.plot = W.Output()
         self.finger.observe(lambda ch: self.draw(), names="value")
-        self.box = W.VBox([W.HBox([self.user, self.live, self.refresh_btn]), self.readout,
-                           W.HBox([self.open_btn, self.fist_btn, self.imu_btn]), W.HBox([self.finger, self.scale_n, self.branch]),
-                           W.HBox([self.point_btn, self.undo_btn]), self.plot, W.HBox([self.path, self.save_btn]), self.status])
+        rows = ([self.user, self.live, self.refresh_btn], [self.open_btn, self.fist_btn, self.imu_btn],
+                [self.finger, self.scale_n, self.branch], [self.point_btn, self.undo_btn], [self.path, self.save_btn])
+        hb = [W.HBox(r) for r in rows]
+        self.box = W.VBox([hb[0], self.readout, hb[1], hb[2], hb[3], self.plot, hb[4], self.status])
 
     def _collect(self, seconds): return collect(self.driver, seconds, self.advance)
 
@@ -368,7 +372,8 @@ def _try_flex(self: CalibrationPanel):
 @patch
 def capture_point(self: CalibrationPanel):
     "Record (FSR count, scale reading, branch) for the selected finger and refit."
-    if self.flex is None: raise ValueError("capture the open and fist poses first: the flex fit comes before the scale points")
+    if self.flex is None:
+        raise ValueError("capture the open and fist poses first: the flex fit comes before the scale points")
     i = FINGERS.index(self.finger.value)
     count = fsr_count(self._collect(0.3), i)
     self.points[self.finger.value].append((count, float(self.scale_n.value), self.branch.value == "loading"))

@@ -36,6 +36,10 @@ class Panel:
         except self.errors as e: self.say(str(e), ok=False)
         finally: self.busy = False
 
+    def wait(self, timeout: float | None = None):
+        "Block until the panel's background step (`self.thread`, if it runs one) ends: for scripts and tests."
+        if getattr(self, "thread", None) is not None: self.thread.join(timeout)
+
     def button(self, description: str, fn, **kw):
         "A button whose click runs `fn` through `_safe`."
         import ipywidgets as W

@@ -310,8 +310,12 @@ def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: Trai
     last.symlink_to(d.name)
     return d
 
-def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = None, log_every: int = 10, on_step=None) -> dict:
-    "Train one variant into `out` (a progress bar with the loss where a person watches: `gift.panel.progress`; `on_step(step, loss)` after each step); returns {'checkpoint': path, 'losses': [...]}."
+def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = None, log_every: int = 10,
+          on_step=None) -> dict:
+    """Train one variant into `out`; returns {'checkpoint': path, 'losses': [...]}.
+
+    A progress bar with the loss where a person watches (`gift.panel.progress`); `on_step(step, loss)` after each
+    step."""
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     from accelerate import Accelerator
     out = Path(out)
@@ -344,8 +348,8 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = N
         start, losses = st["step"], st["losses"]
     policy, opt = acc.prepare(policy, opt)
     policy.train()
-    bar = progress_bar(range(start, cfg.steps), total=cfg.steps, desc=f"train {cfg.variant}", initial=start, unit="step",
-                       enabled=False if not acc.is_main_process else progress)
+    bar = progress_bar(range(start, cfg.steps), total=cfg.steps, desc=f"train {cfg.variant}", initial=start,
+                       unit="step", enabled=False if not acc.is_main_process else progress)
     ckpt = None
     for step in bar:
         idx = torch.randint(len(tset), (cfg.batch_size,), generator=gen).tolist()
@@ -606,15 +610,16 @@ class TrainPanel(Panel):
     def __init__(self, cfg: TrainConfig, out_dir):
         import ipywidgets as W
         super().__init__()
-        self.cfg, self.out, self.thread, self.losses, self.stop_asked, self.t0 = cfg, Path(out_dir), None, {}, False, 0.0
+        self.cfg, self.out, self.thread, self.losses = cfg, Path(out_dir), None, {}
+        self.stop_asked, self.t0 = False, 0.0
         self.variant = W.ToggleButtons(options=list(VARIANTS), value=cfg.variant, description="variant")
         self.steps = W.BoundedIntText(value=cfg.steps, min=1, max=10_000_000, description="steps")
-        self.train_btn = self.button("train", self.start, button_style="primary")
+        self.train_btn = self.button("train", lambda: self.start(), button_style="primary")   # start is patched below
         self.stop_btn = W.Button(description="stop", button_style="danger")
         self.stop_btn.on_click(lambda _: setattr(self, "stop_asked", True))
         self.bar = W.IntProgress(value=0, min=0, max=cfg.steps, layout=W.Layout(width="420px"))
         self.progress_text, self.plot = W.HTML(), W.Output()
-        self.plotter = Ticker(self.draw, 1.0)
+        self.plotter = Ticker(lambda: self.draw(), 1.0)
         self.box = W.VBox([W.HBox([self.variant, self.steps]), W.HBox([self.train_btn, self.stop_btn]),
                            W.HBox([self.bar, self.progress_text]), self.plot, self.status])
 
@@ -622,7 +627,8 @@ class TrainPanel(Panel):
 @patch
 def start(self: TrainPanel):
     "Train the chosen variant on a background thread (resuming its last checkpoint if there is one)."
-    if self.thread is not None and self.thread.is_alive(): raise RuntimeError("a training run is going: wait, or press stop")
+    if self.thread is not None and self.thread.is_alive():
+        raise RuntimeError("a training run is going: wait, or press stop")
     v, n = self.variant.value, int(self.steps.value)
     cfg, folder = dataclasses.replace(self.cfg.with_variant(v), steps=n), self.out / v
     resume = (folder / "checkpoints" / "last").exists()
@@ -638,7 +644,8 @@ def _work(self: TrainPanel, cfg, folder, resume):
         r = train(cfg, folder, resume=resume, progress=False, on_step=lambda k, loss: self._step(cfg.variant, k, loss))
         self.losses[cfg.variant] = [x["loss"] for x in r["losses"]]
         self.say(f"{cfg.variant}: {cfg.steps} steps done, checkpoint {r['checkpoint']}")
-    except StopTraining: self.say(f"{cfg.variant}: stopped at step {self.bar.value}; " + _resume_hint(folder, cfg.save_every), ok=False)
+    except StopTraining:
+        self.say(f"{cfg.variant}: stopped at step {self.bar.value}; " + _resume_hint(folder, cfg.save_every), ok=False)
     except Exception as e: self.say(f"{cfg.variant}: {e}", ok=False)
     finally:
         self.plotter.stop()
@@ -656,11 +663,6 @@ def _step(self: TrainPanel, variant: str, k: int, loss: float):
     left = (time.monotonic() - self.t0) / len(self.losses[variant]) * (self.bar.max - k)
     self.progress_text.value = f"step {k}/{self.bar.max} · loss {loss:.3f} · {left:.0f} s left"
     if self.stop_asked: raise StopTraining()
-
-@patch
-def wait(self: TrainPanel, timeout: float | None = None):
-    "Block until the training run ends (for scripts and tests)."
-    if self.thread is not None: self.thread.join(timeout)
 
 @patch
 def draw(self: TrainPanel):

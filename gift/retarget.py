@@ -193,7 +193,8 @@ class RetargetPanel(Panel):
         self.hand, self.advance, self.anchors, self.fit = hand, advance, list(anchors or []), None
         # the full actuator name, readable: a label column wide enough for "thumb cmc flex (°)"
         wide = dict(style={"description_width": "150px"}, layout=W.Layout(width="520px"))
-        self.sliders = [W.FloatSlider(value=float(lo), min=float(lo), max=float(hi), step=0.5, description=f"{n.replace('_', ' ')} (°)", **wide)
+        self.sliders = [W.FloatSlider(value=float(lo), min=float(lo), max=float(hi), step=0.5,
+                                      description=f"{n.replace('_', ' ')} (°)", **wide)
                         for n, lo, hi in zip(ACTUATORS, ACT_LO, ACT_HI)]
         for s in self.sliders: s.observe(lambda ch: self.send(), names="value")
         self.flex = W.FloatSlider(value=0.0, min=0.0, max=1.0, step=0.01, description="glove flex")
@@ -201,7 +202,10 @@ class RetargetPanel(Panel):
         self.capture_btn = self.button("capture anchor", self.capture, button_style="primary")
         self.fit_btn = self.button("fit", self.refit)
         self.hold = W.Text(value="", description="hold flex", placeholder="5 values or one")
-        self.pin_btn, self.path = self.button("pin hold", self.pin), W.Text(value=str(path), description="file", layout=W.Layout(width="420px"))
+        self.pin_btn, self.path = (
+            self.button("pin hold", self.pin),
+            W.Text(value=str(path), description="file", layout=W.Layout(width="420px")),
+        )
         self.save_btn = self.button("save", self.save, button_style="success")
         self.load_btn = self.button("load", self.load)
         self.plot = W.Output()

@@ -602,7 +602,7 @@ def tallies(self: RolloutSession) -> dict:
 # %% ../nbs/05_rollouts.ipynb #a0a2caf7
 def run_protocol(session: RolloutSession, labeller, count: int | None = None, on_interrupt=lambda r: False, say=print,
                  max_interruptions: int = 3, progress_bar: bool | None = None) -> list[RolloutResult]:
-    "Run up to `count` rollouts (default: the rest of the schedule), with a progress bar of the slots. Returns the results."
+    "Run up to `count` rollouts (default: the rest of the schedule) with a progress bar of the slots; the results."
     out = []
     bar = progress(total=len(session.slots), initial=session.n_done, desc="rollouts", unit="slot", enabled=progress_bar)
     def tell(msg):
@@ -667,8 +667,9 @@ class RolloutPanel(Panel):
         self.plot = W.Output()
         self.plotter = Ticker(self.draw, plot_hz)
         self._record_steps()
-        self.box = W.VBox([self.info, W.HBox([self.run_btn, self.estop_btn, self.probe_btn, self.resume_btn]), self.plot,
-                           W.HBox([self.outcome]), W.HBox([self.note, self.label_btn]), self.status, self.tally])
+        buttons = W.HBox([self.run_btn, self.estop_btn, self.probe_btn, self.resume_btn])
+        self.box = W.VBox([self.info, buttons, self.plot, W.HBox([self.outcome]), W.HBox([self.note, self.label_btn]),
+                           self.status, self.tally])
         self.refresh()
         self.draw()
 
@@ -744,11 +745,6 @@ def run(self: RolloutPanel):
     self.say("running ...")
     self.thread = threading.Thread(target=work, daemon=True, name="rollout")
     self.thread.start()
-
-@patch
-def wait(self: RolloutPanel, timeout: float | None = None):
-    "Block until the running rollout ends (for scripts and tests)."
-    if self.thread is not None: self.thread.join(timeout)
 
 @patch
 def save_label(self: RolloutPanel):

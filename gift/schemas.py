@@ -199,7 +199,9 @@ class ProtocolFile(ProtocolFields):
     sha256: Sha256
 
 # %% ../nbs/000a_schemas.ipynb #7c7514e8
-Outcome = Literal["no_grasp", "grasped", "crushed", "dropped", "held"]        # the operator's labels (05b_rollout_log.OUTCOMES)
+Outcome = Literal[
+    "no_grasp", "grasped", "crushed", "dropped", "held"
+]  # the operator's labels (05b_rollout_log.OUTCOMES)
 Status = Literal["completed", "estop", "watchdog", "limit", "crashed"]    # how a rollout ended
 
 class LogHeaderFile(Schema):
@@ -258,6 +260,7 @@ class BenchTableFile(Closed):
     ours: Figure = None
     reference: Figure = None
     ratio: Finite | None = None
+    spread: Annotated[list[Finite], Field(min_length=2, max_length=2)] | None = None    # min, max of the pairs' ratios
     target: Figure = None
     met: bool | None = None
 
@@ -266,6 +269,8 @@ class BenchRowFile(Schema):
     ours: Figure = None
     reference: Figure = None
     ratio: Finite | None = None
+    spread: Annotated[list[Finite], Field(min_length=2, max_length=2)] | None = None
+    pairs: Annotated[int, Field(ge=1)] | None = None
     target: Figure = None
     met: bool | None = None
     table: BenchTableFile | None = None

@@ -7,6 +7,7 @@ mkdocs-jupyter; nothing is executed, so no hardware cell ever runs).
     python scripts/docs.py site [--out D]  # README, mkdocs.yml's nav, and the site in D (default site/)
     python scripts/docs.py outputs NB...   # run notebooks (Run All, no hardware) and keep their figures and tables
 """
+
 import json, os, re, subprocess, sys
 from pathlib import Path
 
@@ -18,7 +19,10 @@ def readme_text(index: Path = INDEX) -> str:
     "README.md's text: the landing notebook's markdown cells, in order (it has no code cells)."
     nb = json.loads(index.read_text())
     code = [i for i, c in enumerate(nb["cells"]) if c["cell_type"] != "markdown"]
-    if code: raise SystemExit(f"{index}: cells {code} are not markdown: the landing page is prose only (README.md is made from it)")
+    if code:
+        raise SystemExit(
+            f"{index}: cells {code} are not markdown: the landing page is prose only (README.md is made from it)"
+        )
     return "\n\n".join("".join(c["source"]).strip("\n") for c in nb["cells"]) + "\n"
 
 
@@ -26,7 +30,8 @@ def notebook_title(path: Path) -> str:
     "The notebook's first '# ' heading."
     for c in json.loads(path.read_text())["cells"]:
         m = re.search(r"^# (.+)$", "".join(c["source"]), re.M) if c["cell_type"] == "markdown" else None
-        if m: return m.group(1).strip()
+        if m:
+            return m.group(1).strip()
     raise SystemExit(f"{path}: no '# title' heading: every notebook opens with one (nbdev house style)")
 
 
@@ -39,13 +44,25 @@ def nav() -> list:
 def mkdocs_config(out: Path) -> dict:
     return {
         "site_name": "gift: Glove-Inferred Force Transfer",
-        "docs_dir": str(NBS), "site_dir": str(out), "use_directory_urls": False,
-        "theme": {"name": "material", "font": False},                          # no web fonts: the site works offline
-        "plugins": [{"mkdocs-jupyter": {"execute": False, "include_source": True, "ignore_h1_titles": False,
-                                         "include_requirejs": False, "mathjax_version": 2,
-                                         "cache_dir": str(ROOT / "build" / "mkdocs-jupyter")}}],
+        "docs_dir": str(NBS),
+        "site_dir": str(out),
+        "use_directory_urls": False,
+        "theme": {"name": "material", "font": False},  # no web fonts: the site works offline
+        "plugins": [
+            {
+                "mkdocs-jupyter": {
+                    "execute": False,
+                    "include_source": True,
+                    "ignore_h1_titles": False,
+                    "include_requirejs": False,
+                    "mathjax_version": 2,
+                    "cache_dir": str(ROOT / "build" / "mkdocs-jupyter"),
+                }
+            }
+        ],
         "markdown_extensions": ["tables", "admonition", {"toc": {"permalink": True}}],
-        "exclude_docs": ".ipynb_checkpoints/\n*.py\n", "nav": nav(),
+        "exclude_docs": ".ipynb_checkpoints/\n*.py\n",
+        "nav": nav(),
     }
 
 
@@ -54,10 +71,11 @@ def build_site(out: Path) -> Path:
     README.write_text(readme_text())
     cfg = ROOT / "build" / "mkdocs.yml"
     cfg.parent.mkdir(exist_ok=True)
-    cfg.write_text(json.dumps(mkdocs_config(out), indent=1))                    # JSON is YAML
+    cfg.write_text(json.dumps(mkdocs_config(out), indent=1))  # JSON is YAML
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1")
     subprocess.run([sys.executable, "-m", "mkdocs", "build", "--quiet", "-f", str(cfg)], check=True, cwd=ROOT, env=env)
-    for page in out.glob("*.html"): page.write_text(offline(page.read_text()))
+    for page in out.glob("*.html"):
+        page.write_text(offline(page.read_text()))
     return out / "index.html"
 
 
@@ -66,19 +84,30 @@ def offline(html: str) -> str:
     return re.sub(r'<script src="https://[^"]*mathjax[^"]*">\s*</script>', "", html, flags=re.I)
 
 
-KEPT = ("image/png", "text/html")                                            # what a reader should see: figures, tables
-STAGES = ("00_glove_calibration", "01_capture", "02_retarget_fit", "03_free_space_baseline", "04_train_act",
-          "05_rollouts", "06_stats", "06a_figures")
+KEPT = ("image/png", "text/html")  # what a reader should see: figures, tables
+STAGES = (
+    "00_glove_calibration",
+    "01_capture",
+    "02_retarget_fit",
+    "03_free_space_baseline",
+    "04_train_act",
+    "05_rollouts",
+    "06_stats",
+    "06a_figures",
+)
 
 
 def kept_outputs(outputs: list) -> list:
     "The outputs worth committing: figures and tables (a rich display or a result), without metadata or counts."
     out = []
     for o in outputs:
-        if o.get("output_type") not in ("display_data", "execute_result"): continue
+        if o.get("output_type") not in ("display_data", "execute_result"):
+            continue
         data = {k: v for k, v in o.get("data", {}).items() if k in KEPT}
-        if not data: continue
-        if "text/plain" in o.get("data", {}): data["text/plain"] = o["data"]["text/plain"]
+        if not data:
+            continue
+        if "text/plain" in o.get("data", {}):
+            data["text/plain"] = o["data"]["text/plain"]
         out.append({"output_type": "display_data", "metadata": {}, "data": data})
     return out
 
@@ -88,18 +117,21 @@ def commit_outputs(name: str) -> int:
     folder; write its figures and tables back into nbs/ (every other output cleared). Returns how many cells kept one."""
     import shutil, tempfile
     import nbclient, nbformat
+
     src = NBS / f"{name}.ipynb" if not name.endswith(".ipynb") else NBS / name
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copy(src, Path(tmp) / src.name)
         nb = nbformat.read(Path(tmp) / src.name, as_version=4)
-        for k in ("GIFT_HARDWARE", "MPLBACKEND"): os.environ.pop(k, None)     # the kernel inherits this environment
+        for k in ("GIFT_HARDWARE", "MPLBACKEND"):
+            os.environ.pop(k, None)  # the kernel inherits this environment
         os.environ["HF_HUB_OFFLINE"] = "1"
         nbclient.NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": tmp}}).execute()
     ran = {c.get("id"): c.get("outputs", []) for c in nb.cells if c.cell_type == "code"}
     raw = json.loads(src.read_text())
     kept = 0
     for c in raw["cells"]:
-        if c["cell_type"] != "code": continue
+        if c["cell_type"] != "code":
+            continue
         c["outputs"] = kept_outputs(ran.get(c.get("id"), []))
         c["execution_count"] = None
         kept += bool(c["outputs"])
@@ -110,14 +142,19 @@ def commit_outputs(name: str) -> int:
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     cmd = argv[0] if argv else "site"
-    if cmd == "readme": README.write_text(readme_text())
+    if cmd == "readme":
+        README.write_text(readme_text())
     elif cmd == "check-readme":
         if README.read_text() != readme_text():
-            print("FAIL: README.md is not what nbs/index.ipynb gives. Fix: edit nbs/index.ipynb (not README.md), then run "
-                  "python scripts/docs.py readme", file=sys.stderr)
+            print(
+                "FAIL: README.md is not what nbs/index.ipynb gives. Fix: edit nbs/index.ipynb (not README.md), then run "
+                "python scripts/docs.py readme",
+                file=sys.stderr,
+            )
             return 1
     elif cmd == "outputs":
-        for name in argv[1:] or STAGES: print(f"{name}: {commit_outputs(name)} cells keep a figure or a table")
+        for name in argv[1:] or STAGES:
+            print(f"{name}: {commit_outputs(name)} cells keep a figure or a table")
     elif cmd == "site":
         out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else ROOT / "site"
         print(f"docs: {build_site(out.resolve())}")
@@ -127,4 +164,5 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__": sys.exit(main())
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,5 +1,6 @@
 """Helpers for the tests that use a real browser: the machine's Chromium (installed with apt-get when missing, since
 Playwright cannot download its own browser here), a JupyterLab server on a free local port, and Run All."""
+
 import json, os, shutil, socket, subprocess, sys, time, urllib.request
 from pathlib import Path
 
@@ -12,14 +13,17 @@ ARTEFACTS = Path(os.environ.get("GIFT_TEST_ARTEFACTS", ROOT / "test-artefacts"))
 def chromium_path() -> str:
     "The machine's Chromium; installed from Debian's packages (as root) when missing; skips the test where it cannot be."
     for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name): return shutil.which(name)
+        if shutil.which(name):
+            return shutil.which(name)
     if os.geteuid() != 0 or not shutil.which("apt-get"):
         pytest.skip("no Chromium here and no way to install it (needs root and apt-get): apt-get install chromium")
     env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
     for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "chromium"]):
         r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
-        if r.returncode != 0: pytest.skip(f"Chromium could not be installed ({' '.join(cmd)}: {r.stderr.strip()[-300:]})")
-    if not shutil.which("chromium"): pytest.skip("apt-get installed chromium but it is not on PATH")
+        if r.returncode != 0:
+            pytest.skip(f"Chromium could not be installed ({' '.join(cmd)}: {r.stderr.strip()[-300:]})")
+    if not shutil.which("chromium"):
+        pytest.skip("apt-get installed chromium but it is not on PATH")
     return shutil.which("chromium")
 
 
@@ -31,26 +35,43 @@ def free_port() -> int:
 
 class JupyterLab:
     "A JupyterLab server on 127.0.0.1 serving `root`, with a token; `url(path)` opens a notebook."
+
     def __init__(self, root: Path, log: Path):
         self.root, self.port, self.token = Path(root), free_port(), os.urandom(12).hex()
         env = dict(os.environ, HF_HUB_OFFLINE="1", JUPYTER_PLATFORM_DIRS="1")
-        env.pop("MPLBACKEND", None)                                              # the kernel's own inline backend
+        env.pop("MPLBACKEND", None)  # the kernel's own inline backend
         self.log = open(log, "w")
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "jupyterlab", "--no-browser", f"--port={self.port}", "--ip=127.0.0.1",
-             f"--IdentityProvider.token={self.token}", f"--ServerApp.root_dir={self.root}",
-             "--ServerApp.open_browser=False", "--LabApp.news_url=", "--ServerApp.allow_root=True"],
-            cwd=self.root, env=env, stdout=self.log, stderr=subprocess.STDOUT)
+            [
+                sys.executable,
+                "-m",
+                "jupyterlab",
+                "--no-browser",
+                f"--port={self.port}",
+                "--ip=127.0.0.1",
+                f"--IdentityProvider.token={self.token}",
+                f"--ServerApp.root_dir={self.root}",
+                "--ServerApp.open_browser=False",
+                "--LabApp.news_url=",
+                "--ServerApp.allow_root=True",
+            ],
+            cwd=self.root,
+            env=env,
+            stdout=self.log,
+            stderr=subprocess.STDOUT,
+        )
         self._wait()
 
     def _wait(self, timeout: float = 90.0):
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            if self.proc.poll() is not None: raise RuntimeError(f"JupyterLab exited ({self.proc.returncode}): see {self.log.name}")
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"JupyterLab exited ({self.proc.returncode}): see {self.log.name}")
             try:
                 urllib.request.urlopen(f"http://127.0.0.1:{self.port}/api/status?token={self.token}", timeout=2)
                 return
-            except OSError: time.sleep(0.5)
+            except OSError:
+                time.sleep(0.5)
         raise TimeoutError(f"JupyterLab did not answer within {timeout} s: see {self.log.name}")
 
     def url(self, path: str) -> str:
@@ -60,8 +81,10 @@ class JupyterLab:
 
     def close(self):
         self.proc.terminate()
-        try: self.proc.wait(20)
-        except subprocess.TimeoutExpired: self.proc.kill()
+        try:
+            self.proc.wait(20)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
         self.log.close()
 
 
@@ -70,12 +93,16 @@ def open_notebook(page, lab: JupyterLab, name: str):
     page.goto(lab.url(name))
     page.wait_for_selector(".jp-Notebook .jp-Cell", timeout=120_000)
     dialog = page.locator(".jp-Dialog:has-text('Select Kernel')")
-    try: dialog.wait_for(timeout=10_000)
-    except Exception: pass                                                      # the kernel started without asking
-    else: dialog.locator("button.jp-mod-accept").click()
+    try:
+        dialog.wait_for(timeout=10_000)
+    except Exception:
+        pass  # the kernel started without asking
+    else:
+        dialog.locator("button.jp-mod-accept").click()
     page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=120_000)
     news = page.locator(".jp-Notification-Toast-default:has-text('Jupyter news') button:text-is('No')")
-    if news.count(): news.first.click()                                         # JupyterLab's news question, answered
+    if news.count():
+        news.first.click()  # JupyterLab's news question, answered
     wait_idle(page, 120)
 
 
@@ -87,15 +114,21 @@ def wait_idle(page, timeout_s: float):
             const st = document.querySelector('.jp-Notebook-ExecutionIndicator, .jp-Toolbar-kernelStatus');
             const idle = !st || !(st.getAttribute('data-status') === 'busy');
             return !busy && idle;
-        }""", timeout=timeout_s * 1000, polling=500)
+        }""",
+        timeout=timeout_s * 1000,
+        polling=500,
+    )
 
 
 def run_all(page, timeout_s: float):
     "Run All from the Run menu, as a person does, and wait until every cell has run."
     page.click("li.lm-MenuBar-item:has-text('Run')")
     page.click("li.lm-Menu-item[data-command='runmenu:run-all']")
-    page.wait_for_function("() => [...document.querySelectorAll('.jp-InputPrompt')].some(p => p.textContent.includes('*'))",
-                           timeout=30_000, polling=200)
+    page.wait_for_function(
+        "() => [...document.querySelectorAll('.jp-InputPrompt')].some(p => p.textContent.includes('*'))",
+        timeout=30_000,
+        polling=200,
+    )
     wait_idle(page, timeout_s)
 
 
@@ -104,7 +137,8 @@ def save_and_read(page, lab: JupyterLab, name: str) -> dict:
     before = (lab.root / name).stat().st_mtime
     page.keyboard.press("Control+s")
     end = time.monotonic() + 30
-    while (lab.root / name).stat().st_mtime == before and time.monotonic() < end: time.sleep(0.2)
+    while (lab.root / name).stat().st_mtime == before and time.monotonic() < end:
+        time.sleep(0.2)
     return json.loads((lab.root / name).read_text())
 
 
@@ -113,7 +147,8 @@ def errors_in(nb: dict) -> list[str]:
     out = []
     for i, c in enumerate(nb["cells"]):
         for o in c.get("outputs", []):
-            if o["output_type"] == "error": out.append(f"cell {i}: {o['ename']}: {o['evalue']}")
+            if o["output_type"] == "error":
+                out.append(f"cell {i}: {o['ename']}: {o['evalue']}")
             elif o["output_type"] == "stream" and o["name"] == "stderr" and "Traceback" in "".join(o["text"]):
                 out.append(f"cell {i}: {''.join(o['text'])[-300:]}")
     return out

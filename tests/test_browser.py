@@ -1,6 +1,7 @@
 """The notebooks as a person uses them: JupyterLab in a real (headless) Chromium, Run All on 00 and 05 without
 hardware, then a calibration and a rollout clicked through in the rehearsal panels. Screenshots go to
 test-artefacts/browser/ (GIFT_TEST_ARTEFACTS to move them)."""
+
 import shutil
 
 import pytest
@@ -15,7 +16,8 @@ NOTEBOOKS = ("00_glove_calibration.ipynb", "01_capture.ipynb", "02_retarget_fit.
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
     root = tmp_path_factory.mktemp("lab")
-    for n in NOTEBOOKS: shutil.copy(ROOT / "nbs" / n, root / n)
+    for n in NOTEBOOKS:
+        shutil.copy(ROOT / "nbs" / n, root / n)
     (ARTEFACTS / "browser").mkdir(parents=True, exist_ok=True)
     server = JupyterLab(root, ARTEFACTS / "browser" / "jupyterlab.log")
     yield server
@@ -47,8 +49,11 @@ def shot(page, locator, name: str):
 
 def panel_of(page, button_text: str):
     "The innermost widget box of the panel that holds the button `button_text` (the panel's outer VBox)."
-    return page.locator(".widget-vbox", has=page.locator(f"button:text-is('{button_text}')")).filter(
-        has=page.locator(".widget-html")).last
+    return (
+        page.locator(".widget-vbox", has=page.locator(f"button:text-is('{button_text}')"))
+        .filter(has=page.locator(".widget-html"))
+        .last
+    )
 
 
 def click(page, text: str, within=None):
@@ -76,7 +81,7 @@ def test_calibration_in_the_browser(lab, page):
     wearer = page.locator(".widget-vbox:has(button:text-is('press')):has(button:text-is('lift finger'))").last
     for b in ("live readout", "capture open", "capture fist", "capture point", "undo point", "zero IMU", "save"):
         assert cal.locator(f"button:text-is('{b}')").count() == 1, b
-    cal.locator(".widget-html:has-text('flex thumb')").first.wait_for(timeout=20_000)   # the live readout runs
+    cal.locator(".widget-html:has-text('flex thumb')").first.wait_for(timeout=20_000)  # the live readout runs
     click(page, "capture point", cal)
     status_says(page, cal, "capture the open and fist poses first")
     click(page, "open", wearer)
@@ -101,7 +106,7 @@ def test_calibration_in_the_browser(lab, page):
         click(page, "lift finger", wearer)
     img = cal.locator(".widget-output img")
     img.first.wait_for(timeout=20_000)
-    assert img.first.bounding_box()["width"] > 200                              # the fit drawn as an image
+    assert img.first.bounding_box()["width"] > 200  # the fit drawn as an image
     assert cal.locator("text=<Figure size").count() == 0
     click(page, "zero IMU", cal)
     status_says(page, cal, "IMU zeroed")
@@ -117,15 +122,17 @@ def test_capture_in_the_browser(lab, page):
     open_notebook(page, lab, name)
     run_all(page, 300)
     assert errors_in(save_and_read(page, lab, name)) == []
-    panel = page.locator(".widget-vbox:has(button:text-is('check calibration')):has(button:text-is('next session'))").last
+    panel = page.locator(
+        ".widget-vbox:has(button:text-is('check calibration')):has(button:text-is('next session'))"
+    ).last
     click(page, "check calibration", panel)
     status_says(page, panel, "matches the connected glove")
     click(page, "preview", panel)
     img = panel.locator("img").first
     img.wait_for(timeout=20_000)
     box, whole = img.bounding_box(), panel.bounding_box()
-    assert box["width"] <= 330 and box["x"] + box["width"] <= whole["x"] + whole["width"]     # the preview fits
-    for b in ("start (cue)", "record", "stop", "next session"):                  # ... and the buttons stay on screen
+    assert box["width"] <= 330 and box["x"] + box["width"] <= whole["x"] + whole["width"]  # the preview fits
+    for b in ("start (cue)", "record", "stop", "next session"):  # ... and the buttons stay on screen
         bb = panel.locator(f"button:text-is('{b}')").bounding_box()
         assert bb["x"] + bb["width"] <= page.viewport_size["width"], b
     click(page, "start (cue)", panel)
@@ -134,7 +141,7 @@ def test_capture_in_the_browser(lab, page):
     click(page, "stop", panel)
     status_says(page, panel, "session-000: ok", timeout_s=60)
     qa = panel.locator(".widget-html:has(table)").last
-    assert qa.evaluate("e => getComputedStyle(e).overflowX") == "auto"        # a wide QA table scrolls, not cut off
+    assert qa.evaluate("e => getComputedStyle(e).overflowX") == "auto"  # a wide QA table scrolls, not cut off
     shot(page, panel, "capture_panel.png")
     assert page.console_errors == []
 
@@ -147,7 +154,7 @@ def test_retarget_in_the_browser(lab, page):
     panel = page.locator(".widget-vbox:has(button:text-is('capture anchor')):has(button:text-is('pin hold'))").last
     labels = panel.locator(".widget-slider label")
     assert labels.count() == 8
-    for i in range(labels.count()):                                             # every slider's label is whole
+    for i in range(labels.count()):  # every slider's label is whole
         cut = labels.nth(i).evaluate("e => e.scrollWidth > e.clientWidth + 1")
         assert not cut, labels.nth(i).inner_text()
     shot(page, panel, "retarget_panel.png")
@@ -164,7 +171,7 @@ def test_rollout_in_the_browser(lab, page):
     panel = page.locator(".widget-vbox:has(button:text-is('run next rollout')):has(button:text-is('save label'))").last
     for b in ("run next rollout", "E-STOP", "probe now", "resume", "save label"):
         assert panel.locator(f"button:text-is('{b}')").count() == 1, b
-    assert panel.locator(".widget-output img").count() == 1                      # the (empty) force trace
+    assert panel.locator(".widget-output img").count() == 1  # the (empty) force trace
     for k in (1, 2):
         click(page, "run next rollout", panel)
         status_says(page, panel, "label it", timeout_s=120)

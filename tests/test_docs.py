@@ -1,6 +1,7 @@
 """The documentation site: built by the README's command (scripts/docs, here its Python half into a temporary folder),
 every notebook has a page with its committed outputs and nothing executed, and Chromium opens the pages without an
 error or a request that leaves the machine. README.md is what nbs/index.ipynb gives."""
+
 import html, importlib.util, json, re
 
 import pytest
@@ -23,7 +24,7 @@ def site(tmp_path_factory):
 
 def test_readme_is_the_landing_notebook():
     assert (ROOT / "README.md").read_text() == docs.readme_text()
-    assert "scripts/docs" in docs.readme_text()                                # the README names the docs command
+    assert "scripts/docs" in docs.readme_text()  # the README names the docs command
 
 
 def test_every_notebook_has_a_page(site):
@@ -32,14 +33,15 @@ def test_every_notebook_has_a_page(site):
         assert page.exists(), f"no page for {nb.name}"
         text = html.unescape(re.sub(r"<[^>]+>", "", page.read_text()))
         assert docs.notebook_title(nb).replace("`", "") in text, nb.name
-    assert docs.mkdocs_config(site)["plugins"][0]["mkdocs-jupyter"]["execute"] is False   # no cell ever runs
+    assert docs.mkdocs_config(site)["plugins"][0]["mkdocs-jupyter"]["execute"] is False  # no cell ever runs
 
 
 def test_no_hardware_cell_ran(site):
     "The site shows the notebooks' committed outputs only: a hardware cell has none (it never ran)."
     for nb in sorted((ROOT / "nbs").glob("*.ipynb")):
         for c in json.loads(nb.read_text())["cells"]:
-            if c["cell_type"] == "code" and "#| hardware" in "".join(c["source"]): assert c["outputs"] == [], nb.name
+            if c["cell_type"] == "code" and "#| hardware" in "".join(c["source"]):
+                assert c["outputs"] == [], nb.name
 
 
 def test_pages_open_in_chromium(site):
@@ -54,7 +56,7 @@ def test_pages_open_in_chromium(site):
         for name in ("index", "00_glove_calibration", "05_rollouts", "06_stats"):
             page.goto((site / f"{name}.html").as_uri())
             page.wait_for_load_state("networkidle")
-            assert page.locator("nav.md-nav").count() > 0, name                 # the site's navigation is there
+            assert page.locator("nav.md-nav").count() > 0, name  # the site's navigation is there
             page.screenshot(path=str(ARTEFACTS / "docs" / f"{name}.png"))
         assert page.locator("a.md-nav__link:has-text('Glove calibration')").count() > 0
         b.close()
@@ -64,7 +66,11 @@ def test_pages_open_in_chromium(site):
 def test_stage_notebooks_show_their_figures():
     "Each stage notebook keeps the figures or tables of its small run as committed outputs, and nothing else."
     for name in docs.STAGES:
-        cells = [c for c in json.loads((ROOT / "nbs" / f"{name}.ipynb").read_text())["cells"] if c["cell_type"] == "code"]
+        cells = [
+            c for c in json.loads((ROOT / "nbs" / f"{name}.ipynb").read_text())["cells"] if c["cell_type"] == "code"
+        ]
         kept = [o for c in cells for o in c["outputs"]]
         assert any(set(docs.KEPT) & set(o.get("data", {})) for o in kept), f"{name}: no committed figure or table"
-        assert all(o["output_type"] == "display_data" and set(o["data"]) <= {*docs.KEPT, "text/plain"} for o in kept), name
+        assert all(o["output_type"] == "display_data" and set(o["data"]) <= {*docs.KEPT, "text/plain"} for o in kept), (
+            name
+        )

@@ -1,6 +1,7 @@
 """Run All, as Jupyter does it (a real kernel, every cell in order, the rehearsal cells included), on the procedure
 notebooks that the browser test does not open (03, 04), on a machine without hardware: it completes, each `#| hardware`
 cell says in one line that it was skipped, and each rehearsal cell shows its panel."""
+
 import os, shutil
 
 import pytest
@@ -10,7 +11,7 @@ from browser import ROOT
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-PROCEDURES = ("03_free_space_baseline.ipynb", "04_train_act.ipynb")          # 00, 01, 02, 05: tests/test_browser.py
+PROCEDURES = ("03_free_space_baseline.ipynb", "04_train_act.ipynb")  # 00, 01, 02, 05: tests/test_browser.py
 WIDGET = "application/vnd.jupyter.widget-view+json"
 
 
@@ -25,12 +26,15 @@ def test_run_all_without_hardware(name, tmp_path, monkeypatch):
     monkeypatch.delenv("MPLBACKEND", raising=False)
     shutil.copy(ROOT / "nbs" / name, tmp_path / name)
     nb = nbformat.read(tmp_path / name, as_version=4)
-    client = nbclient.NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}})
-    client.execute()                                                            # raises CellExecutionError on any error
+    client = nbclient.NotebookClient(
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    )
+    client.execute()  # raises CellExecutionError on any error
     cells = [c for c in nb.cells if c.cell_type == "code"]
     for c in cells:
         text = "".join(o.get("text", "") for o in c.outputs if o.output_type == "stream")
-        if "hardware" in flags(c): assert text.startswith("skipped: this cell needs the lab's hardware"), text
+        if "hardware" in flags(c):
+            assert text.startswith("skipped: this cell needs the lab's hardware"), text
         if "rehearsal" in flags(c):
             assert any(WIDGET in o.get("data", {}) for o in c.outputs), f"{name}: a rehearsal cell showed no panel"
     assert any("rehearsal" in flags(c) for c in cells), f"{name} has no rehearsal cell"

@@ -65,7 +65,8 @@ class WearerPanel:
         self.release_btn.on_click(lambda _: self.release())
         self.reading = W.HTML("scale: nothing on it")
         if calibration_panel is not None: W.link((calibration_panel.finger, "value"), (self.finger, "value"))
-        self.box = W.VBox([self.pose, W.HBox([self.finger, self.newtons, self.press_btn, self.release_btn]), self.reading])
+        press = W.HBox([self.finger, self.newtons, self.press_btn, self.release_btn])
+        self.box = W.VBox([self.pose, press, self.reading])
 
     def _ipython_display_(self):
         from IPython.display import display
@@ -220,7 +221,9 @@ def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     size = {} if camera_size is None else dict(camera_size=camera_size)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, **size)], d / "ds", progress=False)
-    base = TrainConfig.small(dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10)
+    base = TrainConfig.small(
+        dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10
+    )
     ck = {v: train(base.with_variant(v), d / v, progress=False)["checkpoint"] for v in VARIANTS}
     rt = save_retarget(Retargeter(default_anchors()), d / "retarget.json")
     dep, rep = calibrate_force_emulated(d, rt, seed=1)
