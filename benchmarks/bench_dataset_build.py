@@ -1,5 +1,5 @@
 """Dataset build throughput: `build_dataset` (read sessions, decode video, calibrate, resample, write through LeRobot)
-against LeRobot's own create/add_frame/save_episode on the same frames (target ratio >= 0.9, frames/s ours / reference).
+against LeRobot's own create/add_frame/save_episode on the same frames (target ratio >= 0.95, frames/s ours / reference).
 The two builds are interleaved (gift.bench.interleaved, 5 pairs; --quick 2): the ratio is the pairs' median, with its spread.
 
 Default: 6 emulated sessions of 10 s; --paper: 73 sessions, 38,150 frames (the paper's corpus; long); --quick: 2 x 4 s.
@@ -77,12 +77,12 @@ def main(argv=None):
 
     res = interleaved(ours, reference, pairs=2 if a.quick else 5)  # ratio: t_ref / t_ours = ours' frames/s over theirs
     frames = reps[0]["frames"]
-    row = interleaved_row("dataset build, frames/s", res, "ratio >= 0.9", verdict(res["ratio_each"], lambda q: q >= 0.9),
+    row = interleaved_row("dataset build, frames/s", res, "ratio >= 0.95", verdict(res["ratio_each"], lambda q: q >= 0.95),
                           reference_name="LeRobot add_frame/save_episode on the same frames", frames=frames, sessions=n)
     row["ours"], row["reference"] = frames / res["ours"], frames / res["reference"]    # build times as frames/s
     print(
         f"{n} sessions, {frames} frames: ours {row['ours']:.0f} frames/s, LeRobot alone {row['reference']:.0f} frames/s, ratio {row['ratio']:.2f} "
-        f"(pairs {res['spread'][0]:.2f}-{res['spread'][1]:.2f}; target 0.9: {row['met']})"
+        f"(pairs {res['spread'][0]:.2f}-{res['spread'][1]:.2f}; target 0.95: {row['met']})"
     )
     shutil.rmtree(d, ignore_errors=True)
     if a.json:

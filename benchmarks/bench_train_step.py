@@ -2,7 +2,8 @@
 ACT config (target: ours/theirs steps per second >= 0.95). Startup is cancelled by timing N and 2N steps.
 Ours and theirs are measured interleaved (gift.bench.interleaved): the ratio is the median of the pairs', with its
 spread. Default: the CPU configuration, N=20, 5 pairs; --quick: N=5, 2 pairs (a smoke run, not a verdict).
-Run: .venv/bin/python benchmarks/bench_train_step.py [--quick] [--json OUT]
+--steps N --pairs P: a longer run (the suite's second row, N=100, 3 pairs: the frame cache amortised; target >= 1.0).
+Run: .venv/bin/python benchmarks/bench_train_step.py [--quick] [--steps N] [--pairs P] [--json OUT]
 """
 
 import argparse, json, os, tempfile, time
@@ -14,9 +15,12 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--steps", type=int, default=20, help="N: the step time is (time(2N) - time(N)) / N")
+    ap.add_argument("--pairs", type=int, default=5)
     ap.add_argument("--json")
     a = ap.parse_args(argv)
-    n = 5 if a.quick else 20
+    n, pairs = (5, 2) if a.quick else (a.steps, a.pairs)
+    goal = 0.95 if n <= 20 else 1.0                            # #20: >= 0.95 at 20 steps, >= 1.0 over a longer run
     from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
     from gift.sim.operator import calibrate_glove_emulated
@@ -60,16 +64,19 @@ def main(argv=None):
 
     from gift.bench import interleaved, interleaved_row, verdict
 
-    res = interleaved(
-        lambda: (ours(2 * n) - ours(n)) / n, lambda: (theirs(2 * n) - theirs(n)) / n, pairs=2 if a.quick else 5
-    )
+    res = interleaved(lambda: (ours(2 * n) - ours(n)) / n, lambda: (theirs(2 * n) - theirs(n)) / n, pairs=pairs)
     o, r = res["ours"], res["reference"]
-    row = interleaved_row("training step time (s), CPU configuration", res, "ratio (theirs/ours time) >= 0.95",
-                          verdict(res["ratio_each"], lambda q: q >= 0.95),
-                          reference_name="LeRobot's own trainer, same data and config")
+    row = interleaved_row(
+        f"training step time (s), CPU configuration, {n} steps",
+        res,
+        f"ratio (theirs/ours time) >= {goal}",
+        verdict(res["ratio_each"], lambda q: q >= goal),
+        reference_name="LeRobot's own trainer, same data and config",
+        steps=n,
+    )
     print(
-        f"step time: ours {o * 1000:.0f} ms, LeRobot's trainer {r * 1000:.0f} ms; ratio {res['ratio']:.2f} "
-        f"(pairs {res['spread'][0]:.2f}-{res['spread'][1]:.2f}; target 0.95: {row['met']})"
+        f"step time over {n} steps: ours {o * 1000:.0f} ms, LeRobot's trainer {r * 1000:.0f} ms; ratio {res['ratio']:.2f} "
+        f"(pairs {res['spread'][0]:.2f}-{res['spread'][1]:.2f}; target {goal}: {row['met']})"
     )
     if a.json:
         open(a.json, "w").write(json.dumps(row, indent=1))

@@ -10,12 +10,21 @@ from .files import FileProblem, atomic_write, read_json_object
 from .schemas import BenchRowFile, validate
 
 # %% auto #0
-__all__ = ['SUITE', 'WIDE', 'benchmarks_dir', 'interleaved', 'verdict', 'interleaved_row', 'run_benchmark', 'format_table',
-           'machine', 'run_suite']
+__all__ = ['SUITE', 'WIDE', 'benchmarks_dir', 'interleaved', 'verdict', 'interleaved_row', 'suite_entries', 'run_benchmark',
+           'format_table', 'machine', 'run_suite']
 
 # %% ../nbs/08_bench.ipynb #37b9d701
-SUITE = (("bench_glove_decode", []), ("bench_adapters", []), ("bench_control_loop", []), ("bench_capture", ["--seconds", "30"]),
-         ("bench_dataset_build", []), ("bench_train_step", []), ("bench_runner", []), ("bench_stats", []))
+SUITE = (
+    ("bench_glove_decode", []),
+    ("bench_adapters", []),
+    ("bench_control_loop", []),
+    ("bench_capture", ["--seconds", "30"]),
+    ("bench_dataset_build", []),
+    ("bench_train_step", []),
+    ("bench_train_step", ["--steps", "50", "--pairs", "3"]),         # the longer run: the frame cache amortised
+    ("bench_runner", []),
+    ("bench_stats", []),
+)
 
 def benchmarks_dir() -> Path:
     "The checkout's benchmarks/ folder (the suite runs from a checkout, not from an installed wheel)."
@@ -70,6 +79,20 @@ def interleaved_row(figure: str, res: dict, target: str, met, **extra) -> dict:
     return dict(figure=figure, ours=res["ours"], reference=res["reference"], ratio=res["ratio"], spread=res["spread"],
                 pairs=res["pairs"], target=target, met=met, each=each, **extra)
 
+# %% ../nbs/08_bench.ipynb #2c007f50
+def suite_entries(quick: bool = False, only=None) -> list:
+    "The (script, arguments) the suite runs: all of SUITE, or the named scripts; each script once with --quick."
+    names = [n for n, _ in SUITE]
+    bad = [n for n in (only or []) if n not in names]
+    if bad: raise ValueError(f"unknown benchmark(s) {bad}; the suite has {sorted(set(names))}")
+    out, seen = [], set()
+    for name, args in SUITE:
+        if only and name not in only: continue
+        if quick and name in seen: continue
+        seen.add(name)
+        out.append((name, args))
+    return out
+
 # %% ../nbs/08_bench.ipynb #b02c1ab9
 def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) -> dict:
     "Run one benchmark script; its table row (with `error` if it failed)."
@@ -120,13 +143,8 @@ def machine() -> dict:
 
 def run_suite(quick: bool = False, only=None, json_out=None, say=print) -> dict:
     "Run the suite (or the named benchmarks); print each line and the table; write the JSON if asked."
-    names = [n for n, _ in SUITE]
-    if only:
-        bad = [n for n in only if n not in names]
-        if bad: raise ValueError(f"unknown benchmark(s) {bad}; the suite has {names}")
     rows, t0 = [], time.monotonic()
-    for name, args in SUITE:
-        if only and name not in only: continue
+    for name, args in suite_entries(quick, only):
         say(f"{name} ...")
         r = run_benchmark(name, args, quick)
         rows.append(r)

@@ -4,7 +4,7 @@
 
 # %% ../nbs/01a_dataset.ipynb #92bf1161
 from __future__ import annotations
-import math, shutil
+import math, os, shutil
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, sha256_file
@@ -13,7 +13,8 @@ from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_
 
 # %% auto #0
 __all__ = ['IMAGE_KEY', 'TASK', 'dataset_features', 'check_session_files', 'session_calibration', 'episode_arrays',
-           'video_encoder', 'quiet_datasets', 'build_dataset']
+           'video_encoder', 'quiet_datasets', 'prepare_session', 'serve_prepare', 'PrepareHelper', 'SessionPrefetch',
+           'build_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
 IMAGE_KEY, TASK = "observation.images.head", "grasp and hold the cup"
@@ -102,6 +103,110 @@ def quiet_datasets():
     from datasets.utils.logging import disable_progress_bar
     disable_progress_bar()
 
+
+# %% ../nbs/01a_dataset.ipynb #1ca7f9c2
+def prepare_session(folder, calibration=None, include_flagged: bool = False) -> tuple:
+    "Read, decode, check and resample one session: (its QA, its episode arrays, or None where the QA flags it)."
+    s = load_session(folder)
+    imgs = session_images(s)
+    cal = session_calibration(s, calibration)
+    qa = session_qa(s, imgs, cal)
+    return qa, (episode_arrays(s, imgs, cal) if qa["verdict"] == "ok" or include_flagged else None)
+
+# %% ../nbs/01a_dataset.ipynb #5837212a
+def serve_prepare(requests=None, answers=None):
+    "The helper process's loop: (folder, calibration, include_flagged) in, (True, prepared) or (False, error) out."
+    import os, pickle, signal, sys
+    _quiet_libav()
+    if answers is None:                                    # run as the helper process
+        signal.signal(signal.SIGINT, signal.SIG_IGN)       # Ctrl-C is the build's to handle; it then closes the helper
+        answers = os.fdopen(os.dup(1), "wb")
+        os.dup2(2, 1)                                      # a stray print goes to stderr, never into the answers
+    requests = requests or sys.stdin.buffer
+    while True:
+        try: req = pickle.load(requests)
+        except EOFError: return
+        try: ans = (True, prepare_session(*req))
+        except Exception as e: ans = (False, e)
+        try: blob = pickle.dumps(ans, protocol=5)
+        except Exception: blob = pickle.dumps((False, RuntimeError(repr(ans[1]))), protocol=5)
+        try:
+            answers.write(blob)
+            answers.flush()
+        except BrokenPipeError: return                     # the build is gone (killed): nothing to answer
+
+# %% ../nbs/01a_dataset.ipynb #380fa83b
+class PrepareHelper:
+    "A helper process that prepares sessions: requests answered in order, the answers read here on a thread."
+    def __init__(self):
+        import queue, subprocess, sys, threading
+        import gift
+        paths = [str(Path(gift.__file__).resolve().parents[1]), os.environ.get("PYTHONPATH", "")]
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in paths if p))
+        cmd = [sys.executable, "-c", "from gift.dataset import serve_prepare; serve_prepare()"]
+        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
+        self.answers = queue.Queue()
+        threading.Thread(target=self._read, daemon=True, name="dataset-prefetch").start()
+
+    def _read(self):
+        import pickle
+        while True:
+            try: self.answers.put(pickle.load(self.proc.stdout))
+            except Exception:
+                code = self.proc.wait()
+                self.answers.put((False, RuntimeError(f"the dataset build's helper process ended (exit status {code})")))
+                return
+
+    def submit(self, *request):
+        import pickle
+        pickle.dump(request, self.proc.stdin, protocol=5)
+        self.proc.stdin.flush()
+
+    def answer(self):
+        "The next answer, in the order of the requests; an error in the helper is raised here."
+        ok, value = self.answers.get()
+        if not ok: raise value
+        return value
+
+    def close(self):
+        import subprocess
+        try: self.proc.stdin.close()
+        except OSError: pass
+        try: self.proc.wait(timeout=5)
+        except subprocess.TimeoutExpired: self.proc.kill()
+
+# %% ../nbs/01a_dataset.ipynb #8ec0206a
+class SessionPrefetch:
+    "(folder, QA, episode arrays) for each session in order; the first prepared here, the rest ahead in a helper."
+    def __init__(self, dirs, calibration=None, include_flagged: bool = False, ahead: int = 2):
+        self.dirs, self.args, self.ahead = list(dirs), (calibration, include_flagged), ahead
+
+    def __len__(self): return len(self.dirs)
+
+    def _helper(self):
+        if len(self.dirs) < 2: return None
+        try: return PrepareHelper()
+        except OSError: return None                                         # no helper: each session prepared here
+
+    def __iter__(self):
+        if not self.dirs: return
+        helper, n, sent = self._helper(), len(self.dirs), 1
+        def top_up(upto):
+            nonlocal sent
+            while helper is not None and sent < min(upto, n):
+                helper.submit(self.dirs[sent], *self.args)
+                sent += 1
+        try:
+            top_up(1 + self.ahead)
+            yield (self.dirs[0], *prepare_session(self.dirs[0], *self.args))
+            for k in range(1, n):
+                top_up(k + 1 + self.ahead)
+                got = helper.answer() if helper is not None else prepare_session(self.dirs[k], *self.args)
+                yield (self.dirs[k], *got)
+        finally:
+            if helper is not None: helper.close()
+
+# %% ../nbs/01a_dataset.ipynb #00cc5bf6
 def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibration=None, include_flagged: bool = False,
                   fps: int = 30, task: str = TASK, progress: bool = True) -> dict:
     "Write the LeRobot dataset; returns a report (episodes, frames, excluded sessions with reasons)."
@@ -119,27 +224,11 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
     out = final.with_name(final.name + ".building")
     if out.exists(): shutil.rmtree(out)                                    # an earlier build that did not finish
     report, ds = dict(episodes=0, frames=0, excluded=[], sessions=[]), None
-    def prepare(d):
-        "Read, decode, check and resample one session (runs one session ahead, while LeRobot writes the previous one)."
-        s = load_session(d)
-        imgs = session_images(s)
-        cal = session_calibration(s, calibration)
-        qa = session_qa(s, imgs, cal)
-        return qa, (episode_arrays(s, imgs, cal) if qa["verdict"] == "ok" or include_flagged else None)
-    from concurrent.futures import ThreadPoolExecutor
-    pool = ThreadPoolExecutor(1, thread_name_prefix="dataset-prefetch")
-    futures = [pool.submit(prepare, dirs[0])] if dirs else []
-    it = range(len(dirs))
+    sessions = SessionPrefetch(dirs, calibration, include_flagged)
     if progress:
         from tqdm.auto import tqdm
-        it = tqdm(it, desc="sessions")
-    for k in it:
-        d = dirs[k]
-        if k + 1 < len(dirs): futures.append(pool.submit(prepare, dirs[k + 1]))
-        try: qa, ep = futures[k].result()
-        except Exception:
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
+        sessions = tqdm(sessions, desc="sessions", total=len(dirs))
+    for d, qa, ep in sessions:
         if ep is None:
             report["excluded"].append(dict(session=str(d), reason="; ".join(qa["flags"])))
             continue
@@ -155,7 +244,6 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
         report["episodes"] += 1
         report["frames"] += len(ep["state"])
         report["sessions"].append(dict(session=str(d), frames=len(ep["state"]), qa=qa["verdict"]))
-    pool.shutdown(wait=True)
     if ds is None:
         raise ValueError(
             "no session could be used: " + "; ".join(f"{x['session']}: {x['reason']}" for x in report["excluded"])
@@ -163,3 +251,4 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
     ds.finalize()
     out.rename(final)
     return report
+

@@ -19,6 +19,10 @@ class FileProblem(ValueError):
         where = f"{self.path}" + (f", field '{field}'" if field else "")
         super().__init__(f"{where}: {problem}. Fix: {fix}")
 
+    def __reduce__(self):
+        # raised in a helper process (the dataset build's prefetch), it crosses back whole
+        return type(self), (self.path, self.problem, self.fix, self.field)
+
 # %% ../nbs/000_files.ipynb #1a3f4ec0
 def fsync_dir(folder):
     "Flush a folder's entry table to disk, so a rename inside it survives a power cut."

@@ -168,6 +168,18 @@ def test_sigkill_during_training_resumes_exactly(tiny_kit, tmp_path):
     assert not list((out / "checkpoints").glob("*.tmp"))                             # a half-written checkpoint is never "last"
     record("process", "SIGKILL during training", 1, 1, 0, "resumed from the last complete checkpoint; the losses equal an uninterrupted run's")
 
+def _helpers_gone(marker: str, within_s: float = 15.0) -> bool:
+    "No process whose command line names `marker` is left (the helper sees its stdin close and exits)."
+    def alive():
+        for cmd in Path("/proc").glob("[0-9]*/cmdline"):
+            try:
+                if marker.encode() in cmd.read_bytes(): return True
+            except OSError: pass
+        return False
+    t = time.monotonic() + within_s
+    while alive() and time.monotonic() < t: time.sleep(0.2)
+    return not alive()
+
 def test_sigkill_during_dataset_build_then_rebuild(tiny_kit, tmp_path):
     from gift.sim.operator import capture_emulated
     sessions = [capture_emulated(tmp_path / f"s{k}", seed=10 + k, seconds=2.0, calibration_path=tiny_kit["dir"] / "glove.json", camera_size=(48, 64)) for k in range(4)]
@@ -177,6 +189,7 @@ def test_sigkill_during_dataset_build_then_rebuild(tiny_kit, tmp_path):
     building = out.with_name("ds.building")
     _kill_when(p, lambda: len(list(building.glob("videos/*/*/*.mp4"))) >= 1 or len(list(building.glob("data/*/*.parquet"))) >= 1)
     assert building.exists() and not out.exists()                                  # the half-built dataset is never at --out
+    assert _helpers_gone("serve_prepare"), "the build's prefetch helper outlived the killed build"
     run_gift("dataset", "build", *sessions, "--out", out)
     assert not building.exists()
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
