@@ -18,6 +18,8 @@ SUITE = (
     ("bench_glove_decode", []),
     ("bench_adapters", []),
     ("bench_control_loop", []),
+    ("bench_control_loop", ["--load", "2"]),                      # the machine under load ...
+    ("bench_control_loop", ["--load", "2", "--realtime"]),        # ... and the loop under SCHED_FIFO
     ("bench_capture", ["--seconds", "30"]),
     ("bench_dataset_build", []),
     ("bench_train_step", []),

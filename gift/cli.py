@@ -137,6 +137,8 @@ def _parser() -> argparse.ArgumentParser:
     rr.add_argument("--arm", help="the SO-101's serial port")
     rr.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
     rr.add_argument("--count", type=_at_least(1), help="run at most this many rollouts (default: the rest of the schedule)")
+    rr.add_argument("--realtime", action="store_true",
+                    help="run the control loop under SCHED_FIFO where the system permits it (its end record says)")
     rr.add_argument(
         "--label",
         choices=["ask", "physics"],
@@ -406,7 +408,9 @@ def _emulated_rig(args, p, stack):
     size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
     lab = stack.enter_context(Lab(seed=args.seed, camera_size=size))
     hand, arm = stack.enter_context(HandDriver(lab.ports["hand"])), stack.enter_context(ArmDriver(lab.ports["arm"]))
-    return lab_rig(lab, hand, arm), lab
+    rig = lab_rig(lab, hand, arm)
+    rig.realtime = args.realtime
+    return rig, lab
 
 def _hardware_rig(args, p, stack):
     from gift.hand import HandDriver
@@ -420,7 +424,7 @@ def _hardware_rig(args, p, stack):
     grab = FrameGrabber(cam).start()
     stack.callback(grab.stop)
     hand, arm = stack.enter_context(HandDriver(args.hand)), stack.enter_context(ArmDriver(args.arm))
-    return realtime_rig(hand, arm, grab)
+    return realtime_rig(hand, arm, grab, realtime=args.realtime)
 
 def cmd_rollout_run(args) -> int:
     import contextlib, signal

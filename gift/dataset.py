@@ -120,6 +120,7 @@ def serve_prepare(requests=None, answers=None):
     _quiet_libav()
     if answers is None:                                    # run as the helper process
         signal.signal(signal.SIGINT, signal.SIG_IGN)       # Ctrl-C is the build's to handle; it then closes the helper
+        os.nice(10)                                        # idle cycles only: LeRobot's writer is the critical path
         answers = os.fdopen(os.dup(1), "wb")
         os.dup2(2, 1)                                      # a stray print goes to stderr, never into the answers
     requests = requests or sys.stdin.buffer

@@ -112,9 +112,10 @@ class Rig:
     lockstep: bool = False            # simulated time: policies compute their chunks synchronously
     # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
     on_step: object = None
+    realtime: bool = False            # the control loop under SCHED_FIFO where permitted (gift.runner.realtime_priority)
 
-def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0) -> Rig:
-    "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber."
+def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0, realtime: bool = False) -> Rig:
+    "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber; `realtime`: ask for SCHED_FIFO."
     nxt = [None]
     def wait(dt):
         now = time.monotonic()
@@ -122,7 +123,7 @@ def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0) -> Rig:
         if nxt[0] is None or now - nxt[0] > 0.5: nxt[0] = now
         nxt[0] += dt
         time.sleep(max(0.0, nxt[0] - time.monotonic()))
-    return Rig(hand, arm, grabber.latest, time.monotonic, wait, None, rate_hz, False)
+    return Rig(hand, arm, grabber.latest, time.monotonic, wait, None, rate_hz, False, realtime=realtime)
 
 # %% ../nbs/05_rollouts.ipynb #76a0afcc
 class LiftTrigger:
@@ -237,44 +238,46 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     status, note, steps, work, t0 = "completed", "", 0, [], rig.clock()
     # on a simulated clock time stands still while the host computes
     if not rig.lockstep: hand.arm_watchdog()
-    try:
-        while not player.done:
-            if estop.pressed:
-                status, note = "estop", estop.reason
-                break
-            if hand.tripped:
-                status, note = ("watchdog" if hand.tripped.startswith("watchdog") else "limit"), hand.tripped
-                break
-            w0 = time.perf_counter()
-            r = hand.read()
-            # the policy's input, by the declared normalisation
-            force, _ = estimator.update(r.position_deg, r.current_ma)
-            # the estimate itself: what the limits and the lift rule judge
-            newtons = estimator.newtons_n
-            if hand.check(r, newtons):
-                status, note = "limit", hand.tripped
-                break
-            frame, age = rig.frames()
-            if frame is None:
-                raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
-            if video is not None: video.add(frame)
-            action = runner.step(frame.image, force)
-            cmd = retargeter.decode(action.tolist())
-            hand.command(cmd)
-            goal, phase = player.tick(lift.update(player.phase, newtons))
-            arm.move(goal)
-            writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force, frame_t=frame.t - t0, frame_age=age,
-                        force_est=newtons)
-            if rig.on_step is not None: rig.on_step(force, newtons.copy())
-            steps += 1
-            work.append(time.perf_counter() - w0)
-            if work[-1] > hand.limits.watchdog_s and not rig.lockstep:
-                status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"
-                break
-            rig.wait(dt)
-    except KeyboardInterrupt: status, note = "estop", "interrupted from the keyboard"
-    except Exception as e: status, note = "crashed", f"{type(e).__name__}: {e}"
-    finally: hand.disarm_watchdog()
+    from gift.runner import realtime_priority
+    with realtime_priority(rig.realtime) as realtime:
+        try:
+            while not player.done:
+                if estop.pressed:
+                    status, note = "estop", estop.reason
+                    break
+                if hand.tripped:
+                    status, note = ("watchdog" if hand.tripped.startswith("watchdog") else "limit"), hand.tripped
+                    break
+                w0 = time.perf_counter()
+                r = hand.read()
+                # the policy's input, by the declared normalisation
+                force, _ = estimator.update(r.position_deg, r.current_ma)
+                # the estimate itself: what the limits and the lift rule judge
+                newtons = estimator.newtons_n
+                if hand.check(r, newtons):
+                    status, note = "limit", hand.tripped
+                    break
+                frame, age = rig.frames()
+                if frame is None:
+                    raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
+                if video is not None: video.add(frame)
+                action = runner.step(frame.image, force)
+                cmd = retargeter.decode(action.tolist())
+                hand.command(cmd)
+                goal, phase = player.tick(lift.update(player.phase, newtons))
+                arm.move(goal)
+                writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force,
+                            frame_t=frame.t - t0, frame_age=age, force_est=newtons)
+                if rig.on_step is not None: rig.on_step(force, newtons.copy())
+                steps += 1
+                work.append(time.perf_counter() - w0)
+                if work[-1] > hand.limits.watchdog_s and not rig.lockstep:
+                    status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"
+                    break
+                rig.wait(dt)
+        except KeyboardInterrupt: status, note = "estop", "interrupted from the keyboard"
+        except Exception as e: status, note = "crashed", f"{type(e).__name__}: {e}"
+        finally: hand.disarm_watchdog()
     unsafe = _hold_still(rig, note) if status != "completed" else []
     p99 = float(np.percentile(np.array(work) * 1000, 99)) if work else None
     vid = dict(video_frames=video.close(), video_error=video.error) if video is not None else {}
@@ -285,6 +288,7 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
         lift_at_s=lift.fired_at_s,
         missed=runner.missed,
         work_ms_p99=p99,
+        realtime=realtime,
         unsafe=unsafe,
         **vid,
     )

@@ -4,13 +4,14 @@
 
 # %% ../nbs/04a_policy_runner.ipynb #487da9a8
 from __future__ import annotations
-import math, threading, time
+import math, os, threading, time
+from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from .policy import load_policy
 
 # %% auto #0
-__all__ = ['PolicyRunner']
+__all__ = ['PolicyRunner', 'realtime_priority']
 
 # %% ../nbs/04a_policy_runner.ipynb #68c2ebd1
 class PolicyRunner:
@@ -94,3 +95,18 @@ def _swap(self: PolicyRunner):
 
 @patch
 def close(self: PolicyRunner): self.pool.shutdown(wait=True)
+
+# %% ../nbs/04a_policy_runner.ipynb #64cd2f8c
+@contextmanager
+def realtime_priority(enabled: bool = True, priority: int = 10):
+    "The calling thread under SCHED_FIFO at `priority` while inside; yields whether the system granted it."
+    granted, old = False, None
+    if enabled and hasattr(os, "sched_setscheduler"):
+        old = (os.sched_getscheduler(0), os.sched_getparam(0))
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+            granted = True
+        except OSError: pass                                     # not permitted here: run at normal priority
+    try: yield granted
+    finally:
+        if granted: os.sched_setscheduler(0, *old)

@@ -113,3 +113,96 @@ def test_no_module_touches_hardware_on_import():
             "[importlib.import_module(m.name) for m in pkgutil.walk_packages(gift.__path__, 'gift.')]; print(threading.active_count())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "1", out
+
+# The layers, lowest first: a module may import its own layer and those below it, never one above. The README's
+# architecture diagram is drawn from this table (`python tests/test_walls.py` prints it) and checked against it.
+LAYERS = (
+    ("foundation", "gift gift.spec gift.files gift.schemas gift.panel",
+     "the hardware facts, artefact I/O (FileProblem, atomic writes, hashes), the file schemas, the panels' frame"),
+    ("drivers", "gift.glove_protocol gift.glove gift.hand gift.arm gift.camera",
+     "one class per device, over the real transport"),
+    ("stages", "gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.runner "
+     "gift.protocol gift.rollout_log gift.rollouts gift.stats gift.figures",
+     "a lab's deployment path and its analysis: no simulation in it"),
+    ("lerobot", "gift.lerobot gift.lerobot.config_gift_aero_so101 gift.lerobot.config_gift_glove "
+     "gift.lerobot.gift_aero_so101 gift.lerobot.gift_glove gift.lerobot.teleop",
+     "LeRobot's Robot and Teleoperator plugins, their configs, teleop"),
+    ("sim", "gift.sim gift.sim.world gift.sim.ptylink gift.sim.glove_emulator gift.sim.hand_emulator "
+     "gift.sim.arm_emulator gift.sim.camera gift.sim.lab gift.sim.operator",
+     "the simulated lab: physics, wire-level emulators, pty links, the lab, the emulated operator"),
+    ("faces", "gift.demo gift.cli gift.bench", "the command line, the demo, the benchmark suite"),
+)
+LAYER_OF = {m: k for k, (_, mods, _) in enumerate(LAYERS) for m in mods.split()}
+
+def gift_module_of(mod: str):
+    "The gift module an import names (`gift.sim.world.WorldParams` -> gift.sim.world), or None."
+    parts = mod.split(".")
+    while parts:
+        p = ROOT.joinpath(*parts)
+        if p.with_suffix(".py").exists() or (p / "__init__.py").exists(): return ".".join(parts)
+        parts = parts[:-1]
+    return None
+
+def import_graph() -> dict:
+    "Each gift module -> the gift modules it imports (any depth, function bodies too)."
+    graph = {}
+    for py in sorted(GIFT.rglob("*.py")):
+        name = module_name(py)
+        if name == "gift._modidx": continue
+        deps = {gift_module_of(m) for m, _ in imports_of(py) if m == "gift" or m.startswith("gift.")}
+        graph[name] = sorted(d for d in deps if d and d != name)
+    return graph
+
+def _module_list(mods: list) -> str:
+    "gift.spec gift.sim gift.sim.world -> `gift/spec.py  gift/sim/: world` (the files a maintainer opens)."
+    groups = {}
+    for m in mods:
+        parts = m.split(".")
+        is_pkg = (ROOT.joinpath(*parts) / "__init__.py").exists()
+        if len(parts) == 1: groups.setdefault("", []).append("gift/__init__.py")
+        elif len(parts) == 2 and not is_pkg: groups.setdefault("", []).append(f"gift/{parts[1]}.py")
+        elif is_pkg: groups.setdefault("/".join(parts) + "/:", [])
+        else: groups.setdefault("/".join(parts[:-1]) + "/:", []).append(parts[-1])
+    return "  ".join(" ".join(([k] if k else []) + v) for k, v in groups.items())
+
+def diagram() -> str:
+    "The README's architecture block: the layers top down, each with its modules and what it may import."
+    import textwrap
+    lines = []
+    for k in reversed(range(len(LAYERS))):
+        name, mods, what = LAYERS[k]
+        below = ", ".join(n for n, _, _ in reversed(LAYERS[:k]))
+        lines.append(f"{name:<11} {what}")
+        wrapped = textwrap.wrap(_module_list(mods.split()), 104, break_on_hyphens=False)
+        lines += [f"{'':<11} {w}" for w in wrapped]
+        lines.append(f"{'':<11} may import: its own layer" + (f", {below}" if below else ""))
+        lines.append("")
+    return "\n".join(lines[:-1])
+
+def test_every_module_has_a_layer():
+    "A new module is placed in LAYERS (and so in the README's diagram) before it lands."
+    missing = sorted(set(import_graph()) - set(LAYER_OF))
+    assert not missing, f"place these in tests/test_walls.py LAYERS: {missing}"
+
+def test_no_module_imports_a_layer_above_it():
+    bad = [f"{m} ({LAYERS[LAYER_OF[m]][0]}) imports {d} ({LAYERS[LAYER_OF[d]][0]})"
+           for m, deps in import_graph().items() for d in deps if m in LAYER_OF and d in LAYER_OF and LAYER_OF[d] > LAYER_OF[m]]
+    assert not bad, "an import reaches up a layer:\n" + "\n".join(bad)
+
+def test_the_layer_check_sees_an_upward_import(tmp_path):
+    "The wall's own check: a driver that imports a stage is named."
+    graph = {"gift.hand": ["gift.rollouts"], "gift.rollouts": ["gift.hand"]}
+    up = [(m, d) for m, ds in graph.items() for d in ds if LAYER_OF[d] > LAYER_OF[m]]
+    assert up == [("gift.hand", "gift.rollouts")]
+
+def test_readme_diagram_is_drawn_from_the_layers():
+    "index.ipynb (and so README.md) shows exactly `diagram()`: regenerate it with `python tests/test_walls.py`."
+    nb = json.loads((ROOT / "nbs" / "index.ipynb").read_text())
+    text = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "markdown")
+    assert "```\n" + diagram() + "\n```" in text, (
+        "the README's architecture diagram is not the one tests/test_walls.py draws from LAYERS: "
+        "paste the output of `python tests/test_walls.py` into nbs/index.ipynb and run `python scripts/docs.py readme`"
+    )
+
+if __name__ == "__main__":
+    print(diagram())
