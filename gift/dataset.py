@@ -116,7 +116,7 @@ def prepare_session(folder, calibration=None, include_flagged: bool = False) -> 
 # %% ../nbs/01a_dataset.ipynb #5837212a
 def serve_prepare(requests=None, answers=None):
     "The helper process's loop: (folder, calibration, include_flagged) in, (True, prepared) or (False, error) out."
-    import os, pickle, signal, sys
+    import pickle, signal, sys
     _quiet_libav()
     if answers is None:                                    # run as the helper process
         signal.signal(signal.SIGINT, signal.SIG_IGN)       # Ctrl-C is the build's to handle; it then closes the helper
@@ -155,7 +155,8 @@ class PrepareHelper:
             try: self.answers.put(pickle.load(self.proc.stdout))
             except Exception:
                 code = self.proc.wait()
-                self.answers.put((False, RuntimeError(f"the dataset build's helper process ended (exit status {code})")))
+                why = f"the dataset build's helper process ended (exit status {code}); its error is printed above"
+                self.answers.put((False, RuntimeError(why + ". Fix that and build again (the half-built folder is replaced)")))
                 return
 
     def submit(self, *request):
