@@ -506,6 +506,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                             'gift.panel.Panel._ipython_display_': ('panel.html#panel._ipython_display_', 'gift/panel.py'),
                             'gift.panel.Panel._safe': ('panel.html#panel._safe', 'gift/panel.py'),
                             'gift.panel.Panel.button': ('panel.html#panel.button', 'gift/panel.py'),
+                            'gift.panel.Panel.in_background': ('panel.html#panel.in_background', 'gift/panel.py'),
                             'gift.panel.Panel.say': ('panel.html#panel.say', 'gift/panel.py'),
                             'gift.panel.Panel.wait': ('panel.html#panel.wait', 'gift/panel.py'),
                             'gift.panel.Ticker': ('panel.html#ticker', 'gift/panel.py'),

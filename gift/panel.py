@@ -36,6 +36,22 @@ class Panel:
         except self.errors as e: self.say(str(e), ok=False)
         finally: self.busy = False
 
+    def in_background(self, work, name: str, plotter=None, after=None, busy: str = "a step is running: wait"):
+        "Run `work` on a daemon thread (`self.thread`), `plotter` (a Ticker) live meanwhile; its error to the status."
+        import threading
+        if getattr(self, "thread", None) is not None and self.thread.is_alive(): raise RuntimeError(busy)
+        def run():
+            try:
+                if plotter is not None: plotter.start()
+                work()
+            except Exception as e: self.say(str(e), ok=False)
+            finally:
+                if plotter is not None: plotter.stop()
+                if after is not None: after()
+        self.thread = threading.Thread(target=run, daemon=True, name=name)
+        self.thread.start()
+        return self.thread
+
     def wait(self, timeout: float | None = None):
         "Block until the panel's background step (`self.thread`, if it runs one) ends: for scripts and tests."
         if getattr(self, "thread", None) is not None: self.thread.join(timeout)

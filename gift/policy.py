@@ -4,7 +4,7 @@
 
 # %% ../nbs/04_train_act.ipynb #69a73b11
 from __future__ import annotations
-import contextlib, dataclasses, hashlib, io, json, math, os, threading, time
+import contextlib, dataclasses, hashlib, io, json, math, os, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
@@ -628,15 +628,13 @@ class TrainPanel(Panel):
 def start(self: TrainPanel):
     "Train the chosen variant on a background thread (resuming its last checkpoint if there is one)."
     if self.thread is not None and self.thread.is_alive():
-        raise RuntimeError("a training run is going: wait, or press stop")
+        raise RuntimeError("a training run is going: wait, or press stop")      # before any state changes
     v, n = self.variant.value, int(self.steps.value)
     cfg, folder = dataclasses.replace(self.cfg.with_variant(v), steps=n), self.out / v
     resume = (folder / "checkpoints" / "last").exists()
     self.stop_asked, self.t0, self.bar.max, self.losses[v] = False, time.monotonic(), n, []
     self.say(f"training {v} for {n} steps" + (" (resuming its last checkpoint)" if resume else "") + " ...")
-    self.thread = threading.Thread(target=self._work, args=(cfg, folder, resume), daemon=True, name="train")
-    self.thread.start()
-    self.plotter.start()
+    self.in_background(lambda: self._work(cfg, folder, resume), "train", self.plotter, self.draw)
 
 @patch
 def _work(self: TrainPanel, cfg, folder, resume):
@@ -647,9 +645,6 @@ def _work(self: TrainPanel, cfg, folder, resume):
     except StopTraining:
         self.say(f"{cfg.variant}: stopped at step {self.bar.value}; " + _resume_hint(folder, cfg.save_every), ok=False)
     except Exception as e: self.say(f"{cfg.variant}: {e}", ok=False)
-    finally:
-        self.plotter.stop()
-        self.draw()
 
 def _resume_hint(folder: Path, save_every: int) -> str:
     last = folder / "checkpoints" / "last"

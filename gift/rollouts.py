@@ -730,25 +730,24 @@ def refresh(self: RolloutPanel):
 @patch
 def run(self: RolloutPanel):
     "Run the next rollout on a background thread (the E-STOP button stays live)."
-    if self.thread is not None and self.thread.is_alive(): raise SessionError("a rollout is running")
     def work():
         try:
             self.trace.clear()
             self.rolling = True
-            self.plotter.start()
             self.last = self.s.run_next()
-            if isinstance(self.last, ProbeResult): self.say("probe failed: " + "; ".join(self.last.reasons), ok=False)
-            else: self.say(f"rollout {self.last.rollout} {self.last.status}" + (f" ({self.last.note})" if self.last.note else "") + ": label it", ok=self.last.status == "completed")
-        except Exception as e: self.say(str(e), ok=False)
-        finally:
-            self.rolling = False
-            self.plotter.stop()
+        finally: self.rolling = False
+        if isinstance(self.last, ProbeResult): self.say("probe failed: " + "; ".join(self.last.reasons), ok=False)
+        else:
+            note = f" ({self.last.note})" if self.last.note else ""
+            ok = self.last.status == "completed"
+            self.say(f"rollout {self.last.rollout} {self.last.status}{note}: label it", ok=ok)
+    def after():
         self.refresh()
         self.draw()
+    if self.thread is not None and self.thread.is_alive(): raise SessionError("a rollout is running")
     self.run_btn.disabled = True
     self.say("running ...")
-    self.thread = threading.Thread(target=work, daemon=True, name="rollout")
-    self.thread.start()
+    self.in_background(work, "rollout", self.plotter, after)
 
 @patch
 def save_label(self: RolloutPanel):
