@@ -86,7 +86,8 @@ def _parser() -> argparse.ArgumentParser:
     tr = tsub.add_parser("run", help="train one variant")
     tr.add_argument("--dataset", required=True)
     tr.add_argument("--out", required=True)
-    tr.add_argument("--variant", default="with_force", choices=["with_force", "without_force", "vision_only"])
+    tr.add_argument("--variant", default="with_force", choices=["with_force", "without_force", "vision_only", "all"],
+                    help="one variant, or all three trained together into OUT/<variant>")
     tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)")
     tr.add_argument("--steps", type=_at_least(1))
     tr.add_argument("--device", default="cpu")
@@ -307,12 +308,17 @@ def cmd_dataset_build(args) -> int:
 
 # %% ../nbs/09_cli.ipynb #5fbf8e7b
 def cmd_train_run(args) -> int:
-    from gift.policy import TrainConfig, train
-    kw = dict(dataset_root=args.dataset, variant=args.variant, device=args.device)
+    from gift.policy import VARIANTS, TrainConfig, train, train_together
+    kw = dict(dataset_root=args.dataset, device=args.device)
     if args.steps: kw["steps"] = args.steps
     cfg = TrainConfig.small(**kw) if args.small else TrainConfig(**kw)
-    r = train(cfg, args.out, resume=args.resume)
-    print(f"checkpoint {r['checkpoint']} (final loss {r['losses'][-1]['loss']:.4f})")
+    if args.variant != "all":
+        r = train(cfg.with_variant(args.variant), args.out, resume=args.resume)
+        print(f"checkpoint {r['checkpoint']} (final loss {r['losses'][-1]['loss']:.4f})")
+        return 0
+    outs = [Path(args.out) / v for v in VARIANTS]
+    for v, r in zip(VARIANTS, train_together([cfg.with_variant(v) for v in VARIANTS], outs, resume=args.resume)):
+        print(f"{v}: checkpoint {r['checkpoint']} (final loss {r['losses'][-1]['loss']:.4f})")
     return 0
 
 def cmd_train_compare(args) -> int:
@@ -406,7 +412,7 @@ def _emulated_rig(args, p, stack):
     from gift.arm import ArmDriver
     from gift.rollouts import artefact_path, checkpoint_image_shape
     size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
-    lab = stack.enter_context(Lab(seed=args.seed, camera_size=size))
+    lab = stack.enter_context(Lab(seed=args.seed, camera_size=size, glove=False))         # deployment: no glove
     hand, arm = stack.enter_context(HandDriver(lab.ports["hand"])), stack.enter_context(ArmDriver(lab.ports["arm"]))
     rig = lab_rig(lab, hand, arm)
     rig.realtime = args.realtime

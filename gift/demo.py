@@ -154,18 +154,19 @@ def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
 def stage_train(out: Path, cfg: DemoConfig, say=print, progress: bool | None = None) -> dict:
-    from gift.policy import VARIANTS, compare_checkpoints, loss_figure, train
-    base, runs = cfg.train_config(str(out / "dataset")), {}
-    for v in VARIANTS:
-        folder = out / "policies" / v
-        done = (folder / "checkpoints" / "last").exists() and json.loads(
-            (folder / "checkpoints" / "last" / "pretrained_model" / "gift_train.json").read_text()
-        )["step"] >= base.steps
-        if not done:
-            t = time.monotonic()
-            train(base.with_variant(v), folder, resume=(folder / "checkpoints" / "last").exists(), progress=progress)
-            say(f"  trained {v}: {base.steps} steps in {time.monotonic() - t:.0f} s")
-        runs[v] = folder / "checkpoints" / "last"
+    from gift.policy import VARIANTS, compare_checkpoints, loss_figure, train_together
+    base = cfg.train_config(str(out / "dataset"))
+    runs = {v: out / "policies" / v / "checkpoints" / "last" for v in VARIANTS}
+    def done(v):
+        meta = runs[v] / "pretrained_model" / "gift_train.json"
+        return runs[v].exists() and json.loads(meta.read_text())["step"] >= base.steps
+    todo = [v for v in VARIANTS if not done(v)]
+    if todo:
+        t = time.monotonic()
+        # one loop: the variants share each step's batch (04_train_act), each trained exactly as alone
+        train_together([base.with_variant(v) for v in todo], [out / "policies" / v for v in todo],
+                       resume=[runs[v].exists() for v in todo], progress=progress)
+        say(f"  trained {', '.join(todo)}: {base.steps} steps each in {time.monotonic() - t:.0f} s")
     cmp = compare_checkpoints(runs["with_force"], runs["without_force"])
     if not cmp["same_except_variant"]:
         raise RuntimeError(f"the variants differ in more than the variant: {cmp['differences']}")
@@ -198,8 +199,9 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None 
     from gift.rollouts import RolloutSession, run_protocol
     ev = out / "evaluation"
     from gift.sim.lab import TruthLog
-    with (Lab(seed=cfg.seed + 7, camera_size=cfg.camera_size, params=cfg.world_params(cfg.seed + 7)) as lab,
-          HandDriver(lab.ports["hand"]) as hand, ArmDriver(lab.ports["arm"]) as arm):
+    # the deployment lab: the robot side, no glove
+    lab = Lab(seed=cfg.seed + 7, camera_size=cfg.camera_size, params=cfg.world_params(cfg.seed + 7), glove=False)
+    with lab, HandDriver(lab.ports["hand"]) as hand, ArmDriver(lab.ports["arm"]) as arm:
         truth = TruthLog(lab.world, ev / "truth")
         ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm, truth=truth), operator="gift demo (physics labels)",
                              device=cfg.device)

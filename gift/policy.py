@@ -18,10 +18,11 @@ from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_
 # %% auto #0
 __all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROCESSOR_STEPS', 'PROBE_FINGERS', 'TrainConfig',
            'fsr_baselines', 'grip_frames', 'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats',
-           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'train',
-           'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints', 'loss_figure',
-           'heldout_actions', 'heldout_figure', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line',
-           'probe_figure', 'StopTraining', 'TrainPanel']
+           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'TrainRun',
+           'random_state', 'set_random_state', 'same_random_state', 'open_run', 'next_batches', 'train_together',
+           'train', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
+           'loss_figure', 'heldout_actions', 'heldout_figure', 'probe_frames', 'force_probe', 'probe_verdict',
+           'probe_line', 'probe_figure', 'StopTraining', 'TrainPanel']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
@@ -174,8 +175,9 @@ def act_config(cfg: TrainConfig, meta):
                      optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone, optimizer_weight_decay=cfg.weight_decay)
 
 # %% ../nbs/04_train_act.ipynb #e8db8f8e
-# per dataset: decoded frames, shared by the variants trained in one process
+# per dataset: decoded frames, and LeRobot's items before augmentation, shared by the variants trained in one process
 _FRAME_CACHES: dict = {}
+_ITEM_CACHES: dict = {}
 
 class TrainingSet:
     "A LeRobotDataset with the kit's preprocessing applied to observation.state."
@@ -189,12 +191,17 @@ class TrainingSet:
         fps = self.meta.fps
         aug = cfg.image_augmentation if augment is None else augment
         quiet_datasets()
-        self.ds = LeRobotDataset(cfg.repo_id, root=root, video_backend="pyav", delta_timestamps={"action": [i / fps for i in range(cfg.chunk_size)]},
-                                 image_transforms=ImageTransforms(ImageTransformsConfig(enable=True)) if aug else None)
+        # LeRobot's own augmentation, applied here to its un-augmented items (which can then be kept: `item_cache`)
+        self.transforms = ImageTransforms(ImageTransformsConfig(enable=True)) if aug else None
+        chunk = {"action": [i / fps for i in range(cfg.chunk_size)]}
+        self.ds = LeRobotDataset(cfg.repo_id, root=root, video_backend="pyav", delta_timestamps=chunk)
         states = np.stack(self.ds.hf_dataset["observation.state"]).astype(np.float32)
         self.episode = np.array(self.ds.hf_dataset["episode_index"])
         self.baselines = fsr_baselines(states, self.episode) if cfg.fsr_baseline_shift else {}
         self.cfg = cfg
+        # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
+        self.item_key = (str(root.resolve()), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
+                         cfg.pinch_imputation, aug)
         pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)), cfg.fsr_baseline_shift, cfg.pinch_imputation)
                               for e in np.unique(self.episode)])
         self.state_stats = dict(mean=pre.mean(0), std=pre.std(0), min=pre.min(0), max=pre.max(0))
@@ -204,6 +211,13 @@ class TrainingSet:
         self.imu_hold = np.median(pre[grip if grip.any() else slice(None)][:, IMU_DIMS], 0).tolist()
 
         self.frame_cache = self._cache_frames()
+        self.item_cache = None if self.frame_cache is None else _ITEM_CACHES.setdefault(
+            (*self._dataset_key(), cfg.repo_id, cfg.chunk_size), {}
+        )
+
+    def _dataset_key(self) -> tuple:
+        root = Path(self.cfg.dataset_root)
+        return str(root.resolve()), (root / "meta" / "info.json").stat().st_mtime_ns
 
     def _cache_frames(self, limit_bytes: int = 1 << 30) -> dict | None:
         "Decode each video frame once and keep it (a small dataset's frames fit in memory; decoding was most of a CPU step)."
@@ -213,13 +227,7 @@ class TrainingSet:
         per_frame = sum(int(np.prod(self.meta.features[k]["shape"])) for k in keys) * 4
         if not keys or not hasattr(reader, "_query_videos") or per_frame * len(self.ds) > limit_bytes: return None
         query = reader._query_videos
-        cache = _FRAME_CACHES.setdefault(
-            (
-                str(Path(self.cfg.dataset_root).resolve()),
-                (Path(self.cfg.dataset_root) / "meta" / "info.json").stat().st_mtime_ns,
-            ),
-            {},
-        )
+        cache = _FRAME_CACHES.setdefault(self._dataset_key(), {})
         def cached(query_timestamps, ep_idx):
             key = (int(ep_idx), tuple((k, tuple(round(float(t), 6) for t in v)) for k, v in sorted(query_timestamps.items())))
             if key not in cache: cache[key] = query(query_timestamps, ep_idx)
@@ -229,13 +237,28 @@ class TrainingSet:
 
     def __len__(self): return len(self.ds)
 
+    def raw_item(self, i: int) -> dict:
+        "LeRobot's item `i` without augmentation: the same every time, so kept where the dataset fits in memory."
+        if self.item_cache is None: return self.ds[i]
+        if i not in self.item_cache: self.item_cache[i] = self.ds[i]
+        return dict(self.item_cache[i])
+
     def __getitem__(self, i):
         import torch
-        item = self.ds[int(i)]
+        item = self.raw_item(int(i))
+        # as LeRobot's reader augments: each camera's image, in order, from torch's random state
+        if self.transforms is not None:
+            for cam in self.meta.camera_keys:
+                if cam not in getattr(self.meta, "depth_keys", []): item[cam] = self.transforms(item[cam])
         e = int(item["episode_index"])
         s = preprocess_state(item["observation.state"].numpy(), self.baselines.get(e), self.cfg.fsr_baseline_shift, self.cfg.pinch_imputation)
         item["observation.state"] = torch.from_numpy(s)
         return item
+
+    def batch(self, idx: list) -> dict:
+        "The collated training items `idx`."
+        import torch
+        return torch.utils.data.default_collate([self[i] for i in idx])
 
 # %% ../nbs/04_train_act.ipynb #ee8419f7
 def dataset_identity(root) -> dict:
@@ -310,16 +333,68 @@ def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: Trai
     last.symlink_to(d.name)
     return d
 
-def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = None, log_every: int = 10,
-          on_step=None) -> dict:
-    """Train one variant into `out`; returns {'checkpoint': path, 'losses': [...]}.
+# %% ../nbs/04_train_act.ipynb #1406eb9d
+@dataclass
+class TrainRun:
+    "One variant's training in progress, with its own batch order and random state."
+    cfg: TrainConfig
+    out: Path
+    tset: TrainingSet
+    policy: object
+    pre: object
+    post: object
+    opt: object
+    gen: object                         # draws this run's batch indices
+    step: int = 0
+    losses: list = field(default_factory=list)
+    # torch's and numpy's global random state between this run's steps
+    rng: tuple = ()
+    checkpoint: Path | None = None
 
-    A progress bar with the loss where a person watches (`gift.panel.progress`); `on_step(step, loss)` after each
-    step."""
+    @property
+    def done(self) -> bool: return self.step >= self.cfg.steps
+
+# %% ../nbs/04_train_act.ipynb #b8e872f2
+def random_state() -> tuple:
+    "Torch's and numpy's global random state, to put back with `set_random_state`."
+    import torch
+    return torch.get_rng_state(), np.random.get_state()
+
+def set_random_state(state: tuple):
+    import torch
+    torch.set_rng_state(state[0])
+    np.random.set_state(state[1])
+
+def same_random_state(a: tuple, b: tuple) -> bool:
+    "Would the next draws from `a` and `b` be the same?"
+    import torch
+    return torch.equal(a[0], b[0]) and a[1][0] == b[1][0] and np.array_equal(a[1][1], b[1][1]) and a[1][2:] == b[1][2:]
+
+# %% ../nbs/04_train_act.ipynb #6e39928e
+def _resume(run: TrainRun):
+    "Load `run.out`'s last checkpoint into `run`: weights, optimizer, batch generator, random state, step, losses."
+    from safetensors.torch import load_file, load_model
+    import torch
+    last = run.out / "checkpoints" / "last"
+    if not last.exists():
+        raise FileProblem(run.out, "nothing to resume (no checkpoints/last)", "train without --resume first")
+    prev = json.loads((last / "pretrained_model" / "gift_train.json").read_text())
+    # as the checkpoint stores it (tuples as lists)
+    now = json.loads(json.dumps(asdict(run.cfg)))
+    if {k: v for k, v in prev["config"].items() if k != "steps"} != {k: v for k, v in now.items() if k != "steps"}:
+        raise ValueError(f"{last}: the checkpoint was trained with another config; resume only with the same config "
+                         "(steps may grow)")
+    load_model(run.policy, str(last / "pretrained_model" / "model.safetensors"))
+    ts = load_file(str(last / "training_state.safetensors"))
+    st = json.loads((last / "training_state.json").read_text())
+    run.gen.set_state(ts.pop("_generator"))
+    torch.set_rng_state(ts.pop("_torch_rng"))
+    _load_optimizer_state(run.opt, ts, st["optimizer"])
+    run.step, run.losses = st["step"], st["losses"]
+
+def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
+    "Seed and build `cfg`'s policy, processors and optimizer under `acc` (an `accelerate.Accelerator`), or resume them."
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
-    from accelerate import Accelerator
-    out = Path(out)
-    acc = Accelerator(cpu=cfg.device == "cpu")
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)
     tset = TrainingSet(cfg)
@@ -328,46 +403,97 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = N
     policy = ACTPolicy(pcfg)
     pre, post = make_pp(pcfg, dataset_stats=tset.stats)
     opt = pcfg.get_optimizer_preset().build(policy.get_optim_params())
-    gen, start, losses = torch.Generator().manual_seed(cfg.seed + acc.process_index), 0, []
-    if resume:
-        last = out / "checkpoints" / "last"
-        if not last.exists():
-            raise FileProblem(out, "nothing to resume (no checkpoints/last)", "train without --resume first")
-        from safetensors.torch import load_file
-        from safetensors.torch import load_model
-        prev = json.loads((last / "pretrained_model" / "gift_train.json").read_text())
-        now = json.loads(json.dumps(asdict(cfg)))                      # as the checkpoint stores it (tuples as lists)
-        if {k: v for k, v in prev["config"].items() if k != "steps"} != {k: v for k, v in now.items() if k != "steps"}:
-            raise ValueError(f"{last}: the checkpoint was trained with another config; resume only with the same config (steps may grow)")
-        load_model(policy, str(last / "pretrained_model" / "model.safetensors"))
-        ts = load_file(str(last / "training_state.safetensors"))
-        st = json.loads((last / "training_state.json").read_text())
-        gen.set_state(ts.pop("_generator"))
-        torch.set_rng_state(ts.pop("_torch_rng"))
-        _load_optimizer_state(opt, ts, st["optimizer"])
-        start, losses = st["step"], st["losses"]
-    policy, opt = acc.prepare(policy, opt)
-    policy.train()
-    bar = progress_bar(range(start, cfg.steps), total=cfg.steps, desc=f"train {cfg.variant}", initial=start,
-                       unit="step", enabled=False if not acc.is_main_process else progress)
-    ckpt = None
-    for step in bar:
-        idx = torch.randint(len(tset), (cfg.batch_size,), generator=gen).tolist()
-        batch = torch.utils.data.default_collate([tset[i] for i in idx])
-        batch = pre(batch)
-        loss, info = policy.forward(batch)
-        acc.backward(loss)
-        acc.clip_grad_norm_(policy.parameters(), cfg.grad_clip_norm)
-        opt.step()
-        opt.zero_grad()
-        losses.append(dict(step=step + 1, loss=float(loss.detach()), **{k: float(v) for k, v in info.items()}))
-        if (step + 1) % log_every == 0: bar.set_postfix(loss=f"{losses[-1]['loss']:.3f}")
-        if on_step is not None: on_step(step + 1, losses[-1]["loss"])
-        if (step + 1) % cfg.save_every == 0 or step + 1 == cfg.steps:
-            if acc.is_main_process:
-                ckpt = save_checkpoint(out, step + 1, acc.unwrap_model(policy), pre, post, opt, gen, cfg, tset, losses)
-    if ckpt is None: ckpt = out / "checkpoints" / "last"
-    return dict(checkpoint=ckpt, losses=losses)
+    gen = torch.Generator().manual_seed(cfg.seed + acc.process_index)
+    run = TrainRun(cfg, Path(out), tset, policy, pre, post, opt, gen)
+    if resume: _resume(run)
+    run.policy, run.opt = acc.prepare(run.policy, run.opt)
+    run.policy.train()
+    run.rng = random_state()
+    return run
+
+# %% ../nbs/04_train_act.ipynb #9e9833e9
+@patch
+def learn(self: TrainRun, batch: dict, acc) -> dict:
+    "One optimizer step on `batch` under the run's own random state; the step's loss record."
+    set_random_state(self.rng)
+    loss, info = self.policy.forward(self.pre(dict(batch)))
+    acc.backward(loss)
+    acc.clip_grad_norm_(self.policy.parameters(), self.cfg.grad_clip_norm)
+    self.opt.step()
+    self.opt.zero_grad()
+    self.rng = random_state()
+    self.step += 1
+    self.losses.append(dict(step=self.step, loss=float(loss.detach()), **{k: float(v) for k, v in info.items()}))
+    return self.losses[-1]
+
+@patch
+def save_if_due(self: TrainRun, acc):
+    "Write a checkpoint at every `save_every` steps and at the last (main process only)."
+    if self.step % self.cfg.save_every and self.step != self.cfg.steps: return
+    if not acc.is_main_process: return
+    set_random_state(self.rng)
+    self.checkpoint = save_checkpoint(self.out, self.step, acc.unwrap_model(self.policy), self.pre, self.post, self.opt,
+                                      self.gen, self.cfg, self.tset, self.losses)
+
+# %% ../nbs/04_train_act.ipynb #ecb1eba6
+def _shares_batches(a: TrainRun, b: TrainRun) -> bool:
+    return a.tset.item_key == b.tset.item_key and same_random_state(a.rng, b.rng)
+
+def next_batches(runs: list) -> list:
+    "[(runs, batch)]: the next batch of each unfinished run, loaded once for the runs that would load the same one."
+    import torch
+    groups = []
+    for r in (r for r in runs if not r.done):
+        idx = torch.randint(len(r.tset), (r.cfg.batch_size,), generator=r.gen).tolist()
+        g = next((g for g in groups if g[1] == idx and _shares_batches(g[0][0], r)), None)
+        if g is None: groups.append(([r], idx))
+        else: g[0].append(r)
+    out = []
+    for members, idx in groups:
+        set_random_state(members[0].rng)
+        batch = members[0].tset.batch(idx)
+        after = random_state()
+        for r in members: r.rng = after
+        out.append((members, batch))
+    return out
+
+# %% ../nbs/04_train_act.ipynb #f8fd27d7
+def train_together(cfgs: list, outs: list, resume=False, progress: bool | None = None, log_every: int = 10,
+                   on_step=None) -> list:
+    """Train `cfgs[k]` into `outs[k]` in one loop, sharing the batches that are provably the same (`next_batches`);
+    returns [{'checkpoint': path, 'losses': [...]}] in order. `resume`: one flag, or one per run. A progress bar
+    with the losses where a person watches; `on_step(variant, step, loss)` after each step of each run."""
+    from accelerate import Accelerator
+    if not cfgs: return []
+    devices = {c.device for c in cfgs}
+    if len(devices) != 1: raise ValueError(f"runs trained together share one device, not {sorted(devices)}")
+    acc = Accelerator(cpu=devices == {"cpu"})
+    flags = [resume] * len(cfgs) if isinstance(resume, bool) else list(resume)
+    runs = [open_run(c, o, acc, r) for c, o, r in zip(cfgs, outs, flags)]
+    start = sum(r.step for r in runs)
+    bar = progress_bar(total=sum(r.cfg.steps for r in runs), initial=start, unit="step",
+                       desc="train " + " + ".join(r.cfg.variant for r in runs),
+                       enabled=False if not acc.is_main_process else progress)
+    rounds = 0
+    while batches := next_batches(runs):
+        rounds += 1
+        for members, batch in batches:
+            for r in members:
+                rec = r.learn(batch, acc)
+                r.save_if_due(acc)
+                bar.update(1)
+                if on_step is not None: on_step(r.cfg.variant, r.step, rec["loss"])
+        if rounds % log_every == 0:
+            bar.set_postfix({r.cfg.variant: f"{r.losses[-1]['loss']:.3f}" for r in runs if r.losses})
+    bar.close()
+    return [dict(checkpoint=r.checkpoint or r.out / "checkpoints" / "last", losses=r.losses) for r in runs]
+
+def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = None, log_every: int = 10,
+          on_step=None) -> dict:
+    """Train one variant into `out`; returns {'checkpoint': path, 'losses': [...]}. `on_step(step, loss)` after
+    each step (raise `StopTraining` there to end the run at the step just done)."""
+    tell = None if on_step is None else (lambda variant, step, loss: on_step(step, loss))
+    return train_together([cfg], [out], resume, progress, log_every, tell)[0]
 
 # %% ../nbs/04_train_act.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:

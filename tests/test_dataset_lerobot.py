@@ -27,3 +27,15 @@ def test_lerobot_trainer_trains_on_it(dataset, tmp_path):
                               output_dir=tmp_path / "train", steps=3, batch_size=4, num_workers=0, log_freq=1, save_freq=3, seed=0)
     train(cfg)
     assert (tmp_path / "train" / "checkpoints" / "000003" / "pretrained_model" / "model.safetensors").exists()
+
+def test_gift_train_run_all_trains_the_three_together(dataset, tmp_path):
+    "`gift train run --variant all`: three checkpoints from one loop, the same except the variant, as trained alone."
+    r = run_gift("train", "run", "--dataset", dataset, "--variant", "all", "--small", "--steps", "2", "--out", tmp_path / "all")
+    for v in ("with_force", "without_force", "vision_only"):
+        assert f"{v}: checkpoint" in r.stdout and (tmp_path / "all" / v / "checkpoints" / "last").exists(), r.stdout
+    run_gift("train", "compare", tmp_path / "all" / "with_force" / "checkpoints" / "last",
+             tmp_path / "all" / "vision_only" / "checkpoints" / "last")
+    alone = run_gift("train", "run", "--dataset", dataset, "--variant", "vision_only", "--small", "--steps", "2",
+                     "--out", tmp_path / "alone")
+    together = r.stdout.split("vision_only: checkpoint")[1]
+    assert alone.stdout.split("final loss ")[1] == together.split("final loss ")[1], (alone.stdout, r.stdout)

@@ -4,7 +4,7 @@
 
 # %% ../../nbs/17a_sim_camera.ipynb #4b7ecfec
 from __future__ import annotations
-import threading, time
+import math, threading, time
 from dataclasses import dataclass
 import numpy as np
 from ..camera import Frame, LED_ROI
@@ -24,10 +24,18 @@ class Scene:
     lighting: float = 1.0
     led: bool = False
 
-def _disc(img, cy, cx, r, colour):
+def _discs(img, centres, r, colour):
+    "Paint the pixels within r of any of `centres` ((row, column) pairs), looking only inside their bounding box."
     h, w, _ = img.shape
-    y, x = np.ogrid[:h, :w]
-    img[(y - cy) ** 2 + (x - cx) ** 2 <= r * r] = colour
+    c = np.asarray(centres, float).reshape(-1, 2)
+    c = c[np.isfinite(c).all(1)]
+    if not len(c): return
+    r0, r1 = max(0, math.floor(c[:, 0].min() - r) - 1), min(h, math.ceil(c[:, 0].max() + r) + 2)
+    c0, c1 = max(0, math.floor(c[:, 1].min() - r) - 1), min(w, math.ceil(c[:, 1].max() + r) + 2)
+    if r0 >= r1 or c0 >= c1: return
+    y, x = np.arange(r0, r1)[:, None, None], np.arange(c0, c1)[None, :, None]
+    inside = ((y - c[:, 0]) ** 2 + (x - c[:, 1]) ** 2 <= r * r).any(-1)
+    img[r0:r1, c0:c1][inside] = colour
 
 def _fiducial(img, r0, c0, n):
     "A 2 x 2 checker target taped to the wall: static texture for the alignment probe."
@@ -55,13 +63,15 @@ def render_scene(s: Scene, size=(96, 128), rng=None) -> np.ndarray:
     hy = (36 - 30 * max(0.0, s.hand_height) - 20 * max(0.0, -s.hand_height)) * k
     # back of the hand
     img[max(0, int(hy - 10 * k)):max(0, int(hy)), int(w / 2 - 16 * k):int(w / 2 + 16 * k)] = (60, 70, 90)
+    # each finger a curve of 8 discs, bending with its closure
+    centres = []
     for i, c in enumerate(np.clip(s.closure, 0, 1)):
         x0 = w / 2 + (-12 + 6 * i) * k
         length, bend = 16 * k, 0.2 + 1.2 * c
         for t in np.linspace(0, 1, 8):
             y = hy + t * length * np.cos(bend * t)
-            x = x0 + (1 if i else -1) * t * length * 0.5 * np.sin(bend * t)
-            _disc(img, y, x, 1.6 * k, (70, 80, 100))
+            centres.append((y, x0 + (1 if i else -1) * t * length * 0.5 * np.sin(bend * t)))
+    _discs(img, centres, 1.6 * k, (70, 80, 100))
     if s.led: img[LED_ROI] = (255, 40, 40)
     img *= s.lighting
     if rng is not None: img += rng.normal(0, 3, img.shape)

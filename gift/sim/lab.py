@@ -4,9 +4,8 @@
 
 # %% ../../nbs/18_lab.ipynb #81c70f5f
 from __future__ import annotations
-import threading, time
+import shutil, tempfile, threading, time
 from pathlib import Path
-import tempfile
 import numpy as np
 from ..spec import ACT_HI, ACT_LO
 from .world import World, WorldParams
@@ -23,12 +22,16 @@ __all__ = ['Lab', 'lab_rig', 'TruthLog', 'physics_outcome']
 class Lab:
     "The emulated GIFT lab: glove, Aero hand, SO-101 arm and head camera on one world and one clock."
     def __init__(self, seed: int = 0, realtime: bool = False, glove_hand=None, params: WorldParams | None = None,
-                 camera_size=(96, 128), dt: float = 0.002, link_dir=None):
+                 camera_size=(96, 128), dt: float = 0.002, link_dir=None, glove: bool = True):
         self.world = World(params or WorldParams(seed=seed))
         self.dt, self.realtime = dt, realtime
+        # the three ports' folder: removed by close() when made here
+        self._own_dir = link_dir is None
         self.dir = Path(link_dir or tempfile.mkdtemp(prefix="gift-lab-"))
         self.glove_hand = glove_hand if glove_hand is not None else PosedHand()
-        self.glove = GloveEmulator(hand=self.glove_hand, seed=seed, realtime=False, link_dir=self.dir)
+        # a deployment lab has no glove (`glove=False`): the robot side alone, nothing streaming at 500 Hz unread
+        self.glove = None
+        if glove: self.glove = GloveEmulator(hand=self.glove_hand, seed=seed, realtime=False, link_dir=self.dir)
         self.hand = HandEmulator(self.world, realtime=False, link_dir=self.dir)
         self.arm = ArmEmulator(self.world, realtime=False, link_dir=self.dir, seed=seed)
         self.trajectory = load_trajectory()
@@ -39,7 +42,12 @@ class Lab:
         self._stop, self._thread = threading.Event(), None
 
     @property
-    def ports(self) -> dict: return dict(glove=self.glove.port, hand=self.hand.port, arm=self.arm.port)
+    def ports(self) -> dict: return {k: e.port for k, e in self.emulators.items()}
+
+    @property
+    def emulators(self) -> dict:
+        "The running emulators by name (no glove in a deployment lab)."
+        return {k: e for k, e in dict(glove=self.glove, hand=self.hand, arm=self.arm).items() if e is not None}
 
     def __enter__(self): return self.start()
     def __exit__(self, *a): self.close()
@@ -49,7 +57,7 @@ from fastcore.basics import patch
 
 @patch
 def start(self: Lab):
-    for e in (self.glove, self.hand, self.arm): e.start()
+    for e in self.emulators.values(): e.start()
     if self.realtime:
         self._thread = threading.Thread(target=self._run, daemon=True, name="lab-clock")
         self._thread.start()
@@ -64,7 +72,7 @@ def advance(self: Lab, seconds: float):
         for _ in range(max(1, int(round(seconds / self.dt)))):
             self.world.step(self.dt)
             self.hand.sync()
-    self.glove.advance(seconds)
+    if self.glove is not None: self.glove.advance(seconds)
 
 @patch
 def _run(self: Lab):
@@ -79,7 +87,8 @@ def _run(self: Lab):
 def close(self: Lab):
     self._stop.set()
     if self._thread: self._thread.join(timeout=2)
-    for e in (self.glove, self.hand, self.arm): e.close()
+    for e in self.emulators.values(): e.close()
+    if self._own_dir: shutil.rmtree(self.dir, ignore_errors=True)
 
 # %% ../../nbs/18_lab.ipynb #2159a32a
 @patch

@@ -19,7 +19,7 @@ from ..spec import ACT_HI, ACT_LO, FINGERS, TENDON_OF_FINGER
 from .camera import Scene, SimCamera
 from .glove_emulator import GloveEmulator, GraspCycle, PosedHand, VirtualScale
 from .hand_emulator import HandEmulator
-from ..policy import VARIANTS, TrainConfig, train
+from ..policy import VARIANTS, TrainConfig, train_together
 from .lab import Lab
 from .world import HumanDemonstrator, World, WorldParams, fingertip_scale
 
@@ -224,7 +224,8 @@ def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
     base = TrainConfig.small(
         dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10
     )
-    ck = {v: train(base.with_variant(v), d / v, progress=False)["checkpoint"] for v in VARIANTS}
+    trained = train_together([base.with_variant(v) for v in VARIANTS], [d / v for v in VARIANTS], progress=False)
+    ck = {v: r["checkpoint"] for v, r in zip(VARIANTS, trained)}
     rt = save_retarget(Retargeter(default_anchors()), d / "retarget.json")
     dep, rep = calibrate_force_emulated(d, rt, seed=1)
     return dict(dir=d, glove=cal, dataset=d / "ds", checkpoints=ck, retarget=rt, deployment=dep, reporting=rep)

@@ -4,7 +4,7 @@
 
 # %% ../../nbs/10a_ptylink.ipynb #2f22f769
 from __future__ import annotations
-import os, tempfile, threading, tty
+import os, shutil, tempfile, threading, tty
 from pathlib import Path
 
 # %% auto #0
@@ -54,6 +54,8 @@ class PtyEmulator:
     device = "device"
 
     def _init_link(self, link_dir=None):
+        # a folder made here is removed again by close(); one passed in is the caller's
+        self._own_dir = link_dir is None
         self.link_dir = Path(link_dir or tempfile.mkdtemp(prefix=f"gift-{self.device}-"))
         self.port = str(self.link_dir / self.device)
         self._stop, self._fd, self._slave, self._thread = threading.Event(), None, None, None
@@ -82,3 +84,4 @@ class PtyEmulator:
         self._stop.set()
         if self._thread is not None: self._thread.join(timeout=2)
         self._close_link()
+        if self._own_dir: shutil.rmtree(self.link_dir, ignore_errors=True)

@@ -137,22 +137,34 @@ class RobotHand:
         self.current_ma = _free_current(p, self.u)
         self.force_n = np.zeros(5)
         self.cup: Cup | None = None
+        # the parameters' per-actuator arrays, made once: a hand reads its WorldParams when it is built
+        self._spring = tuple(np.asarray(x) for x in (p.spring_a_ma, p.spring_b_ma, p.spring_c_ma))
+        self._newton_to_ma, self._friction_ma = np.asarray(p.newton_to_ma), np.asarray(p.friction_ma)
+        self._speed_u = np.asarray(p.max_speed_dps) / (ACT_HI - ACT_LO)  # u per second
+        self._equilibria = {}
+
+    def free_current(self, u) -> np.ndarray:
+        "The spring preload's current (mA) at closure u, nothing in the hand: `_free_current` on the built arrays."
+        a, b, c = self._spring
+        return a + b * u + c * u ** 2
 
     def contact_force(self, u) -> np.ndarray:
         "Per-actuator fingertip force (N) at closure u, 0 without a cup in the hand."
         if self.cup is None or self.cup.dropped: return np.zeros(7)
-        pen = np.clip(u - self.cup.contact_u, 0, None)
+        # np.clip(x, 0, None) is np.maximum(x, 0): called directly
+        pen = np.maximum(u - self.cup.contact_u, 0)
         f = self.cup.stiffness * pen
         return np.where(self.cup.crushed, 0.35 * f, f)                  # a buckled wall pushes back weakly
 
     def load(self, u) -> np.ndarray:
-        return _free_current(self.p, u) + self.contact_force(u) * np.asarray(self.p.newton_to_ma)
+        return self.free_current(u) + self.contact_force(u) * self._newton_to_ma
 
 # %% ../../nbs/13_world.ipynb #ed9e087d
 from fastcore.basics import patch
 
 @patch
-def _equilibrium(self: RobotHand, limit):
+def _bisect(self: RobotHand, limit) -> np.ndarray:
+    "Per actuator, the closure at which the load reaches `limit` (24 bisection steps; 1 where it never does)."
     lo, hi = np.zeros(7), np.ones(7)
     for _ in range(24):
         mid = (lo + hi) / 2
@@ -161,9 +173,28 @@ def _equilibrium(self: RobotHand, limit):
     return np.where(self.load(np.ones(7)) <= limit, 1.0, lo)
 
 @patch
+def _cup_key(self: RobotHand):
+    "Everything of the cup that the load depends on (None: nothing in the hand)."
+    c = self.cup
+    if c is None or c.dropped: return None
+    return np.asarray(c.contact_u, float).tobytes(), float(c.stiffness), bool(c.crushed)
+
+@patch
+def _equilibrium(self: RobotHand, limit) -> np.ndarray:
+    "`_bisect`, remembered for the same limit and cup: a stalled hand asks the same question at every physics step."
+    limit = np.asarray(limit, float)
+    key = (limit.tobytes(), self._cup_key())
+    if key not in self._equilibria:
+        if len(self._equilibria) >= 64: self._equilibria.clear()
+        eq = self._bisect(limit)
+        eq.flags.writeable = False
+        self._equilibria[key] = eq
+    return self._equilibria[key]
+
+@patch
 def step(self: RobotHand, dt: float):
     p = self.p
-    speed = np.asarray(p.max_speed_dps) / (ACT_HI - ACT_LO)            # u per second
+    speed = self._speed_u
     target = self._equilibrium(self.torque_target_ma) if self.torque_mode else self.u_cmd
     # P-servo: lags a moving target
     u_next = self.u + np.clip(p.servo_gain_per_s * (target - self.u) * dt, -speed * dt, speed * dt)
@@ -174,11 +205,12 @@ def step(self: RobotHand, dt: float):
     self.v = (u_next - self.u) / dt
     self.u = u_next
     moving = np.abs(self.v) > 1e-3
-    i = self.load(self.u) + np.where(moving, np.sign(self.v) * np.asarray(p.friction_ma), 0.0)
+    # the load at the new closure, its contact force kept for the fingertips
+    f = self.contact_force(self.u)
+    i = self.free_current(self.u) + f * self._newton_to_ma + np.where(moving, np.sign(self.v) * self._friction_ma, 0.0)
     i = np.minimum(i, self.cap * 1.03) + self.drift + self.rng.normal(0, p.current_noise_ma, 7)
     self.current_ma = np.round(i / p.current_lsb_ma) * p.current_lsb_ma
-    f = self.contact_force(self.u)
-    self.force_n = np.array([f[2], f[3], f[4], f[5], f[6]])
+    self.force_n = f[2:].copy()
     self.temp_c += dt * (p.heat_c_per_a2s * (self.current_ma / 1000) ** 2 - p.cool_per_s * (self.temp_c - p.ambient_c))
 
 @patch
