@@ -1005,7 +1005,6 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                 'gift.sim.world.WorldParams': ('world.html#worldparams', 'gift/sim/world.py'),
                                 'gift.sim.world.WorldParams.positive_control': ( 'world.html#worldparams.positive_control',
                                                                                  'gift/sim/world.py'),
-                                'gift.sim.world._free_current': ('world.html#_free_current', 'gift/sim/world.py'),
                                 'gift.sim.world.fingertip_scale': ('world.html#fingertip_scale', 'gift/sim/world.py'),
                                 'gift.sim.world.grip_pair_n': ('world.html#grip_pair_n', 'gift/sim/world.py'),
                                 'gift.sim.world.new_cup': ('world.html#new_cup', 'gift/sim/world.py'),

@@ -120,9 +120,6 @@ def stiffness_factor(p: WorldParams, rng) -> float:
     return float(math.exp(rng.uniform(-math.log(p.stiffness_spread), math.log(p.stiffness_spread))))
 
 # %% ../../nbs/13_world.ipynb #aab8265d
-def _free_current(p, u):
-    return np.asarray(p.spring_a_ma) + np.asarray(p.spring_b_ma) * u + np.asarray(p.spring_c_ma) * u ** 2
-
 class RobotHand:
     "Quasi-static tendon-servo model of the Aero Hand Open, 7 actuators."
     def __init__(self, p: WorldParams, rng):
@@ -134,17 +131,17 @@ class RobotHand:
         self.torque_mode, self.torque_target_ma = False, np.zeros(7)
         self.drift = rng.normal(0, p.session_drift_ma, 7)
         self.temp_c = np.full(7, p.ambient_c)
-        self.current_ma = _free_current(p, self.u)
-        self.force_n = np.zeros(5)
-        self.cup: Cup | None = None
         # the parameters' per-actuator arrays, made once: a hand reads its WorldParams when it is built
         self._spring = tuple(np.asarray(x) for x in (p.spring_a_ma, p.spring_b_ma, p.spring_c_ma))
         self._newton_to_ma, self._friction_ma = np.asarray(p.newton_to_ma), np.asarray(p.friction_ma)
         self._speed_u = np.asarray(p.max_speed_dps) / (ACT_HI - ACT_LO)  # u per second
         self._equilibria = {}
+        self.current_ma = self.free_current(self.u)
+        self.force_n = np.zeros(5)
+        self.cup: Cup | None = None
 
     def free_current(self, u) -> np.ndarray:
-        "The spring preload's current (mA) at closure u, nothing in the hand: `_free_current` on the built arrays."
+        "The spring preload's current (mA) at closure u, nothing in the hand: a + b u + c u^2 per actuator."
         a, b, c = self._spring
         return a + b * u + c * u ** 2
 
@@ -156,8 +153,9 @@ class RobotHand:
         f = self.cup.stiffness * pen
         return np.where(self.cup.crushed, 0.35 * f, f)                  # a buckled wall pushes back weakly
 
-    def load(self, u) -> np.ndarray:
-        return self.free_current(u) + self.contact_force(u) * self._newton_to_ma
+    def load(self, u, force=None) -> np.ndarray:
+        "The current (mA) holding closure u: the preload plus the contact force (`force`, if already computed at u)."
+        return self.free_current(u) + (self.contact_force(u) if force is None else force) * self._newton_to_ma
 
 # %% ../../nbs/13_world.ipynb #ed9e087d
 from fastcore.basics import patch
@@ -207,7 +205,7 @@ def step(self: RobotHand, dt: float):
     moving = np.abs(self.v) > 1e-3
     # the load at the new closure, its contact force kept for the fingertips
     f = self.contact_force(self.u)
-    i = self.free_current(self.u) + f * self._newton_to_ma + np.where(moving, np.sign(self.v) * self._friction_ma, 0.0)
+    i = self.load(self.u, f) + np.where(moving, np.sign(self.v) * self._friction_ma, 0.0)
     i = np.minimum(i, self.cap * 1.03) + self.drift + self.rng.normal(0, p.current_noise_ma, 7)
     self.current_ma = np.round(i / p.current_lsb_ma) * p.current_lsb_ma
     self.force_n = f[2:].copy()
