@@ -200,7 +200,7 @@ class TrainingSet:
         self.baselines = fsr_baselines(states, self.episode) if cfg.fsr_baseline_shift else {}
         self.cfg = cfg
         # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
-        self.item_key = (str(root.resolve()), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
+        self.item_key = (*self._dataset_key(), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
                          cfg.pinch_imputation, aug)
         pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)), cfg.fsr_baseline_shift, cfg.pinch_imputation)
                               for e in np.unique(self.episode)])
@@ -211,9 +211,8 @@ class TrainingSet:
         self.imu_hold = np.median(pre[grip if grip.any() else slice(None)][:, IMU_DIMS], 0).tolist()
 
         self.frame_cache = self._cache_frames()
-        self.item_cache = None if self.frame_cache is None else _ITEM_CACHES.setdefault(
-            (*self._dataset_key(), cfg.repo_id, cfg.chunk_size), {}
-        )
+        # LeRobot's items depend on the dataset and the chunk, not on the preprocessing: item_key's first four
+        self.item_cache = None if self.frame_cache is None else _ITEM_CACHES.setdefault(self.item_key[:4], {})
 
     def _dataset_key(self) -> tuple:
         root = Path(self.cfg.dataset_root)
