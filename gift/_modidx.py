@@ -218,6 +218,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                             'gift.force.ResidualFilter.reset': ('free_space_baseline.html#residualfilter.reset', 'gift/force.py'),
                             'gift.force.ResidualFilter.update': ('free_space_baseline.html#residualfilter.update', 'gift/force.py'),
                             'gift.force.ResidualFilter.value': ('free_space_baseline.html#residualfilter.value', 'gift/force.py'),
+                            'gift.force._free_tables': ('free_space_baseline.html#_free_tables', 'gift/force.py'),
                             'gift.force._gate': ('free_space_baseline.html#_gate', 'gift/force.py'),
                             'gift.force._jsonable': ('free_space_baseline.html#_jsonable', 'gift/force.py'),
                             'gift.force.contact_log': ('free_space_baseline.html#contact_log', 'gift/force.py'),

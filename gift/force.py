@@ -135,10 +135,18 @@ def fit_baseline(sweep: dict, rate_hz: float = 30.0, gate_s: float = 0.3, n_bins
     return Baseline(model, lin, bins, clo, ope, sd)
 
 # %% ../nbs/03_free_space_baseline.ipynb #69b69889
+def _free_tables(bl: Baseline) -> list:
+    "Per actuator, what one step needs, in plain floats: (linear?, a, b, bin centres, closing, opening, ends, last bin)."
+    rows = zip(bl.model, bl.linear, bl.bins, bl.closing, bl.opening)
+    return [(m == "linear", lin[0], lin[1], b, cl, op, b[0], b[-1], len(b) - 2) for m, lin, b, cl, op in rows]
+
 class ResidualFilter:
     "Streaming i_contact = i_measured - i_free(q), median-3 then EMA, gated while accelerating."
-    def __init__(self, baseline: Baseline, rate_hz: float = 30.0, ema_alpha: float = 0.5, accel_gate_deg_s: float = 60.0, eps_deg_s: float = 2.0):
-        self.bl, self.rate, self.alpha, self.gate, self.eps = baseline, rate_hz, ema_alpha, accel_gate_deg_s, eps_deg_s
+    def __init__(self, baseline: Baseline, rate_hz: float = 30.0, ema_alpha: float = 0.5,
+                 accel_gate_deg_s: float = 60.0, eps_deg_s: float = 2.0):
+        self.bl, self.rate, self.alpha = baseline, rate_hz, ema_alpha
+        self.gate, self.eps = accel_gate_deg_s, eps_deg_s
+        self._tables = _free_tables(baseline)
         self.reset()
 
     def reset(self):
@@ -148,24 +156,28 @@ class ResidualFilter:
     def value(self) -> np.ndarray: return np.array(self._value)
 
     def update(self, pos, current) -> list:
-        "One step: the filtered residual per actuator (a list of 7, mA). Plain Python, one pass: O(1), microseconds."
+        "One step: the filtered residual per actuator (7, mA; the filter's own list: copy it to keep it). O(1), plain Python."
         pos = pos.tolist() if hasattr(pos, "tolist") else [float(x) for x in pos]
-        current = current.tolist() if hasattr(current, "tolist") else [float(x) for x in current]
+        # a list of floats (the estimator's) is read as it is: the current is not kept past this step
+        if type(current) is not list:
+            current = current.tolist() if hasattr(current, "tolist") else [float(x) for x in current]
         prev, pv, val, h = self.prev_pos, self.prev_v, self._value, self.hist
-        rate, eps, gate, a, bl, br = self.rate, self.eps, self.gate, self.alpha, self.bl, bisect.bisect_right
+        rate, eps, gate, a, br = self.rate, self.eps, self.gate, self.alpha, bisect.bisect_right
+        keep = 1 - a
         h1, h2 = (h[-1], h[-2]) if len(h) == 2 else (None, None)
         r, v = [0.0] * 7, [0.0] * 7
-        for k in range(7):
+        k = 0
+        for linear, la, lb, b, cl, op, b_lo, b_hi, last in self._tables:
             q = pos[k]
             vk = 0.0 if prev is None else (q - prev[k]) * rate
             v[k] = vk
-            if bl.model[k] == "linear":
-                lin = bl.linear[k]
-                free = lin[0] + lin[1] * q
+            if linear:
+                free = la + lb * q
             else:
-                b, cl, op = bl.bins[k], bl.closing[k], bl.opening[k]
-                if q <= b[0]: i, t = 0, 0.0
-                elif q >= b[-1]: i, t = len(b) - 2, 1.0
+                if q <= b_lo:
+                    i, t = 0, 0.0
+                elif q >= b_hi:
+                    i, t = last, 1.0
                 else:
                     i = br(b, q) - 1
                     t = (q - b[i]) / (b[i + 1] - b[i])
@@ -174,12 +186,21 @@ class ResidualFilter:
                 free = c if vk > eps else o if vk < -eps else 0.5 * (c + o)
             x = current[k] - free
             r[k] = x
-            if h1 is not None:                                             # median of the last three residuals
+            # the median of the last three residuals, by comparisons (no min/max calls on the per-step path)
+            if h1 is not None:
                 y, z = h1[k], h2[k]
-                x = max(min(x, y), min(max(x, y), z))
-            if prev is None or abs(vk - pv[k]) <= gate: val[k] = a * x + (1 - a) * val[k]
+                if x > y:
+                    x, y = y, x
+                if z < y:
+                    y = z
+                if y > x:
+                    x = y
+            if prev is None or -gate <= vk - pv[k] <= gate:
+                val[k] = a * x + keep * val[k]
+            k += 1
         h.append(r)
-        if len(h) > 2: del h[0]
+        if len(h) > 2:
+            del h[0]
         self.prev_pos, self.prev_v = pos, v
         return val
 
@@ -268,13 +289,9 @@ class ForceEstimator:
                  normalisation: str = "clip", **filter_kw):
         self.filter, self.cal, self.cap = ResidualFilter(baseline, rate_hz, **filter_kw), newtons, np.asarray(cap_ma, float)
         self.range = fsr_range
-        self._tendons = list(TENDON_OF_FINGER)
-        self._al, self._r0l, self._deadl = (
-            list(map(float, newtons.a)),
-            list(map(float, newtons.r0)),
-            list(map(float, newtons.deadband_ma)),
-        )
-        self._capl = [CAP_MARGIN * float(c) for c in self.cap]
+        # per finger, in plain floats: (tendon, r0, N per mA, deadband, the current that censors)
+        cal = zip(TENDON_OF_FINGER, newtons.r0, newtons.a, newtons.deadband_ma)
+        self._fingers = [(k, float(r0), float(a), float(d), CAP_MARGIN * float(self.cap[k])) for k, r0, a, d in cal]
         self.set_normalisation(normalisation)
         self.newtons_n = np.zeros(5)
 
@@ -295,18 +312,27 @@ class ForceEstimator:
     def reset(self): self.filter.reset()
 
     def update(self, pos, current) -> tuple[np.ndarray, np.ndarray]:
-        "(force N (5), censored (5)) for one step."
-        current = current.tolist() if hasattr(current, "tolist") else list(current)
+        "(force N (5), censored (5)) for one step; `newtons_n` keeps the estimate before normalisation."
+        current = current.tolist() if hasattr(current, "tolist") else [float(x) for x in current]
         r = self.filter.update(pos, current)
-        f, cens = [0.0] * 5, [False] * 5
-        for i, k in enumerate(self._tendons):
-            x = r[k] - self._r0l[i]
-            f[i] = self._al[i] * x if x > self._deadl[i] else 0.0
-            if f[i] < 0.0: f[i] = 0.0
-            self.newtons_n[i] = f[i]
-            if self._maxl is not None and f[i] > self._maxl[i]: f[i] = self._maxl[i]
-            elif self._gain is not None: f[i] = f[i] * self._gain[i]
-            cens[i] = abs(current[k]) >= self._capl[k]
+        raw, f, cens = [0.0] * 5, [0.0] * 5, [False] * 5
+        top, gain = self._maxl, self._gain
+        i = 0
+        for k, r0, a, dead, cap in self._fingers:
+            x = r[k] - r0
+            y = a * x if x > dead else 0.0
+            if y < 0.0:
+                y = 0.0
+            raw[i] = y
+            if top is not None and y > top[i]:
+                y = top[i]
+            elif gain is not None:
+                y = y * gain[i]
+            f[i] = y
+            c = current[k]
+            cens[i] = c >= cap or -c >= cap
+            i += 1
+        self.newtons_n = np.array(raw)
         return np.array(f), np.array(cens)
 
 def estimate_batch(positions, currents, est: ForceEstimator) -> tuple[np.ndarray, np.ndarray]:
