@@ -112,33 +112,49 @@ class ArmDriver:
     def __exit__(self, *a): self.close()
 
     def connect(self, attempts: int = 3):
+        "Open the bus, then write the calibration and the configuration (each step tried `attempts` times)."
+        self._open(attempts)
+        # a write whose acknowledgement was lost on a busy host took effect: the whole (idempotent) set is sent again
+        for k in range(attempts):
+            try:
+                self._configure()
+                return self
+            except ConnectionError as e:
+                err = e
+                time.sleep(0.05)
+        raise self._no_answer(err) from None
+
+    def _no_answer(self, e) -> "ArmError":
+        first = str(e).strip().splitlines()[0] if str(e).strip() else repr(e)
+        return ArmError(f"{self.port}: the arm's bus did not answer as expected ({first}). "
+                        "Fix: check the port (lerobot-find-port), the 12 V supply and the daisy-chain cables; "
+                        "or start an emulated arm with `gift emulate arm`")
+
+    def _open(self, attempts: int):
         # a reply lost on a busy host is not a missing motor: try again
         for k in range(attempts):
             try:
                 self.bus.connect()
-                break
+                return
             except (ConnectionError, RuntimeError) as e:
                 err = e
                 try: self.bus.port_handler.closePort()
                 except Exception: pass
                 time.sleep(0.2)
-        else:
-            e = err
-            raise ArmError(f"{self.port}: the arm's bus did not answer as expected ({str(e).strip().splitlines()[0] if str(e).strip() else e}). "
-                           "Fix: check the port (lerobot-find-port), the 12 V supply and the daisy-chain cables; "
-                           "or start an emulated arm with `gift emulate arm`") from None
+        raise self._no_answer(err) from None
+
+    def _configure(self):
+        "LeRobot's calibration and motor configuration, then position mode and the SO-101's gains; torque on."
         from lerobot.motors.feetech import OperatingMode
         with self.bus.torque_disabled():
             self.bus.write_calibration(self.bus.calibration)
             self.bus.configure_motors()
-            # a configuration write that meets a dropped packet is sent again, as the reads are
             for m in self.bus.motors:
                 self.bus.write("Operating_Mode", m, OperatingMode.POSITION.value, num_retry=3)
                 self.bus.write("P_Coefficient", m, self.gains[0], num_retry=3)
                 self.bus.write("I_Coefficient", m, self.gains[1], num_retry=3)
                 self.bus.write("D_Coefficient", m, self.gains[2], num_retry=3)
         self.bus.enable_torque(num_retry=3)
-        return self
 
     def pose(self) -> np.ndarray:
         "Present joint angles, degrees, in ARM_MOTORS order (a corrupted reply is retried; a silent motor is an ArmError)."

@@ -60,15 +60,11 @@ class ArmEmulator(PtyEmulator):
         self.servos = {i: Servo(i) for i in ids}
         self.index = {i: k for k, i in enumerate(ids)}
         self._init_link(link_dir)
-        self.rng, self.muted, self.corrupt_replies, self.late_replies, self.held = (
-            np.random.default_rng(seed),
-            set(),
-            0.0,
-            0,
-            bytearray(),
-        )
+        self.rng, self.muted, self.held = np.random.default_rng(seed), set(), bytearray()
+        # faults: a fraction of replies corrupted, the next N sync reads answered late, the next N write acks lost
+        self.corrupt_replies, self.late_replies, self.lost_write_replies = 0.0, 0, 0
         self.rx, self.out, self.pending, self.realtime, self.dt = bytearray(), bytearray(), {}, realtime, dt
-        self.counts = dict(packets=0, bad_checksums=0, corrupted_replies=0, late_replies=0)
+        self.counts = dict(packets=0, bad_checksums=0, corrupted_replies=0, late_replies=0, lost_replies=0)
 
 # %% ../../nbs/16a_arm_emulator.ipynb #f9bb63eb
 from fastcore.basics import patch
@@ -141,7 +137,11 @@ def _packet(self: ArmEmulator, sid, inst, params):
                 s.mem[params[0]:params[0] + len(params) - 1] = bytes(params[1:])
                 self._written(sid, params[0], len(params) - 1)
             else: self.pending[sid] = params
-            self._reply(sid)
+            # the write took effect; its acknowledgement is lost on the way (a busy host, a noisy cable)
+            if self.lost_write_replies > 0:
+                self.lost_write_replies -= 1
+                self.counts["lost_replies"] += 1
+            else: self._reply(sid)
         elif inst == INST_ACTION and sid in self.pending:
             p = self.pending.pop(sid)
             s.mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
