@@ -44,7 +44,7 @@ def limit_violations(limits: SafetyLimits, current_ma, temp_c, force_n=None) -> 
             out.append(f"finger {i} force {f[i]:.2f} N > {limits.max_force_n} N")
     return out
 
-# %% ../nbs/15_hand_driver.ipynb #9c9afb65
+# %% ../nbs/15_hand_driver.ipynb #507747fb
 @dataclass
 class HandReading:
     t: float                 # host monotonic time of the read
@@ -55,7 +55,6 @@ class HandReading:
 
 class HandError(RuntimeError): "The hand cannot be used; the message says why and what to do."
 
-# %% ../nbs/15_hand_driver.ipynb #507747fb
 class HandDriver:
     "Aero Hand Open over aero-open-sdk, with retries, unit and sign conventions, caps, limits and a watchdog."
     def __init__(self, port: str, side: str = "right", limits: SafetyLimits | None = None, retries: int = 5, retry_gap_s: float = 0.01):

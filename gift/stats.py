@@ -16,12 +16,38 @@ from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
 # %% auto #0
-__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'grip_force', 'hold_mask', 'hold_median',
-           'transient_peak', 'stale_fraction', 'write_synthetic_log', 'exclusion_reason', 'ceiling_fractions',
+__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'write_synthetic_log', 'grip_force',
+           'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason', 'ceiling_fractions',
            'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv', 'mann_whitney', 'fisher',
            'arm_summary', 'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse', 'paper_consistent_rows',
            'example_dir', 'load_rows', 'reporting_calibration', 'analyse_input', 'verification', 'force_reliance',
            'write_report']
+
+# %% ../nbs/06_stats.ipynb #bdf4c867
+from .rollout_log import RolloutLogWriter
+
+def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held", peak_n=None, seconds=(1.0, 2.0, 1.0, 3.0),
+                        fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None):
+    "A plausible rollout log with a given hold force (for tests, examples and benchmarks; not a simulation)."
+    rng = np.random.default_rng(seed)
+    w = RolloutLogWriter(
+        folder, rollout, session, policy, protocol_sha256=protocol_sha256, fps=fps, sync_every_s=1e9, key=key
+    )
+    h = hold_n or 0.0
+    t, peak = 0.0, 2 * h if peak_n is None else peak_n
+    for phase, secs in zip(("approach", "grasp", "lift", "settle"), seconds):
+        n = int(round(secs * fps))
+        for k in range(n):
+            if phase == "approach": g = 0.0
+            elif phase == "grasp": g = peak * math.sin(math.pi * k / max(n - 1, 1)) ** 2 if k < n // 2 else h + (peak - h) * math.exp(-(k - n // 2) / 5)
+            else: g = h
+            g = max(0.0, g + rng.normal(0, noise)) if g else 0.0
+            f = [g, g, 0.4 * g, 0.2 * g, 0.0]
+            w.step(t, phase, [min(1, g / 3)] * 5, [0] * 7, [0] * 7, [40 * g] * 7, f, frame_t=t - frame_age, frame_age=frame_age)
+            t += 1 / fps
+    if finalise: return w.label(outcome)
+    w.close()
+    return w.part
 
 # %% ../nbs/06_stats.ipynb #01b77a5d
 def grip_force(log: RolloutLog, p: Protocol) -> np.ndarray:
@@ -54,32 +80,6 @@ def stale_fraction(log: RolloutLog, p: Protocol) -> float:
     if not age.size: return 0.0
     with np.errstate(invalid="ignore"): stale = ~(age <= p.stale_frame_age_s)
     return float(stale.mean())
-
-# %% ../nbs/06_stats.ipynb #bdf4c867
-from .rollout_log import RolloutLogWriter
-
-def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held", peak_n=None, seconds=(1.0, 2.0, 1.0, 3.0),
-                        fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None):
-    "A plausible rollout log with a given hold force (for tests, examples and benchmarks; not a simulation)."
-    rng = np.random.default_rng(seed)
-    w = RolloutLogWriter(
-        folder, rollout, session, policy, protocol_sha256=protocol_sha256, fps=fps, sync_every_s=1e9, key=key
-    )
-    h = hold_n or 0.0
-    t, peak = 0.0, 2 * h if peak_n is None else peak_n
-    for phase, secs in zip(("approach", "grasp", "lift", "settle"), seconds):
-        n = int(round(secs * fps))
-        for k in range(n):
-            if phase == "approach": g = 0.0
-            elif phase == "grasp": g = peak * math.sin(math.pi * k / max(n - 1, 1)) ** 2 if k < n // 2 else h + (peak - h) * math.exp(-(k - n // 2) / 5)
-            else: g = h
-            g = max(0.0, g + rng.normal(0, noise)) if g else 0.0
-            f = [g, g, 0.4 * g, 0.2 * g, 0.0]
-            w.step(t, phase, [min(1, g / 3)] * 5, [0] * 7, [0] * 7, [40 * g] * 7, f, frame_t=t - frame_age, frame_age=frame_age)
-            t += 1 / fps
-    if finalise: return w.label(outcome)
-    w.close()
-    return w.part
 
 # %% ../nbs/06_stats.ipynb #8838e53b
 ROW_COLUMNS = [

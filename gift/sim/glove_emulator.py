@@ -201,6 +201,23 @@ def advance(self: GloveEmulator, seconds: float) -> int:
             self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
     return n
 
+@patch
+def truth(self: GloveEmulator):
+    "Ground truth per generated sample: seq, t_sim, closure x5, force_n x5, wrist_deg x3, flags (a DataFrame)."
+    import pandas as pd
+    cols = (
+        ["seq", "t_sim"]
+        + [f"closure_{i}" for i in range(5)]
+        + [f"force_{i}" for i in range(5)]
+        + ["roll", "pitch", "yaw", "flags"]
+    )
+    with self._lock: return pd.DataFrame(self._truth, columns=cols)
+
+@patch
+def pending_bytes(self: GloveEmulator) -> int:
+    "Bytes queued but not yet taken by the reader."
+    with self._lock: return self._outbox_bytes
+
 # %% ../../nbs/11_glove_emulator.ipynb #b8fc83d0
 @patch
 def _on_start(self: GloveEmulator):
@@ -294,23 +311,6 @@ def _close_link(self: GloveEmulator):
     "Closing is a pull of the cable that is not counted as an injected fault."
     self.unplug()
     self.injected["unplug"] -= 1
-
-@patch
-def truth(self: GloveEmulator):
-    "Ground truth per generated sample: seq, t_sim, closure x5, force_n x5, wrist_deg x3, flags (a DataFrame)."
-    import pandas as pd
-    cols = (
-        ["seq", "t_sim"]
-        + [f"closure_{i}" for i in range(5)]
-        + [f"force_{i}" for i in range(5)]
-        + ["roll", "pitch", "yaw", "flags"]
-    )
-    with self._lock: return pd.DataFrame(self._truth, columns=cols)
-
-@patch
-def pending_bytes(self: GloveEmulator) -> int:
-    "Bytes queued but not yet taken by the reader."
-    with self._lock: return self._outbox_bytes
 
 # %% ../../nbs/11_glove_emulator.ipynb #40d86485
 class VirtualScale:

@@ -253,7 +253,7 @@ class Arm:
     def at_cup(self) -> bool: return bool(np.abs(self.q - self.grasp_pose).max() <= self.tolerance_deg)
     def lift_height_deg(self) -> float: return float(np.dot(self.q - self.grasp_pose, self.lift_dir))
 
-# %% ../../nbs/13_world.ipynb #16232420
+# %% ../../nbs/13_world.ipynb #57181cf3
 @dataclass
 class HandState:
     "What the glove senses of a hand at one moment: closure (0 open .. 1 fist), fingertip force (N), wrist angles (deg)."
@@ -261,7 +261,6 @@ class HandState:
     force_n: np.ndarray
     wrist_deg: np.ndarray
 
-# %% ../../nbs/13_world.ipynb #57181cf3
 class HumanDemonstrator:
     "A person grasping and holding a cup with force feedback, for the glove emulator."
     def __init__(self, p: WorldParams, rng, target_n: float = 1.2, target_sd_n: float = 0.15, reach_s: float = 1.0,
