@@ -58,7 +58,8 @@ def load_trajectory(path=None) -> Trajectory:
     validate(TrajectoryFile, d, path, "write the trajectory with the kit's schema (see 16_arm)")
     def pose(v, fld):
         if not isinstance(v, list) or len(v) != 5 or not all(isinstance(x, (int, float)) for x in v):
-            raise FileProblem(path, f"expected 5 joint angles in degrees, got {v!r}", "list one angle per joint: " + ", ".join(ARM_MOTORS), fld)
+            raise FileProblem(path, f"expected 5 joint angles in degrees, got {v!r}",
+                              "list one angle per joint: " + ", ".join(ARM_MOTORS), fld)
         return np.array(v, float)
     segs = []
     for k, s in enumerate(d.get("segments", [])):

@@ -41,7 +41,8 @@ def _table_row(name: str, row: dict) -> dict:
     "One table row from a script's JSON: its own `table` entry, or one built from ours/reference/ratio."
     if "table" in row: t = dict(row["table"])
     else:
-        t = dict(figure=row.get("figure", name), ours=row.get("ours"), reference=f"{row.get('reference_name', 'reference')}: {_fmt(row.get('reference'))}",
+        t = dict(figure=row.get("figure", name), ours=row.get("ours"),
+                 reference=f"{row.get('reference_name', 'reference')}: {_fmt(row.get('reference'))}",
                  ratio=row.get("ratio"), target=row.get("target"), met=row.get("met"))
     t.setdefault("spread", row.get("spread"))
     return dict(name=name, **{k: t.get(k) for k in ("figure", "ours", "reference", "ratio", "spread", "target", "met")})
@@ -103,7 +104,8 @@ def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) ->
         out = Path(tmp) / "row.json"
         cmd = [sys.executable, str(d / f"{name}.py"), "--json", str(out)] + (["--quick"] if quick else list(args))
         t = time.monotonic()
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, env=dict(os.environ, HF_HUB_OFFLINE="1"))
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s,
+                           env=dict(os.environ, HF_HUB_OFFLINE="1"))
         secs = time.monotonic() - t
         if r.returncode != 0 or not out.exists():
             tail = (r.stderr or r.stdout).strip().splitlines()[-3:]
@@ -118,9 +120,11 @@ def run_benchmark(name: str, args: list, quick: bool, timeout_s: float = 900) ->
                 seconds=secs,
                 error=" | ".join(tail),
             )
-        try: row = validate(BenchRowFile, read_json_object(out), out, "fix the benchmark script's --json output").model_dump(exclude_unset=True)
+        try: row = validate(BenchRowFile, read_json_object(out), out,
+                            "fix the benchmark script's --json output").model_dump(exclude_unset=True)
         except FileProblem as e:
-            return dict(name=name, figure=name, ours=None, reference=None, ratio=None, target=None, met=False, seconds=secs, error=str(e))
+            return dict(name=name, figure=name, ours=None, reference=None, ratio=None, target=None, met=False,
+                        seconds=secs, error=str(e))
     return _table_row(name, row) | dict(seconds=secs, raw=row)
 
 def format_table(rows: list) -> str:
@@ -140,7 +144,8 @@ def format_table(rows: list) -> str:
 
 def machine() -> dict:
     import multiprocessing
-    return dict(python=platform.python_version(), machine=platform.machine(), system=platform.system(), cpus=multiprocessing.cpu_count(),
+    return dict(python=platform.python_version(), machine=platform.machine(), system=platform.system(),
+                cpus=multiprocessing.cpu_count(),
                 processor=platform.processor() or None)
 
 def run_suite(quick: bool = False, only=None, json_out=None, say=print) -> dict:

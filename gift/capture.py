@@ -104,11 +104,13 @@ class SessionWriter:
 
     def _msg(self, ch, t: float, obj):
         ns = max(0, int(t * 1e9))
-        self.mcap.add_message(self.ch[ch], log_time=ns, data=json.dumps(obj, separators=(",", ":")).encode(), publish_time=ns)
+        self.mcap.add_message(self.ch[ch], log_time=ns, data=json.dumps(obj, separators=(",", ":")).encode(),
+                              publish_time=ns)
 
     def glove(self, s):
         if not len(s): return
-        self._msg("glove", float(s.t_host[0]), dict(seq=s.seq.tolist(), t_device=s.t_device.tolist(), t_rx=s.t_rx.tolist(), t_host=s.t_host.tolist(),
+        self._msg("glove", float(s.t_host[0]),
+                  dict(seq=s.seq.tolist(), t_device=s.t_device.tolist(), t_rx=s.t_rx.tolist(), t_host=s.t_host.tolist(),
                                                     adc=s.adc.tolist(), imu_deg=np.round(s.imu_deg, 4).tolist(), flags=s.flags.tolist()))
         self.counts["glove_samples"] += len(s)
 
@@ -145,12 +147,14 @@ class SessionWriter:
 # %% ../nbs/01_capture.ipynb #1c2872f6
 class CaptureSession:
     "Record the glove and the head camera on one time axis, with start (and end) cues."
-    def __init__(self, folder, glove, frames, calibration_path=None, operator: str = "", task: str = "grasp and hold the cup",
+    def __init__(self, folder, glove, frames, calibration_path=None, operator: str = "",
+                 task: str = "grasp and hold the cup",
                  fps: float = 30.0, cue_ms: int = 200, clock=time.monotonic, advance=None):
         self.glove, self.frames, self.clock, self.advance, self.cue_ms = glove, frames, clock, advance, cue_ms
         cal = dict(calibration=str(calibration_path) if calibration_path else None,
                    calibration_sha256=sha256_file(calibration_path) if calibration_path else None)
-        self.meta = dict(glove_id=glove.identity["glove_id"] if glove.identity else None, glove_firmware=(glove.identity or {}).get("firmware"),
+        self.meta = dict(glove_id=glove.identity["glove_id"] if glove.identity else None,
+                         glove_firmware=(glove.identity or {}).get("firmware"),
                          glove_rate_hz=(glove.identity or {}).get("rate_hz"), camera_fps=fps, operator=operator, task=task, cue_ms=cue_ms, **cal)
         self.folder, self.writer = Path(folder), None
 
@@ -250,7 +254,8 @@ def load_session(folder) -> Session:
         elif topic == "/camera/frames":
             for k in fr: fr[k].append(d[k])
         elif topic == "/events": ev.append(d)
-    glove = dict(seq=np.array(g["seq"], np.int64), t_device=np.array(g["t_device"]), t_rx=np.array(g["t_rx"]), t_host_online=np.array(g["t_host"]),
+    glove = dict(seq=np.array(g["seq"], np.int64), t_device=np.array(g["t_device"]), t_rx=np.array(g["t_rx"]),
+                 t_host_online=np.array(g["t_host"]),
                  adc=np.array(g["adc"], np.uint16).reshape(-1, 10), imu_deg=np.array(g["imu_deg"]).reshape(-1, 3), flags=np.array(g["flags"], np.uint16))
     glove["t_host"] = refit_host_times(glove["t_device"], glove["t_rx"])
     frames = {k: np.array(v) for k, v in fr.items()}
@@ -278,7 +283,8 @@ def recover_session(folder) -> dict:
     if meta.get("complete"):
         _, whole = _messages(folder / "streams.mcap") if (folder / "streams.mcap").exists() else ([], False)
         if not whole:
-            raise FileProblem(folder / "streams.mcap", "missing or unreadable although session.json says the session is complete",
+            raise FileProblem(folder / "streams.mcap",
+                              "missing or unreadable although session.json says the session is complete",
                               "restore streams.mcap from a backup; recover repairs only sessions that were interrupted")
         return dict(recovered=False, reason="the session is complete")
     msgs, _ = _messages(folder / "streams.mcap")
@@ -290,7 +296,8 @@ def recover_session(folder) -> dict:
         w = Writer(f)
         w.start(profile="", library=f"gift {__version__} (recovered)")
         sch = {t: w.register_schema(n, "jsonschema", json.dumps(sc).encode()) for t, n, sc in
-               (("/glove/samples", "gift.GloveBatch", GLOVE_SCHEMA), ("/camera/frames", "gift.Frame", FRAME_SCHEMA), ("/events", "gift.Event", EVENT_SCHEMA))}
+               (("/glove/samples", "gift.GloveBatch", GLOVE_SCHEMA), ("/camera/frames", "gift.Frame", FRAME_SCHEMA),
+                ("/events", "gift.Event", EVENT_SCHEMA))}
         ch = {t: w.register_channel(t, "json", sid) for t, sid in sch.items()}
         for topic, ns, data in msgs:
             if topic in ch and (topic != "/camera/frames" or json.loads(data)["index"] in kept_frames):
@@ -378,7 +385,8 @@ def session_qa(s: Session, images=None, calibration=None, max_align_error_s: flo
 def qa_table(reports: list):
     "One row per session."
     import pandas as pd
-    cols = ["session", "verdict", "glove_samples", "glove_lost", "glove_rate_hz", "glove_jitter_ms", "frames", "frames_dropped",
+    cols = ["session", "verdict", "glove_samples", "glove_lost", "glove_rate_hz", "glove_jitter_ms", "frames",
+            "frames_dropped",
             "camera_rate_hz", "alignment_error_s", "force_range_n", "flags"]
     return pd.DataFrame([{c: r.get(c) for c in cols} for r in reports])
 
@@ -407,7 +415,8 @@ def qa_figure(s: Session, calibration=None, path=None):
 # %% ../nbs/01_capture.ipynb #7d26b655
 class CapturePanel(Panel):
     "ipywidgets procedure for recording sessions one after another."
-    def __init__(self, glove, frames, out_dir, calibration_path=None, preview=None, advance=None, clock=time.monotonic, operator=""):
+    def __init__(self, glove, frames, out_dir, calibration_path=None, preview=None, advance=None, clock=time.monotonic,
+                 operator=""):
         import ipywidgets as W
         super().__init__()
         self.glove, self.frames, self.out, self.cal_path, self.preview_fn = (
@@ -490,7 +499,8 @@ def stop(self: CapturePanel):
     q = session_qa(s, session_images(s), load_glove_calibration(self.cal_path))
     self.reports.append(q)
     self.qa_out.value = qa_table(self.reports).to_html(index=False)
-    self.say(f"{folder.name}: {q['verdict']}" + (f" ({'; '.join(q['flags'])})" if q["flags"] else ""), ok=q["verdict"] == "ok")
+    self.say(f"{folder.name}: {q['verdict']}" + (f" ({'; '.join(q['flags'])})" if q["flags"] else ""),
+             ok=q["verdict"] == "ok")
 
 @patch
 def next_session(self: CapturePanel):

@@ -43,7 +43,8 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     st = sub.add_parser("stats", help="analyse a rollout evaluation (06_stats): report JSON, figures, tables",
                         description="Analyse a folder of rollout logs or a per-rollout summary CSV under a pre-registered protocol.")
-    st.add_argument("input", nargs="?", help="folder of rollout logs, or a summary CSV (rollout,session,policy,outcome,hold_median_n)")
+    st.add_argument("input", nargs="?",
+                    help="folder of rollout logs, or a summary CSV (rollout,session,policy,outcome,hold_median_n)")
     st.add_argument("--protocol", help="the frozen protocol JSON (default: the paper's protocol)")
     st.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
     st.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
@@ -115,7 +116,8 @@ def _parser() -> argparse.ArgumentParser:
     )
     rg.add_argument("--retarget", required=True)
     rg.add_argument("--deployment-calibration", required=True)
-    rg.add_argument("--reporting-calibration", help="the digital-scale calibration the reported forces are recomputed with")
+    rg.add_argument("--reporting-calibration",
+                    help="the digital-scale calibration the reported forces are recomputed with")
     rg.add_argument(
         "--set",
         action="append",
@@ -137,7 +139,8 @@ def _parser() -> argparse.ArgumentParser:
     rr.add_argument("--hand", help="the Aero Hand's serial port")
     rr.add_argument("--arm", help="the SO-101's serial port")
     rr.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
-    rr.add_argument("--count", type=_at_least(1), help="run at most this many rollouts (default: the rest of the schedule)")
+    rr.add_argument("--count", type=_at_least(1),
+                    help="run at most this many rollouts (default: the rest of the schedule)")
     rr.add_argument("--realtime", action="store_true",
                     help="run the control loop under SCHED_FIFO where the system permits it (its end record says)")
     rr.add_argument(
@@ -174,7 +177,8 @@ def _parser() -> argparse.ArgumentParser:
     dm.add_argument("--seed", type=_at_least(0), default=0)
     dm.add_argument("--device", default="cpu", help="cpu or cuda")
     dm.set_defaults(func=cmd_demo)
-    bp = sub.add_parser("bench", help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
+    bp = sub.add_parser("bench",
+                        help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
                         description="Run benchmarks/*.py one after another and print one table; --quick is the smoke size (CI).")
     bp.add_argument("--quick", action="store_true")
     bp.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
@@ -194,10 +198,12 @@ def _parser() -> argparse.ArgumentParser:
         "--camera-port", type=int, default=0, help="lab: TCP port of the head camera's stream (default: any free one)"
     )
     em.set_defaults(func=cmd_emulate)
-    tl = sub.add_parser("teleop", help="live teleoperation: the glove drives the hand through the retargeting, force estimate beside the glove's",
+    tl = sub.add_parser("teleop",
+                        help="live teleoperation: the glove drives the hand through the retargeting, force estimate beside the glove's",
                         description="The glove drives the (emulated or real) hand through the retargeting decoder at the glove's rate, and prints "
                                     "per finger the glove's force beside the robot's force estimate: check retargeting and force calibration by feel.")
-    tl.add_argument("--emulated", action="store_true", help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
+    tl.add_argument("--emulated", action="store_true",
+                    help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
     tl.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
     tl.add_argument(
         "--kit", help="--emulated: folder for its calibrations (reused when there; default: a temporary folder)"
@@ -266,7 +272,8 @@ def cmd_stats(args) -> int:
         p = load_protocol(proto) if proto else Protocol()
         from gift.stats import reporting_calibration
         rep = reporting_calibration(p, proto) if proto else None
-        written += list(write_figures(report, out, p, logs_folder=inp if Path(inp).is_dir() else None, reporting=rep).values())
+        written += list(write_figures(report, out, p, logs_folder=inp if Path(inp).is_dir() else None,
+                                      reporting=rep).values())
     print(summary_text(report))
     for w in written: print(f"wrote {w}")
     return 0
@@ -449,7 +456,8 @@ def cmd_rollout_run(args) -> int:
         stack.callback(ses.close)
         print(ses, flush=True)
         signal.signal(signal.SIGINT, lambda *a: ses.estop.press("Ctrl-C (e-stop) from the terminal"))
-        res = run_protocol(ses, labeller, args.count, on_interrupt=lambda r: args.resume_after_interrupt, say=lambda m: print(m, flush=True))
+        res = run_protocol(ses, labeller, args.count, on_interrupt=lambda r: args.resume_after_interrupt,
+                           say=lambda m: print(m, flush=True))
         print(ses, flush=True)
         return _run_status(res, ses)
 
@@ -458,7 +466,8 @@ def _run_status(results, ses) -> int:
     unsafe = [why for r in results for why in r.unsafe]
     for why in unsafe: print(f"gift rollout run: WARNING: {why}", file=sys.stderr)
     crashed = [r.rollout for r in results if r.status == "crashed"]
-    if crashed: print(f"gift rollout run: rollout(s) {crashed} crashed; the session stopped there (see their logs)", file=sys.stderr)
+    if crashed: print(f"gift rollout run: rollout(s) {crashed} crashed; the session stopped there (see their logs)",
+                      file=sys.stderr)
     return 1 if unsafe or crashed or (ses.interrupted and "MAY STILL BE CLOSED" in ses.interrupted) else 0
 
 def cmd_rollout_status(args) -> int:
@@ -484,7 +493,8 @@ def cmd_demo(args) -> int:
     from gift.demo import DemoConfig, run_demo
     if args.quick and args.paper: raise ValueError("choose one of --quick and --paper")
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
-    res = run_demo(make(seed=args.seed, device=args.device, world=args.world, force_normalisation=args.force_normalisation,
+    res = run_demo(make(seed=args.seed, device=args.device, world=args.world,
+                        force_normalisation=args.force_normalisation,
                         deploy_action_steps=args.deploy_action_steps), args.out)
     print(f"wrote {res['out']}; report: {res['report_md']}")
     return 0
@@ -519,7 +529,8 @@ def _start_emulator(args):
     lab = Lab(seed=args.seed, realtime=True, glove_hand=GraspCycle(args.seed)).start()
     lab.world.new_trial()
     lab.frame_server = FrameServer(lambda: lab.camera._render(lab.world.t).image, port=args.camera_port).start()
-    return lab, list(lab.ports.items()) + [("camera", str(lab.dir / "camera.png")), ("camera_stream", lab.frame_server.address)], lab
+    return lab, list(lab.ports.items()) + [("camera", str(lab.dir / "camera.png")),
+                                           ("camera_stream", lab.frame_server.address)], lab
 
 def _camera_snapshots(lab, stop):
     "For a person: the lab's head camera as a PNG refreshed five times a second."
@@ -550,14 +561,16 @@ def _teleop_devices(args, stack):
     from gift.lerobot.config_gift_glove import GiftGloveConfig
     from gift.lerobot.gift_aero_so101 import GiftAeroSO101
     from gift.lerobot.gift_glove import GiftGlove
-    need = {"--glove": args.glove, "--hand": args.hand, "--arm": args.arm, "--glove-calibration": args.glove_calibration,
+    need = {"--glove": args.glove, "--hand": args.hand, "--arm": args.arm,
+            "--glove-calibration": args.glove_calibration,
             "--retarget": args.retarget, "--force-calibration": args.force_calibration}
     missing = [k for k, v in need.items() if not v]
     if missing: raise ValueError(f"give {' '.join(missing)} (or --emulated)")
     glove = GiftGlove(
         GiftGloveConfig(id="teleop", port=args.glove, calibration_path=Path(args.glove_calibration), rate_hz=args.rate)
     )
-    robot = GiftAeroSO101(GiftAeroSO101Config(id="teleop", hand_port=args.hand, arm_port=args.arm, retarget_path=Path(args.retarget),
+    robot = GiftAeroSO101(GiftAeroSO101Config(id="teleop", hand_port=args.hand, arm_port=args.arm,
+                                              retarget_path=Path(args.retarget),
                                               force_calibration_path=Path(args.force_calibration), arm_pose=args.arm_pose, control_hz=float(args.rate)))
     glove.connect(calibrate=False)
     stack.callback(glove.disconnect)
@@ -578,7 +591,8 @@ def cmd_teleop(args) -> int:
         if args.emulated:
             kit_dir = Path(args.kit) if args.kit else Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="gift-teleop-")))
             print(f"making the emulated lab's calibrations in {kit_dir} ...", flush=True)
-            lab, robot, glove = emulated_teleop(emulated_kit(kit_dir, seed=args.seed), seed=args.seed, rate_hz=args.rate)
+            lab, robot, glove = emulated_teleop(emulated_kit(kit_dir, seed=args.seed), seed=args.seed,
+                                                rate_hz=args.rate)
             stack.callback(lab.close)
             stack.callback(glove.disconnect)
             stack.callback(robot.disconnect)

@@ -35,7 +35,8 @@ def session_calibration(s: Session, calibration=None):
     from gift.glove_calibration import load_glove_calibration
     glove = s.meta.get("glove_id")
     if calibration is not None and glove is not None and calibration.glove_id != glove:
-        raise FileProblem(s.folder / "session.json", f"recorded with glove {glove!r}, but the calibration is for {calibration.glove_id!r}",
+        raise FileProblem(s.folder / "session.json",
+                          f"recorded with glove {glove!r}, but the calibration is for {calibration.glove_id!r}",
                           "pass that glove's own calibration (or none: the session names the one it was recorded with)", "glove_id")
     if calibration is not None: return calibration
     path = s.meta.get("calibration")
@@ -156,7 +157,8 @@ class PrepareHelper:
             except Exception:
                 code = self.proc.wait()
                 why = f"the dataset build's helper process ended (exit status {code}); its error is printed above"
-                self.answers.put((False, RuntimeError(why + ". Fix that and build again (the half-built folder is replaced)")))
+                self.answers.put((False,
+                                  RuntimeError(why + ". Fix that and build again (the half-built folder is replaced)")))
                 return
 
     def submit(self, *request):
@@ -235,7 +237,8 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
             report["excluded"].append(dict(session=str(d), reason="; ".join(qa["flags"])))
             continue
         if ds is None:
-            ds = LeRobotDataset.create(repo_id, fps, dataset_features(ep["images"].shape[1:]), root=out, use_videos=True, video_backend="pyav",
+            ds = LeRobotDataset.create(repo_id, fps, dataset_features(ep["images"].shape[1:]), root=out,
+                                       use_videos=True, video_backend="pyav",
                                        image_writer_threads=2, rgb_encoder=video_encoder())
         for st, ac, im in zip(ep["state"], ep["action"], ep["images"]):
             ds.add_frame({IMAGE_KEY: im, "observation.state": st, "action": ac, "task": task})

@@ -64,12 +64,14 @@ class DemoConfig:
 
     @classmethod
     def quick(cls, **kw) -> "DemoConfig":
-        return cls(**(dict(sessions=3, size="quick", steps=40, rollouts_per_policy=2, vision_only_rollouts=2, control_every=3, lift_timeout_s=6.0,
+        return cls(**(dict(sessions=3, size="quick", steps=40, rollouts_per_policy=2, vision_only_rollouts=2,
+                           control_every=3, lift_timeout_s=6.0,
                             probe_sessions=1) | kw))
 
     @classmethod
     def paper(cls, **kw) -> "DemoConfig":
-        return cls(**(dict(sessions=73, size="paper", camera_size=(96, 128), steps=20_000, chunk_size=100, n_action_steps=100) | kw))
+        return cls(**(dict(sessions=73, size="paper", camera_size=(96, 128), steps=20_000, chunk_size=100,
+                           n_action_steps=100) | kw))
 
     def train_config(self, dataset_root: str):
         from gift.policy import TrainConfig
@@ -115,7 +117,8 @@ def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
         if d.exists():
             import shutil
             shutil.rmtree(d)
-        capture_emulated(d, seed=seed, seconds=cfg.session_s, calibration_path=cal, target_n=cfg.target_n, camera_size=cfg.camera_size,
+        capture_emulated(d, seed=seed, seconds=cfg.session_s, calibration_path=cal, target_n=cfg.target_n,
+                         camera_size=cfg.camera_size,
                          # every session with the one glove stage 1 calibrated
                          glove_seed=cfg.seed, params=cfg.world_params(seed))
     return d
@@ -142,7 +145,8 @@ def stage_retarget(out: Path, cfg: DemoConfig) -> Path:
     from gift.sim.operator import operator_anchors
     rt = Retargeter(operator_anchors(out / "dataset"))
     hold = next(a for a in rt.anchors if a.name == "hold")
-    return save_retarget(rt, out / "retarget.json", hold_source=f"median hold command of {out / 'dataset'}: {np.round(hold.flex, 3).tolist()}; contact and hold posed at the cup (operator_anchors)")
+    return save_retarget(rt, out / "retarget.json",
+                         hold_source=f"median hold command of {out / 'dataset'}: {np.round(hold.flex, 3).tolist()}; contact and hold posed at the cup (operator_anchors)")
 
 # %% ../nbs/07_demo.ipynb #7ebfc75b
 def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
@@ -203,7 +207,8 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None 
     lab = Lab(seed=cfg.seed + 7, camera_size=cfg.camera_size, params=cfg.world_params(cfg.seed + 7), glove=False)
     with lab, HandDriver(lab.ports["hand"]) as hand, ArmDriver(lab.ports["arm"]) as arm:
         truth = TruthLog(lab.world, ev / "truth")
-        ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm, truth=truth), operator="gift demo (physics labels)",
+        ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm, truth=truth),
+                             operator="gift demo (physics labels)",
                              device=cfg.device)
         # the physics labels the rollout; the truth of its steps is kept
         def label(r):
@@ -216,7 +221,8 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None 
         try:
             run_protocol(ses, label, on_interrupt=lambda r: True, say=tell, progress_bar=progress)
             if ses.next_slot is None: return ses.tallies()
-            return dict(ses.tallies(), stopped=f"stopped before slot {ses.next_slot.slot} of {len(ses.slots)}: {said[-1] if said else ses}")
+            return dict(ses.tallies(),
+                        stopped=f"stopped before slot {ses.next_slot.slot} of {len(ses.slots)}: {said[-1] if said else ses}")
         finally: ses.close()
 
 # %% ../nbs/07_demo.ipynb #161e8616
@@ -249,7 +255,8 @@ def force_channel_summary(ev: Path, report: dict, p) -> dict:
         if not hold.any(): continue
         row = {k: float(np.median(z[k][:n, grip].mean(1)[hold])) for k in ("input", "estimate", "true")}
         out.setdefault(r["policy"], []).append(dict(rollout=r["rollout"], **row))
-    return {k: dict(rollouts=v, **{f"median_{m}_n": float(np.median([x[m] for x in v])) for m in ("input", "estimate", "true")})
+    return {k: dict(rollouts=v,
+                    **{f"median_{m}_n": float(np.median([x[m] for x in v])) for m in ("input", "estimate", "true")})
             for k, v in out.items()}
 
 def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -> dict:
@@ -357,7 +364,8 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
               "| policy | reliance (flex/N) | 95 % CI | verdict |", "|---|---|---|---|"]
         L += [f"| {k} | {v['reliance_flex_per_n'][0]:+.4f} | {v['reliance_flex_per_n'][1]:+.4f} to {v['reliance_flex_per_n'][2]:+.4f} | {v['verdict']} |"
               for k, v in fr["policies"].items()] + [""] + [f"> **{w}**" for w in fr["warnings"]] + ([""] if fr["warnings"] else [])
-    L += ["## The force channel", "", f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
+    L += ["## The force channel", "",
+          f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
           "fraction of hold-phase steps whose force input sat at the training ceiling, and (emulated lab only) the hold medians of the "
           "grip pair's force input, estimate and true fingertip force:", "",
           "| policy | at ceiling (thumb) | at ceiling (index) | input (N) | estimate (N) | true force (N) |", "|---|---|---|---|---|---|"]
@@ -369,7 +377,8 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
     L += [""]
     if cfg.world == "positive-control":
         ok, why = positive_control_verdict(r, p.alpha)
-        L += ["## Positive control", "", "This run is the declared positive control (`13_world`): cup stiffness x0.4 to x2.5, per session "
+        L += ["## Positive control", "",
+              "This run is the declared positive control (`13_world`): cup stiffness x0.4 to x2.5, per session "
               "and per trial, invisible to the camera. It tests the pipeline, never the paper's claim.", "",
               f"**{'PASSED' if ok else 'FAILED'}**: {why}.", ""]
     return L
@@ -389,10 +398,12 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     if stopped: L += [f"> **The evaluation session stopped early** ({stopped}). The run's safety rule ends a session whose slot is "
                       "interrupted three times in a row; the statistics below cover the rollouts completed before it.", ""]
     L += ["## What the run found", ""] + [f"- {x}" for x in findings(r)] + [""]
-    L += ["## Settings", "", f"- kit {__version__}, Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs, device `{cfg.device}`",
+    L += ["## Settings", "",
+          f"- kit {__version__}, Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs, device `{cfg.device}`",
           f"- written {dt.datetime.now(dt.timezone.utc).isoformat(timespec='seconds')}", ""]
     L += ["| setting | value |", "|---|---|"] + [f"| `{k}` | {v} |" for k, v in asdict(cfg).items()] + [""]
-    L += ["## Stage times", "", "| stage | seconds |", "|---|---|"] + [f"| {k} | {v:.1f} |" for k, v in times.items()] + [""]
+    L += ["## Stage times", "", "| stage | seconds |",
+          "|---|---|"] + [f"| {k} | {v:.1f} |" for k, v in times.items()] + [""]
     p = load_protocol(out / "evaluation" / "protocol.json")
     L += force_channel_markdown(r, p, analysis.get("channel", {}), cfg)
     L += ["## Ablation table", "", ablation_table_markdown(r, p), ""]
@@ -403,7 +414,8 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
             + [f"- rollout {x['rollout']} ({x['policy']}): {x['reason']}" for x in r["excluded"]]
             + [""]
         )
-    arts = [("glove calibration", out / "glove_calibration.json"), ("capture sessions", out / "sessions"), ("LeRobot dataset", out / "dataset"),
+    arts = [("glove calibration", out / "glove_calibration.json"), ("capture sessions", out / "sessions"),
+            ("LeRobot dataset", out / "dataset"),
             ("retargeting fit", out / "retarget.json"), ("deployment force calibration", out / "force_deployment.json"),
             ("reporting force calibration", out / "force_reporting.json"), ("policies (checkpoints)", out / "policies"),
             ("frozen protocol", out / "evaluation" / "protocol.json"), ("force-reliance probe", out / "evaluation" / PROBE_FILE),
@@ -456,7 +468,9 @@ def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
     log.stage(STAGES[4], lambda: stage_force(out, cfg), done=done_force)
     runs = log.stage(STAGES[5], lambda: stage_train(out, cfg, log.say, False if quiet else None))
     proto = out / "evaluation" / "protocol.json"
-    log.stage(STAGES[6], lambda: stage_protocol(out, cfg, runs, out / "force_deployment.json", out / "force_reporting.json", log.say),
+    log.stage(STAGES[6],
+              lambda: stage_protocol(out, cfg, runs, out / "force_deployment.json", out / "force_reporting.json",
+                                     log.say),
               done=proto.exists())
     tallies = log.stage(STAGES[7], lambda: stage_rollouts(out, cfg, log.say, False if quiet else None))
     analysis = log.stage(STAGES[8], lambda: stage_analysis(out, cfg))

@@ -46,7 +46,8 @@ def ablation_chart(report: dict, path=None, p: Protocol | None = None):
         s = pols[name]
         if vals:
             ax.scatter(i + rng.uniform(-0.15, 0.15, len(vals)), vals, s=14, alpha=0.6, color=f"C{i}", zorder=2)
-            ax.errorbar(i, s["median_n"], yerr=[[s["median_n"] - s["q1_n"]], [s["q3_n"] - s["median_n"]]], fmt="_", color="k",
+            ax.errorbar(i, s["median_n"], yerr=[[s["median_n"] - s["q1_n"]], [s["q3_n"] - s["median_n"]]], fmt="_",
+                        color="k",
                         markersize=28, capsize=6, lw=1.5, zorder=3)
             ax.annotate(f"{s['median_n']:.2f} N", (i + 0.25, s["median_n"]), va="center", fontsize=8)
         else:
@@ -55,7 +56,8 @@ def ablation_chart(report: dict, path=None, p: Protocol | None = None):
             if name == p.vision_only and ab:
                 note += f"\n\ncontrols in its session\ngrasp {ab['control_successes']}/{ab['control_n']}, Fisher p = {ab['fisher_p']:.2g}"
             ax.text(i, 0.25, note, ha="center", va="bottom", fontsize=8, color="0.4")
-        ax.text(i, 1.02, f"grasp {s['grasps']}/{s['n']}\nhold {s['successes']}/{s['n']}", transform=ax.get_xaxis_transform(),
+        ax.text(i, 1.02, f"grasp {s['grasps']}/{s['n']}\nhold {s['successes']}/{s['n']}",
+                transform=ax.get_xaxis_transform(),
                 ha="center", va="bottom", fontsize=8)
     ax.set_xticks(range(len(order)), [LADDER_LABELS.get(k, k) for k in order], fontsize=8)
     ax.set_xlim(-0.6, len(order) - 0.4)
@@ -63,7 +65,8 @@ def ablation_chart(report: dict, path=None, p: Protocol | None = None):
     ax.set_ylabel("hold-phase grip force (N)\nper-rollout median")
     fc = report["force_comparison"]
     if fc.get("p") is not None:
-        ax.set_title(f"{fc['a']} vs {fc['b']}: reduction {fc['reduction']:.0%}, one-sided MWU p = {fc['p']:.2g}", fontsize=8, pad=28)
+        ax.set_title(f"{fc['a']} vs {fc['b']}: reduction {fc['reduction']:.0%}, one-sided MWU p = {fc['p']:.2g}",
+                     fontsize=8, pad=28)
     if path is not None: fig.savefig(path, dpi=150)
     return fig
 
@@ -81,7 +84,8 @@ def force_traces(logs: dict, report: dict, path=None, p: Protocol | None = None)
         if hm.any():
             med = float(np.median(g[hm]))
             ax.hlines(med, t[hm].min(), t[hm].max(), colors=f"C{i}", linestyles="--", lw=1)
-            ax.annotate(f"{med:.2f} N", (t[hm].max(), med), xytext=(3, 0), textcoords="offset points", va="center", fontsize=8)
+            ax.annotate(f"{med:.2f} N", (t[hm].max(), med), xytext=(3, 0), textcoords="offset points", va="center",
+                        fontsize=8)
     ceil = p.estimator_ceiling_n
     ax.axhline(ceil, color="0.6", lw=0.8, ls=":")
     ax.text(0, ceil, " estimator ceiling", va="bottom", fontsize=7, color="0.4")

@@ -83,9 +83,11 @@ def read_json(path, schema: str, versions=(1,), fix: str = "regenerate the file 
     path = Path(path)
     d = read_json_object(path, fix)
     if d.get("schema") != schema:
-        raise FileProblem(path, f"schema is {d.get('schema')!r}, expected {schema!r}", f"pass a {schema} file here", "schema")
+        raise FileProblem(path, f"schema is {d.get('schema')!r}, expected {schema!r}", f"pass a {schema} file here",
+                          "schema")
     if d.get("version") not in versions:
-        raise FileProblem(path, f"schema version {d.get('version')!r} is not supported (this kit reads {list(versions)})",
+        raise FileProblem(path,
+                          f"schema version {d.get('version')!r} is not supported (this kit reads {list(versions)})",
                           fix, "version")
     return d
 

@@ -21,7 +21,8 @@ __all__ = ['CAP_MARGIN', 'NORMALISATIONS', 'SCHEMA', 'free_space_sweep', 'motion
            'ForcePanel']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
-def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None, flex_max: float = 1.0) -> dict:
+def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None,
+                     flex_max: float = 1.0) -> dict:
     "Log (t, cmd, pos, current) while the hand sweeps its range slowly, both ways, with nothing in it."
     import time
     n = int(period_s * rate_hz)
@@ -77,7 +78,8 @@ class Baseline:
     def free_current_list(self, pos: list, direction: list) -> list:
         "The same on plain lists: the per-step path (a few microseconds, no numpy)."
         out, br = [], bisect.bisect_right
-        for k, (model, lin, b, cl, op) in enumerate(zip(self.model, self.linear, self.bins, self.closing, self.opening)):
+        for k, (model, lin, b, cl, op) in enumerate(zip(self.model, self.linear, self.bins, self.closing,
+                                                        self.opening)):
             q = pos[k]
             if model == "linear":
                 out.append(lin[0] + lin[1] * q)
@@ -285,7 +287,8 @@ class FSRRange:
 
 class ForceEstimator:
     "Streaming per-finger force (N) from actuator positions and currents. O(1) per step."
-    def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = 30.0, fsr_range: FSRRange | None = None,
+    def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = 30.0,
+                 fsr_range: FSRRange | None = None,
                  normalisation: str = "clip", **filter_kw):
         self.filter, self.cal, self.cap = ResidualFilter(baseline, rate_hz, **filter_kw), newtons, np.asarray(cap_ma, float)
         self.range = fsr_range
@@ -384,10 +387,13 @@ def _jsonable(v):
     if isinstance(v, float) and not math.isfinite(v): return None
     return v
 
-def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma, sweep=None, contact_rows=None, fsr_range: FSRRange | None = None, role="deployment") -> Path:
-    d = dict(schema=SCHEMA, version=1, role=role, cap_ma=list(map(float, cap_ma)), baseline=asdict(baseline), newtons=asdict(newtons),
+def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma, sweep=None, contact_rows=None,
+                           fsr_range: FSRRange | None = None, role="deployment") -> Path:
+    d = dict(schema=SCHEMA, version=1, role=role, cap_ma=list(map(float, cap_ma)), baseline=asdict(baseline),
+             newtons=asdict(newtons),
              fsr_range=asdict(fsr_range) if fsr_range else None,
-             data=dict(sweep=_jsonable(sweep) if sweep else None, contact=_jsonable(contact_rows) if contact_rows else None))
+             data=dict(sweep=_jsonable(sweep) if sweep else None,
+                       contact=_jsonable(contact_rows) if contact_rows else None))
     return atomic_write(path, json.dumps(_jsonable(d)) + "\n")
 
 def load_force_calibration(path, rate_hz: float = 30.0, normalisation: str = "clip") -> ForceEstimator:
@@ -397,10 +403,12 @@ def load_force_calibration(path, rate_hz: float = 30.0, normalisation: str = "cl
     b, n = c.baseline, c.newtons
     for i, row in enumerate(zip(b.bins, b.closing, b.opening)):
         if len({len(x) for x in row}) != 1 or len(row[0]) < 2:
-            raise FileProblem(path, "an actuator's bins, closing and opening rows differ in length (or have under 2 bins)",
+            raise FileProblem(path,
+                              "an actuator's bins, closing and opening rows differ in length (or have under 2 bins)",
                               "record the sweep again", f"baseline.bins.{i}")
     bl = Baseline(b.model, b.linear, b.bins, b.closing, b.opening, b.residual_sd_ma)
-    nc = NewtonCal(n.a, n.r0, n.deadband_ma, [x if x is not None else float("nan") for x in n.r2], n.valid_n, n.ceiling_n)
+    nc = NewtonCal(n.a, n.r0, n.deadband_ma, [x if x is not None else float("nan") for x in n.r2], n.valid_n,
+                   n.ceiling_n)
     fr = FSRRange(c.fsr_range.max_n) if c.fsr_range else None
     return ForceEstimator(bl, nc, c.cap_ma, rate_hz, fsr_range=fr, normalisation=normalisation)
 

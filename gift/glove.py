@@ -116,7 +116,8 @@ def _no_glove(port, why):
 # %% ../nbs/12_glove_driver.ipynb #65495eb3
 class GloveDriver:
     "USB-serial driver for the GIFT glove (protocol v1)."
-    def __init__(self, port: str, baudrate: int = 921600, buffer_s: float = 120.0, rate_hz: int = 500, reconnect: bool = True, clock=time.monotonic):
+    def __init__(self, port: str, baudrate: int = 921600, buffer_s: float = 120.0, rate_hz: int = 500,
+                 reconnect: bool = True, clock=time.monotonic):
         self.port, self.baudrate, self.reconnect, self.now = port, baudrate, reconnect, clock
         self.capacity = int(buffer_s * rate_hz)
         self.decoder, self.clock = FrameDecoder(), ClockMap()
@@ -232,7 +233,8 @@ def _command(self: GloveDriver, cmd, value=None, want=T_ACK, timeout=1.0):
     if self._ser is None: raise _no_glove(self.port, "the glove is disconnected")
     while not self._replies.empty(): self._replies.get_nowait()
     try: self._ser.write(encode_command(cmd, value))
-    except (serial.SerialException, OSError) as e: raise _no_glove(self.port, f"writing the command failed ({e})") from None
+    except (serial.SerialException, OSError) as e: raise _no_glove(self.port,
+                                                                   f"writing the command failed ({e})") from None
     deadline = time.monotonic() + timeout
     while (left := deadline - time.monotonic()) > 0:
         try: ftype, payload, t_rx = self._replies.get(timeout=left)

@@ -42,7 +42,8 @@ def _fit_linear(g, f):
 def _fit_rational(g, f):
     from scipy.optimize import curve_fit
     a0 = float(np.polyfit(g, f, 1)[0])
-    try: p, _ = curve_fit(lambda g, a, b: a * g / (1 + b * g), g, f, p0=[max(a0, 1e-6), 1e-4], bounds=([0, 0], [np.inf, np.inf]), maxfev=5000)
+    try: p, _ = curve_fit(lambda g, a, b: a * g / (1 + b * g), g, f, p0=[max(a0, 1e-6), 1e-4],
+                          bounds=([0, 0], [np.inf, np.inf]), maxfev=5000)
     except RuntimeError: return [a0, 0.0]
     return [float(p[0]), float(p[1])]
 
@@ -178,7 +179,8 @@ class GloveCalibration:
     date: str = ""
 
     def to_dict(self) -> dict:
-        return dict(schema=SCHEMA, version=VERSION, glove_id=self.glove_id, user=self.user, date=self.date or dt.date.today().isoformat(),
+        return dict(schema=SCHEMA, version=VERSION, glove_id=self.glove_id, user=self.user,
+                    date=self.date or dt.date.today().isoformat(),
                     divider=asdict(self.divider), fsr={k: asdict(v) for k, v in self.fsr.items()}, flex=asdict(self.flex), imu_zero_deg=list(self.imu_zero_deg))
 
     def save(self, path) -> Path:
@@ -195,7 +197,8 @@ def load_glove_calibration(path, glove_id: str | None = None) -> GloveCalibratio
     fsr = {f: FSRFit(**getattr(c.fsr, f).model_dump()) for f in FINGERS}
     flex = FlexCal(**c.flex.model_dump(include={"open", "fist", "open_iqr", "fist_iqr"}))
     if min(abs(a - b) for a, b in zip(flex.open, flex.fist)) < MIN_FLEX_SPAN:
-        raise FileProblem(path, "open and fist readings are too close on some finger", "capture the flex poses again", "flex")
+        raise FileProblem(path, "open and fist readings are too close on some finger", "capture the flex poses again",
+                          "flex")
     return GloveCalibration(c.glove_id, c.user, fsr, flex, c.imu_zero_deg, Divider(**c.divider.model_dump()), c.date)
 
 # %% ../nbs/00_glove_calibration.ipynb #228178ea

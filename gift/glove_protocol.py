@@ -46,7 +46,8 @@ def encode_sample(seq: int, t_us: int, adc, imu_raw, flags: int = 0) -> bytes:
     return encode_frame(T_SAMPLE, _SAMPLE.pack(seq & 0xFFFFFFFF, t_us, *map(int, adc), *map(int, imu_raw), flags))
 
 def encode_ident(glove_id: str, firmware=(1, 0, 0), rate_hz: int = 500, adc_bits: int = 12) -> bytes:
-    return encode_frame(T_IDENT, _IDENT.pack(glove_id.encode("ascii")[:16], *firmware, PROTOCOL_VERSION, rate_hz, adc_bits))
+    return encode_frame(T_IDENT,
+                        _IDENT.pack(glove_id.encode("ascii")[:16], *firmware, PROTOCOL_VERSION, rate_hz, adc_bits))
 
 def encode_ack(command: int, status: int = ACK_OK) -> bytes: return encode_frame(T_ACK, bytes([command, status]))
 
@@ -174,7 +175,8 @@ def frame_test_vectors() -> list[dict]:
             (1, 2000, list(range(100, 1100, 100)), [1820, -3641, 32767], FLAG_CUE),
             (0xFFFFFFFF, 0x0123456789AB, [4095] * 10, [-32768, 1, -1], FLAG_ADC_SAT | FLAG_IMU_STALE),
             (42, 86_400_000_000, [1, 2, 3, 4, 5, 4091, 4092, 4093, 4094, 4095], [0xA5, 0x5A, 0x5AA5], 0)]):
-        vecs.append(dict(kind="sample", seq=seq, t_us=t, adc=adc, imu=imu, flags=flags, hex=encode_sample(seq, t, adc, imu, flags).hex()))
+        vecs.append(dict(kind="sample", seq=seq, t_us=t, adc=adc, imu=imu, flags=flags,
+                         hex=encode_sample(seq, t, adc, imu, flags).hex()))
     vecs.append(
         dict(
             kind="ident",

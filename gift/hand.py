@@ -57,7 +57,8 @@ class HandError(RuntimeError): "The hand cannot be used; the message says why an
 
 class HandDriver:
     "Aero Hand Open over aero-open-sdk, with retries, unit and sign conventions, caps, limits and a watchdog."
-    def __init__(self, port: str, side: str = "right", limits: SafetyLimits | None = None, retries: int = 5, retry_gap_s: float = 0.01):
+    def __init__(self, port: str, side: str = "right", limits: SafetyLimits | None = None, retries: int = 5,
+                 retry_gap_s: float = 0.01):
         self.port, self.side, self.limits = port, side, limits or SafetyLimits()
         self.sign, self.retries, self.gap = TENSION_SIGN[side], retries, retry_gap_s
         self.sdk, self.lock = None, threading.RLock()
@@ -127,7 +128,8 @@ def read(self: HandDriver) -> HandReading:
     spd = self._call("get_actuator_speeds", self.sdk.get_actuator_speeds)
     tmp = self._call("get_actuator_temperatures", self.sdk.get_actuator_temperatures)
     self._check_fresh(pos, cur)
-    return HandReading(time.monotonic(), np.array(pos), np.array(cur) * self.sign, np.array(spd) * self.sign, np.array(tmp))
+    return HandReading(time.monotonic(), np.array(pos), np.array(cur) * self.sign, np.array(spd) * self.sign,
+                       np.array(tmp))
 
 @patch
 def read_currents(self: HandDriver) -> tuple[np.ndarray, np.ndarray]:
@@ -275,4 +277,5 @@ class TelemetryLoop:
 
     def latency_ms(self) -> dict:
         a = np.array(self.latency) if self.latency else np.zeros(1)
-        return dict(n=len(self.latency), p50=float(np.percentile(a, 50)), p99=float(np.percentile(a, 99)), max=float(a.max()))
+        return dict(n=len(self.latency), p50=float(np.percentile(a, 50)), p99=float(np.percentile(a, 99)),
+                    max=float(a.max()))

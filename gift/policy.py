@@ -72,7 +72,8 @@ class TrainConfig:
     @classmethod
     def small(cls, **kw) -> "TrainConfig":
         "The CPU configuration (tests, the demo): a small transformer, short chunks, few steps."
-        d = dict(steps=200, batch_size=8, chunk_size=20, n_action_steps=20, lr=1e-4, lr_backbone=1e-5, dim_model=64, n_heads=4, dim_feedforward=128,
+        d = dict(steps=200, batch_size=8, chunk_size=20, n_action_steps=20, lr=1e-4, lr_backbone=1e-5, dim_model=64,
+                 n_heads=4, dim_feedforward=128,
                  n_encoder_layers=1, n_decoder_layers=1, n_vae_encoder_layers=1, latent_dim=8, save_every=100)
         return cls(**(d | kw))
 
@@ -94,7 +95,8 @@ def grip_frames(state: np.ndarray, threshold_n: float = CONTACT_N) -> np.ndarray
     "Frames of (N, 13) states where the demonstrator grips: the grip pair's mean force above the contact threshold."
     return np.asarray(state)[:, FORCE_DIMS][:, list(GRIP_FINGERS)].mean(1) > threshold_n
 
-def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool = True, impute: bool = True) -> np.ndarray:
+def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool = True,
+                     impute: bool = True) -> np.ndarray:
     "Apply the baseline shift and the pinch imputation to (N, 13) or (13,) states."
     s = np.array(state, np.float32, copy=True)
     two = s.ndim == 1
@@ -168,7 +170,8 @@ def act_config(cfg: TrainConfig, meta):
     feats = to_pf(meta.features)
     out = {k: f for k, f in feats.items() if f.type is FT.ACTION}
     inp = {k: f for k, f in feats.items() if k not in out}
-    return ACTConfig(input_features=inp, output_features=out, device=cfg.device, push_to_hub=False, pretrained_backbone_weights=None,
+    return ACTConfig(input_features=inp, output_features=out, device=cfg.device, push_to_hub=False,
+                     pretrained_backbone_weights=None,
                      chunk_size=cfg.chunk_size, n_action_steps=cfg.n_action_steps, dim_model=cfg.dim_model, n_heads=cfg.n_heads,
                      dim_feedforward=cfg.dim_feedforward, n_encoder_layers=cfg.n_encoder_layers, n_decoder_layers=cfg.n_decoder_layers,
                      n_vae_encoder_layers=cfg.n_vae_encoder_layers, latent_dim=cfg.latent_dim, kl_weight=cfg.kl_weight,
@@ -202,7 +205,8 @@ class TrainingSet:
         # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
         self.item_key = (*self._dataset_key(), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
                          cfg.pinch_imputation, aug)
-        pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)), cfg.fsr_baseline_shift, cfg.pinch_imputation)
+        pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)),
+                                               cfg.fsr_baseline_shift, cfg.pinch_imputation)
                               for e in np.unique(self.episode)])
         self.state_stats = dict(mean=pre.mean(0), std=pre.std(0), min=pre.min(0), max=pre.max(0))
         self.constant = constant_dims(self.state_stats["std"], cfg.constant_std_floor)
@@ -228,7 +232,8 @@ class TrainingSet:
         query = reader._query_videos
         cache = _FRAME_CACHES.setdefault(self._dataset_key(), {})
         def cached(query_timestamps, ep_idx):
-            key = (int(ep_idx), tuple((k, tuple(round(float(t), 6) for t in v)) for k, v in sorted(query_timestamps.items())))
+            key = (int(ep_idx),
+                   tuple((k, tuple(round(float(t), 6) for t in v)) for k, v in sorted(query_timestamps.items())))
             if key not in cache: cache[key] = query(query_timestamps, ep_idx)
             return dict(cache[key])
         reader._query_videos = cached
@@ -250,7 +255,8 @@ class TrainingSet:
             for cam in self.meta.camera_keys:
                 if cam not in getattr(self.meta, "depth_keys", []): item[cam] = self.transforms(item[cam])
         e = int(item["episode_index"])
-        s = preprocess_state(item["observation.state"].numpy(), self.baselines.get(e), self.cfg.fsr_baseline_shift, self.cfg.pinch_imputation)
+        s = preprocess_state(item["observation.state"].numpy(), self.baselines.get(e), self.cfg.fsr_baseline_shift,
+                             self.cfg.pinch_imputation)
         item["observation.state"] = torch.from_numpy(s)
         return item
 
@@ -279,7 +285,8 @@ def dataset_identity(root) -> dict:
 
 def code_version() -> dict:
     import importlib.metadata as md, subprocess
-    try: commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=Path(__file__).parent, timeout=5).stdout.strip() or None
+    try: commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                                 cwd=Path(__file__).parent, timeout=5).stdout.strip() or None
     except Exception: commit = None
     return dict(gift=__version__, git_commit=commit, lerobot=md.version("lerobot"), torch=md.version("torch"))
 
@@ -304,7 +311,8 @@ def _load_optimizer_state(opt, tensors, plain):
     opt.load_state_dict(sd)
 
 # %% ../nbs/04_train_act.ipynb #ef1b0fd9
-def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: TrainConfig, tset: TrainingSet, losses: list) -> Path:
+def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: TrainConfig, tset: TrainingSet,
+                    losses: list) -> Path:
     from safetensors.torch import save_file
     d = Path(out) / "checkpoints" / f"{step:06d}"
     tmp = d.with_name(d.name + ".tmp")
@@ -313,7 +321,9 @@ def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: Trai
     policy.save_pretrained(pm)
     pre.save_pretrained(pm)
     post.save_pretrained(pm)
-    atomic_write(pm / "gift_train.json", json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg), dataset=dataset_identity(cfg.dataset_root),
+    atomic_write(pm / "gift_train.json",
+                 json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg),
+                                 dataset=dataset_identity(cfg.dataset_root),
                                                          code=code_version(), masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
                                                          constant_dims=list(tset.constant),
                                                          step=step), indent=1) + "\n")
@@ -535,17 +545,21 @@ def vet_checkpoint(ckpt) -> Path:
         for i, st in enumerate(d["steps"]):
             fld = f"steps[{i}]"
             if not isinstance(st, dict) or set(st) - {"registry_name", "config", "state_file"}:
-                raise FileProblem(q, f"step {i} has keys {sorted(st) if isinstance(st, dict) else st!r}: a step may name only a registered processor", fix, fld)
+                raise FileProblem(q,
+                                  f"step {i} has keys {sorted(st) if isinstance(st, dict) else st!r}: a step may name only a registered processor", fix, fld)
             known = PROCESSOR_STEPS.get(st.get("registry_name"))
-            if known is None: raise FileProblem(q, f"step {i} names {st.get('registry_name')!r}, not one of the kit's processor steps {sorted(PROCESSOR_STEPS)}", fix, fld)
+            if known is None: raise FileProblem(q,
+                                                f"step {i} names {st.get('registry_name')!r}, not one of the kit's processor steps {sorted(PROCESSOR_STEPS)}", fix, fld)
             conf = st.get("config", {})
             if not isinstance(conf, dict) or set(conf) - set(known):
-                raise FileProblem(q, f"step {i} ({st['registry_name']}) has config keys {sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}", fix, fld)
+                raise FileProblem(q,
+                                  f"step {i} ({st['registry_name']}) has config keys {sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}", fix, fld)
             for k, t in known.items():
                 if k in conf and not isinstance(conf[k], t): raise FileProblem(q, f"step {i} ({st['registry_name']}): {k} is {conf[k]!r}", fix, f"{fld}.config.{k}")
             sf = st.get("state_file")
             if sf is not None and (not isinstance(sf, str) or Path(sf).name != sf or not sf.endswith(".safetensors")):
-                raise FileProblem(q, f"step {i}: state_file {sf!r} is not a .safetensors file beside it", fix, f"{fld}.state_file")
+                raise FileProblem(q, f"step {i}: state_file {sf!r} is not a .safetensors file beside it", fix,
+                                  f"{fld}.state_file")
     return pm
 
 def load_policy(ckpt, device: str = "cpu"):
@@ -572,7 +586,8 @@ def compare_checkpoints(a, b) -> dict:
     if ma["step"] != mb["step"]: diff["step"] = (ma["step"], mb["step"])
     if ma.get("constant_dims") != mb.get("constant_dims"):
         diff["constant_dims"] = (ma.get("constant_dims"), mb.get("constant_dims"))
-    return dict(variants=(ma["config"]["variant"], mb["config"]["variant"]), same_except_variant=not diff, differences=diff,
+    return dict(variants=(ma["config"]["variant"], mb["config"]["variant"]), same_except_variant=not diff,
+                differences=diff,
                 constant_dims=[STATE_NAMES[d] for d in ma.get("constant_dims", [])])
 
 def loss_figure(runs: dict, path=None):
@@ -627,7 +642,8 @@ def heldout_figure(result: dict, path=None):
 # %% ../nbs/04_train_act.ipynb #83fba1c4
 PROBE_FINGERS = {"grip pair": list(GRIP_FINGERS), **{f: [k] for k, f in enumerate(FINGERS)}}
 
-def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n: float = CONTACT_N, repo_id: str = "local/gift_cup",
+def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n: float = CONTACT_N,
+                 repo_id: str = "local/gift_cup",
                  cfg: dict | None = None) -> dict:
     "Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, frames' indices, images."
     torch, LeRobotDataset, *_ = _lerobot()
@@ -642,7 +658,8 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     order = np.concatenate([np.flatnonzero(episode == e) for e in np.unique(episode)])
     pre = pre[np.argsort(order)]
     idx = np.flatnonzero(grip_frames(pre, threshold_n))
-    if not len(idx): raise FileProblem(dataset_root, "no frame where the grip pair's force exceeds the contact threshold",
+    if not len(idx): raise FileProblem(dataset_root,
+                                       "no frame where the grip pair's force exceeds the contact threshold",
                                        "probe on a dataset of grasps (the demonstrations the policy learned from, or held-out ones)")
     idx = idx[np.linspace(0, len(idx) - 1, min(max_frames, len(idx))).round().astype(int)]
     images = torch.stack([ds[int(i)]["observation.images.head"] for i in idx])
@@ -671,7 +688,8 @@ def _mean_ci(v, n_boot: int, rng) -> tuple:
     boot = v[rng.integers(0, len(v), (n_boot, len(v)))].mean(1)
     return float(v.mean()), float(np.percentile(boot, 2.5)), float(np.percentile(boot, 97.5))
 
-def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000, seed: int = 0,
+def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000,
+                seed: int = 0,
                 step: int = 0, **frame_kw) -> dict:
     "The force-reliance probe of one checkpoint: per probed input, the change of each finger target per newton (mean, 95 % CI)."
     import torch
@@ -696,8 +714,10 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
         probes[name] = dict(slope_flex_per_n={k: _mean_ci(v, n_boot, rng) for k, v in s.items()},
                             curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
-    return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"], dataset=fr["dataset"],
-                frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, reliance=head, verdict=probe_verdict(head), probes=probes)
+    return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"],
+                dataset=fr["dataset"],
+                frames=n, force_range_n=[0.0,
+                                         fr["force_hi_n"]], step=step, reliance=head, verdict=probe_verdict(head), probes=probes)
 
 def probe_verdict(ci) -> str:
     "What the grip-pair reliance (mean, lo, hi) says, in words."

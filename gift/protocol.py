@@ -140,7 +140,8 @@ def load_protocol(path) -> Protocol:
         if k in d: d[k] = tuple(d[k])
     p = Protocol(**d)
     if stored != protocol_hash(p):
-        raise FileProblem(path, "content does not match its recorded sha256: the protocol was edited after it was written",
+        raise FileProblem(path,
+                          "content does not match its recorded sha256: the protocol was edited after it was written",
                           "restore the pre-registered file; a changed protocol must be registered again before scoring", "sha256")
     return p
 
@@ -172,7 +173,8 @@ def read_session_key(protocol_path) -> bytes | None:
         raise FileProblem(q, f"the session key is readable by others (mode {mode:o})", f"chmod 600 {q}")
     txt = q.read_text(errors="replace").strip()
     if not re.fullmatch("[0-9a-f]{64}", txt):
-        raise FileProblem(q, "not a session key (64 hex digits)", "restore the key registration wrote; without it the logs are unverified")
+        raise FileProblem(q, "not a session key (64 hex digits)",
+                          "restore the key registration wrote; without it the logs are unverified")
     return bytes.fromhex(txt)
 
 # %% ../nbs/05a_protocol.ipynb #35783f8e

@@ -174,7 +174,8 @@ def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
 SCHEMA = "gift.retarget"
 
 def save_retarget(rt: Retargeter, path, hold_source: str = "") -> Path:
-    d = dict(schema=SCHEMA, version=1, anchors=[a.__dict__ for a in rt.anchors], hold_source=hold_source, validation=rt.report)
+    d = dict(schema=SCHEMA, version=1, anchors=[a.__dict__ for a in rt.anchors], hold_source=hold_source,
+             validation=rt.report)
     return atomic_write(path, json.dumps(d, indent=1) + "\n")
 
 def load_retarget(path) -> Retargeter:
@@ -182,7 +183,8 @@ def load_retarget(path) -> Retargeter:
     fit = validate(RetargetFile, d, path, "refit with 02_retarget_fit")
     anchors = [Anchor(a.name, a.flex, a.actuations) for a in fit.anchors]
     try: return Retargeter(anchors)
-    except RetargetError as e: raise FileProblem(path, f"the anchors break a rule: {e}", "recapture the anchors in 02_retarget_fit", "anchors") from None
+    except RetargetError as e: raise FileProblem(path, f"the anchors break a rule: {e}",
+                                                 "recapture the anchors in 02_retarget_fit", "anchors") from None
 
 # %% ../nbs/02_retarget_fit.ipynb #5eb88de3
 class RetargetPanel(Panel):
@@ -209,7 +211,8 @@ class RetargetPanel(Panel):
         self.save_btn = self.button("save", self.save, button_style="success")
         self.load_btn = self.button("load", self.load)
         self.plot = W.Output()
-        self.box = W.VBox([W.VBox(self.sliders), W.HBox([self.flex, self.name, self.capture_btn]), W.HBox([self.hold, self.pin_btn, self.fit_btn]),
+        self.box = W.VBox([W.VBox(self.sliders), W.HBox([self.flex, self.name, self.capture_btn]),
+                           W.HBox([self.hold, self.pin_btn, self.fit_btn]),
                            self.plot, W.HBox([self.path, self.save_btn, self.load_btn]), self.status])
 
 # %% ../nbs/02_retarget_fit.ipynb #0ab3341a

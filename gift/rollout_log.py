@@ -162,7 +162,8 @@ class RolloutLog:
 _NAME = re.compile(r"^rollout-(\d+)\.jsonl(\.part)?$")
 
 # %% ../nbs/05b_rollout_log.ipynb #21956e32
-def _empty_steps(): return dict(t=np.zeros(0), phase=np.array([], dtype=object), frame_t=np.zeros(0), frame_age=np.zeros(0),
+def _empty_steps(): return dict(t=np.zeros(0), phase=np.array([], dtype=object), frame_t=np.zeros(0),
+                                frame_age=np.zeros(0),
                                 **{k: np.zeros((0, n)) for k, n in VECTORS.items()})
 
 def _stack(recs):
@@ -213,7 +214,8 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
         kind = r.get("kind")
         if i == 0:
             if kind != "header" or r.get("schema") != SCHEMA:
-                raise FileProblem(path, "first line is not a gift.rollout_log header", "point at a folder of rollout logs written by gift")
+                raise FileProblem(path, "first line is not a gift.rollout_log header",
+                                  "point at a folder of rollout logs written by gift")
             if r.get("version") != VERSION:
                 raise FileProblem(
                     path,

@@ -9,7 +9,8 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, sha256_file
-from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_protocol, key_path, refuse_frozen, load_protocol, protocol_hash,
+from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_protocol, key_path, refuse_frozen,
+                           load_protocol, protocol_hash,
                            read_session_key, schedule)
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
@@ -35,7 +36,8 @@ def artefact_sha256(path) -> str:
 
 def _rel(path, base: Path) -> str: return os.path.relpath(Path(path).resolve(), base.resolve())
 
-def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration, reporting_calibration=None,
+def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration,
+                      reporting_calibration=None,
                       probe_dataset=None) -> Protocol:
     "Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, given a dataset), and freeze the protocol to `path`."
     path = Path(path)
@@ -112,7 +114,8 @@ class Rig:
     lockstep: bool = False            # simulated time: policies compute their chunks synchronously
     # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
     on_step: object = None
-    realtime: bool = False            # the control loop under SCHED_FIFO where permitted (gift.runner.realtime_priority)
+    # the control loop under SCHED_FIFO where permitted (gift.runner.realtime_priority)
+    realtime: bool = False
 
 def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0, realtime: bool = False) -> Rig:
     "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber; `realtime`: ask for SCHED_FIFO."
@@ -227,7 +230,8 @@ def _hold_still(rig: Rig, reason: str) -> list[str]:
     except Exception as e: failed.append(f"the arm did not hold still ({type(e).__name__}: {e})")
     return failed
 
-def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol, writer: RolloutLogWriter, estop: EStop,
+def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol, writer: RolloutLogWriter,
+                estop: EStop,
                 video: RolloutVideo | None = None) -> RolloutResult:
     "Run one rollout on `rig`, logging every step to `writer` (ended here; labelled by the caller)."
     from gift.arm import TrajectoryPlayer
@@ -292,7 +296,8 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
         unsafe=unsafe,
         **vid,
     )
-    return RolloutResult(writer.header["rollout"], writer.header.get("slot", 0), writer.header["policy"], status, note, steps,
+    return RolloutResult(writer.header["rollout"], writer.header.get("slot", 0), writer.header["policy"], status, note,
+                         steps,
                          lift.fired, lift.fired_at_s, runner.missed, p99, writer.part, unsafe=unsafe)
 
 # %% ../nbs/05_rollouts.ipynb #1f69a489
@@ -338,11 +343,13 @@ class ProbeResult:
     reasons: list
     reference: bool = False
 
-def run_probe(rig: Rig, trajectory, p: Protocol, before_rollout: int, reference: np.ndarray | None, settle_s: float = 2.5) -> tuple[ProbeResult, np.ndarray]:
+def run_probe(rig: Rig, trajectory, p: Protocol, before_rollout: int, reference: np.ndarray | None,
+              settle_s: float = 2.5) -> tuple[ProbeResult, np.ndarray]:
     "Bring the rig to its probe pose, measure it against the reference; (result, the probe image)."
     import datetime as dt
     failed = _open(rig.hand)
-    if failed: return ProbeResult(before_rollout, dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), None, (0, 0),
+    if failed: return ProbeResult(before_rollout, dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), None,
+                                  (0, 0),
                                   False, [failed], reference is None), None
     q0 = np.asarray(rig.arm.pose(), float)
     n = max(1, int(settle_s * rig.rate_hz))
@@ -364,14 +371,16 @@ class SessionError(RuntimeError): "The session cannot go on as asked; the messag
 
 class RolloutSession:
     "Run a frozen protocol on a rig, rollout by rollout, resuming where a folder of logs left off."
-    def __init__(self, protocol_path, folder, rig: Rig, operator: str = "", device: str = "cpu", runners: dict | None = None):
+    def __init__(self, protocol_path, folder, rig: Rig, operator: str = "", device: str = "cpu",
+                 runners: dict | None = None):
         from gift.arm import load_trajectory
         from gift.force import load_force_calibration
         from gift.retarget import load_retarget
         self.protocol_path = Path(protocol_path)
         self.p = load_protocol(self.protocol_path)
         if self.p.frozen_at is None:
-            raise FileProblem(self.protocol_path, "the protocol is not frozen", "register it (gift.rollouts.register_protocol or `gift rollout register`) before the first scored rollout", "frozen_at")
+            raise FileProblem(self.protocol_path, "the protocol is not frozen",
+                              "register it (gift.rollouts.register_protocol or `gift rollout register`) before the first scored rollout", "frozen_at")
         bad = verify_artefacts(self.p, self.protocol_path)
         if bad:
             raise FileProblem(
@@ -383,13 +392,15 @@ class RolloutSession:
         self.hash, self.slots = protocol_hash(self.p), schedule(self.p)
         self.key = read_session_key(self.protocol_path)
         if self.key is None:
-            raise FileProblem(key_path(self.protocol_path), "no session key beside the protocol: its logs could not be sealed",
+            raise FileProblem(key_path(self.protocol_path),
+                              "no session key beside the protocol: its logs could not be sealed",
                               "restore protocol.key from where the protocol was registered, or register the protocol again")
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.rig, self.operator, self.device, self.estop = rig, operator, device, EStop()
         self.retargeter = load_retarget(artefact_path(self.protocol_path, self.p.retarget))
-        self.estimator = load_force_calibration(artefact_path(self.protocol_path, self.p.deployment_calibration), rig.rate_hz,
+        self.estimator = load_force_calibration(artefact_path(self.protocol_path, self.p.deployment_calibration),
+                                                rig.rate_hz,
                                                 normalisation=self.p.force_normalisation)
         self.trajectory = load_trajectory()
         self._runners, self.pending, self.paused, self.interrupted = dict(runners or {}), None, None, None
@@ -434,7 +445,8 @@ def scan(self: RolloutSession):
     for log in logs:
         numbers.append(log.rollout)
         if log.header.get("protocol_sha256") != self.hash:
-            raise FileProblem(log.path, f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this session's protocol is {self.hash[:12]}",
+            raise FileProblem(log.path,
+                              f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this session's protocol is {self.hash[:12]}",
                               "a changed protocol is a new evaluation: use a new folder, or restore the protocol the logs were recorded under", "protocol_sha256")
         _check_identity(log, self.key is not None)
         slot = log.header.get("slot")
@@ -531,7 +543,8 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     runner = self.runner(slot.policy)
     _check_image(runner, self.rig.frames()[0], slot.policy)
     ck = self.p.checkpoints[slot.policy]
-    w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash, fps=self.rig.rate_hz, key=self.key,
+    w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash,
+                         fps=self.rig.rate_hz, key=self.key,
                          slot=slot.slot, role=slot.role, checkpoint=ck, checkpoint_sha256=self.p.artefacts.get(ck),
                          n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw), operator=self.operator,
                          lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
@@ -552,7 +565,8 @@ def label(self: RolloutSession, outcome: str, note: str = "") -> RolloutResult:
     self.pending = None
     self.results.append(res)
     if res.status != "completed": self.interrupted = f"rollout {res.rollout}: {res.status}: {res.note}"
-    failed = "; ".join(res.unsafe) if res.unsafe else (release(self.rig, self.trajectory) if res.status == "completed" else None)
+    failed = "; ".join(res.unsafe) if res.unsafe else (release(self.rig,
+                                                               self.trajectory) if res.status == "completed" else None)
     if failed: self.interrupted = f"rollout {res.rollout}: {failed}"
     self.scan()
     return res
@@ -585,7 +599,8 @@ def tallies(self: RolloutSession) -> dict:
     from gift.stats import exclusion_reason
     from gift.rollout_log import is_grasp, is_success
     out, excluded = {}, []
-    awaiting = self.pending[1].rollout if self.pending else None          # run, not yet labelled: neither counted nor excluded
+    # run, not yet labelled: neither counted nor excluded
+    awaiting = self.pending[1].rollout if self.pending else None
     for q in sorted(self.folder.iterdir()):
         if not _NAME.match(q.name): continue
         log = read_rollout_log(q, key=self.key)
@@ -600,7 +615,8 @@ def tallies(self: RolloutSession) -> dict:
             t["completed"] += 1
             t["held"] += is_success(log.outcome)
             t["grasped"] += is_grasp(log.outcome)
-    return dict(policies=out, excluded=excluded, awaiting_label=awaiting, next_rollout=self.next_rollout, next_slot=asdict(self.next_slot) if self.next_slot else None,
+    return dict(policies=out, excluded=excluded, awaiting_label=awaiting, next_rollout=self.next_rollout,
+                next_slot=asdict(self.next_slot) if self.next_slot else None,
                 slots_done=self.n_done, slots=len(self.slots), paused=self.paused, interrupted=self.interrupted)
 
 # %% ../nbs/05_rollouts.ipynb #a0a2caf7
@@ -650,7 +666,8 @@ def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     from gift.policy import pretrained_dir
     pm = pretrained_dir(ckpt)
     try: shape = json.loads((pm / "config.json").read_text())["input_features"]["observation.images.head"]["shape"]
-    except (OSError, ValueError, KeyError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})", "point at a checkpoint trained by gift (04_train_act)") from None
+    except (OSError, ValueError, KeyError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})",
+                                                                   "point at a checkpoint trained by gift (04_train_act)") from None
     return int(shape[1]), int(shape[2])
 
 # %% ../nbs/05_rollouts.ipynb #e019ad87

@@ -16,7 +16,8 @@ __all__ = ['PolicyRunner', 'realtime_priority']
 # %% ../nbs/04a_policy_runner.ipynb #68c2ebd1
 class PolicyRunner:
     "Serve a trained policy at the control rate: step(image, force_n) -> 5 glove-space finger targets."
-    def __init__(self, ckpt, device: str = "cpu", rate_hz: float = 30.0, refill_margin: int | None = None, synchronous: bool = False,
+    def __init__(self, ckpt, device: str = "cpu", rate_hz: float = 30.0, refill_margin: int | None = None,
+                 synchronous: bool = False,
                  n_action_steps: int | None = None):
         self.policy, self.pre, self.post, self.meta = load_policy(ckpt, device)
         self.variant, self.imu = self.meta["config"]["variant"], np.asarray(self.meta["imu_hold_deg"], np.float32)
@@ -42,7 +43,8 @@ class PolicyRunner:
         force = np.zeros(5, np.float32) if (self.variant != "with_force" or force_n is None) else np.asarray(force_n, np.float32)
         state = np.concatenate([self.last_flex, force, self.imu]).astype(np.float32)
         img = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1).float() / 255.0
-        return {"observation.images.head": img, "observation.state": torch.from_numpy(state), "task": "grasp and hold the cup"}
+        return {"observation.images.head": img, "observation.state": torch.from_numpy(state),
+                "task": "grasp and hold the cup"}
 
     def _predict(self, obs, t0):
         import torch

@@ -26,7 +26,8 @@ __all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES
 # %% ../nbs/06_stats.ipynb #bdf4c867
 from .rollout_log import RolloutLogWriter
 
-def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held", peak_n=None, seconds=(1.0, 2.0, 1.0, 3.0),
+def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held", peak_n=None,
+                        seconds=(1.0, 2.0, 1.0, 3.0),
                         fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None):
     "A plausible rollout log with a given hold force (for tests, examples and benchmarks; not a simulation)."
     rng = np.random.default_rng(seed)
@@ -43,7 +44,8 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
             else: g = h
             g = max(0.0, g + rng.normal(0, noise)) if g else 0.0
             f = [g, g, 0.4 * g, 0.2 * g, 0.0]
-            w.step(t, phase, [min(1, g / 3)] * 5, [0] * 7, [0] * 7, [40 * g] * 7, f, frame_t=t - frame_age, frame_age=frame_age)
+            w.step(t, phase, [min(1, g / 3)] * 5, [0] * 7, [0] * 7, [40 * g] * 7, f, frame_t=t - frame_age,
+                   frame_age=frame_age)
             t += 1 / fps
     if finalise: return w.label(outcome)
     w.close()
@@ -149,7 +151,8 @@ def _run_order(logs) -> dict:
         else: last = (log.rollout, t)
     return out
 
-def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None, count_unverified: bool = False) -> pd.DataFrame:
+def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None,
+                   count_unverified: bool = False) -> pd.DataFrame:
     "One row per rollout log in `folder` (`key`: the session key that verifies their seals)."
     folder = Path(folder)
     paths = sorted(q for q in folder.iterdir() if _NAME.match(q.name))
@@ -227,8 +230,10 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
     rows = []
     for i, r in enumerate(df.to_dict("records"), start=2):
         try: k = int(r["rollout"])
-        except ValueError: raise FileProblem(path, f"line {i}: rollout {r['rollout']!r} is not a whole number", "number rollouts 1, 2, ... in run order", "rollout") from None
-        if r["outcome"] not in OUTCOMES: raise FileProblem(path, f"line {i}: unknown outcome {r['outcome']!r}", f"use one of {list(OUTCOMES)}", "outcome")
+        except ValueError: raise FileProblem(path, f"line {i}: rollout {r['rollout']!r} is not a whole number",
+                                             "number rollouts 1, 2, ... in run order", "rollout") from None
+        if r["outcome"] not in OUTCOMES: raise FileProblem(path, f"line {i}: unknown outcome {r['outcome']!r}",
+                                                           f"use one of {list(OUTCOMES)}", "outcome")
         if not r["policy"]:
             raise FileProblem(path, f"line {i}: empty policy", "name the policy of every rollout", "policy")
         named = (p.policy_a, p.policy_b, p.vision_only) if p is not None else None
@@ -244,13 +249,17 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
         )
         peak = _num(r.get("peak_n", ""), path, i, "peak_n", "write the peak in newtons, or leave it empty")
         cens = str(r.get("peak_censored", "")).strip().lower() in ("1", "true", "yes")
-        validate(SummaryRowFile, dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med, peak_n=peak),
+        validate(SummaryRowFile,
+                 dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med,
+                      peak_n=peak),
                  f"{path}, line {i}", "one rollout per line: its run-order number (1, 2, ...), session, policy, outcome, hold median in N")
-        rows.append(dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med, peak_n=peak,
+        rows.append(dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med,
+                         peak_n=peak,
                          peak_censored=cens, status="completed", excluded=_csv_excluded(r.get("excluded"), path, i), source=f"{path}:{i}", protocol_sha256=None))
     out = pd.DataFrame(rows)
     dup = out.rollout[out.rollout.duplicated()].tolist()
-    if dup: raise FileProblem(path, f"rollout number(s) {dup} appear more than once", "give every rollout its own run-order number", "rollout")
+    if dup: raise FileProblem(path, f"rollout number(s) {dup} appear more than once",
+                              "give every rollout its own run-order number", "rollout")
     return out.sort_values("rollout", ignore_index=True)
 
 # %% ../nbs/06_stats.ipynb #806afcbc
@@ -334,7 +343,8 @@ def _target_comparison(A, B, p) -> dict | None:
     "a's |hold median - target| against b's, one-sided (a closer), when the protocol declares a target."
     if p.force_target_n is None: return None
     da, db = ([abs(m - p.force_target_n) for m in _medians(X)] for X in (A, B))
-    return dict(a=p.policy_a, b=p.policy_b, target_n=p.force_target_n, alternative="less", **mann_whitney(da, db, "less"),
+    return dict(a=p.policy_a, b=p.policy_b, target_n=p.force_target_n, alternative="less",
+                **mann_whitney(da, db, "less"),
                 median_deviation_a_n=arm_summary(da)["median_n"], median_deviation_b_n=arm_summary(db)["median_n"])
 
 def _ceiling_summary(inc) -> dict:
@@ -353,7 +363,8 @@ def _force_and_success(inc, p, fs):
                  median_a_n=ma, median_b_n=mb, reduction=(1 - ma / mb) if ma is not None and mb else None)
     ka, kb = int(A.outcome.map(is_success).astype(bool).sum()), int(B.outcome.map(is_success).astype(bool).sum())
     diff = 100 * (ka / len(A) - kb / len(B)) if len(A) and len(B) else None
-    success = dict(a=p.policy_a, b=p.policy_b, session=fs, successes_a=ka, n_a=int(len(A)), successes_b=kb, n_b=int(len(B)),
+    success = dict(a=p.policy_a, b=p.policy_b, session=fs, successes_a=ka, n_a=int(len(A)), successes_b=kb,
+                   n_b=int(len(B)),
                    fisher_p=fisher(ka, len(A), kb, len(B)), difference_pp=diff)
     return force, success, _target_comparison(A, B, p)
 
@@ -362,7 +373,8 @@ def _ablation(inc, p):
     if V.empty: return None
     C = inc[inc.session.isin(V.session.unique()) & (inc.policy != p.vision_only)]
     kv, kc = int(V.outcome.map(is_grasp).astype(bool).sum()), int(C.outcome.map(is_grasp).astype(bool).sum())
-    return dict(measure="grasp", sessions=sorted(V.session.unique().tolist()), vision_only_successes=kv, vision_only_n=int(len(V)),
+    return dict(measure="grasp", sessions=sorted(V.session.unique().tolist()), vision_only_successes=kv,
+                vision_only_n=int(len(V)),
                 control_successes=kc, control_n=int(len(C)), control_policies=sorted(C.policy.unique().tolist()),
                 fisher_p=fisher(kv, len(V), kc, len(C)))
 
@@ -404,11 +416,14 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
         if r.slot is None or pd.isna(r.slot): continue
         k = int(r.slot)
         if not 1 <= k <= len(slots) or slots[k - 1].policy != r.policy:
-            out.append(dict(rollout=int(r.rollout), slot=k, problem=f"policy {r.policy!r} is not the schedule's for slot {k}"))
+            out.append(dict(rollout=int(r.rollout), slot=k,
+                            problem=f"policy {r.policy!r} is not the schedule's for slot {k}"))
             continue
         if r.excluded is not None: continue
-        if k in done: out.append(dict(rollout=int(r.rollout), slot=k, problem=f"slot {k} already completed by rollout {done[k]} (an extension)"))
-        elif k != len(done) + 1: out.append(dict(rollout=int(r.rollout), slot=k, problem=f"slot {k} completed before slot {len(done) + 1} (out of order)"))
+        if k in done: out.append(dict(rollout=int(r.rollout), slot=k,
+                                      problem=f"slot {k} already completed by rollout {done[k]} (an extension)"))
+        elif k != len(done) + 1: out.append(dict(rollout=int(r.rollout), slot=k,
+                                                 problem=f"slot {k} completed before slot {len(done) + 1} (out of order)"))
         done.setdefault(k, int(r.rollout))
     return out
 
@@ -433,7 +448,8 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
         schedule_deviations=schedule_deviations(rows, p), force_source=force_source,
         policies=policies, force_comparison=force, success_comparison=success, ablation=_ablation(inc, p),
         primary_metric=p.primary_metric, target_comparison=target, ceiling=_ceiling_summary(inc),
-        drift=dict(session=fs, n=int(len(cmp_rows)), corr=drift_corr(cmp_rows.rollout.astype(float), cmp_rows.hold_median_n.astype(float))),
+        drift=dict(session=fs, n=int(len(cmp_rows)),
+                   corr=drift_corr(cmp_rows.rollout.astype(float), cmp_rows.hold_median_n.astype(float))),
         headline=decide_headline(success["fisher_p"], success["difference_pp"] or 0.0, primary_p, p),
         transient_peaks=_peaks(inc), representative=_representatives(inc, p, fs, policies),
         excluded=[dict(rollout=int(r.rollout), session=r.session, policy=r.policy, reason=r.excluded, source=r.source)
@@ -442,13 +458,15 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
     return _clean(report)
 
 # %% ../nbs/06_stats.ipynb #a3c25c4e
-_EXAMPLE_MEDIANS = (1.33, 2.59, 1.5, 2.62, 2.04, 2.28, 0.78, 1.58, 1.1, 2.15, 2.39, 1.97, 1.66, 2.6, 0.95, 2.23, 1.28, 2.38,
+_EXAMPLE_MEDIANS = (1.33, 2.59, 1.5, 2.62, 2.04, 2.28, 0.78, 1.58, 1.1, 2.15, 2.39, 1.97, 1.66, 2.6, 0.95, 2.23, 1.28,
+                    2.38,
                     0.62, 2.49, 2.21, 2.86, 0.84, 2.56, 1.07, 2.2, 0.99, 2.66, 1.03, 2.57, 2.575, 2.78, 1.24, 3.1, 1.17,
                     2.95, 1.2, 2.71, 1.84, 2.08, 1.44, 2.58, 0.71, 2.43, 0.89, 1.81, 1.38, 2.55, 1.13, 2.33)
 
 def paper_consistent_rows() -> pd.DataFrame:
     "A per-rollout set consistent with the GIFT paper's reported summary (a reconstruction, not its data)."
-    rows = [dict(rollout=k, session="S1", policy=("with_force", "without_force")[(k - 1) % 2], outcome="held", hold_median_n=m)
+    rows = [dict(rollout=k, session="S1", policy=("with_force", "without_force")[(k - 1) % 2], outcome="held",
+                 hold_median_n=m)
             for k, m in enumerate(_EXAMPLE_MEDIANS, start=1)]
     controls = {56: ("with_force", 1.31), 62: ("without_force", 2.47), 68: ("with_force", 1.18)}
     for k in range(51, 69):
@@ -471,7 +489,8 @@ def example_dir() -> Path:
     return Path(str(files("gift"))) / "data" / "example_evaluation"
 
 # %% ../nbs/06_stats.ipynb #09b52838
-def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None, count_unverified: bool = False) -> pd.DataFrame:
+def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None,
+              count_unverified: bool = False) -> pd.DataFrame:
     "Per-rollout rows from a folder of rollout logs or a summary CSV."
     path = Path(path)
     if path.is_dir(): return rows_from_logs(path, p, reporting, key, count_unverified)
@@ -542,7 +561,8 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
         )
     d = json.loads(q.read_text())
     return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []),
-                policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"], force_range_n=v["force_range_n"])
+                policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"],
+                                  force_range_n=v["force_range_n"])
                           for k, v in d["probes"].items()})
 
 def write_report(report: dict, path) -> Path:

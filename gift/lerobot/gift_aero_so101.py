@@ -130,7 +130,8 @@ def calibrate(self: GiftAeroSO101) -> None:
     # the prompts pause the commands: no watchdog meanwhile
     self.hand.disarm_watchdog()
     self.hand.reset_trip()
-    try: calibrate_force_at_terminal(self.hand, load_retarget(self.retarget_path), self.force_path, rate_hz=self.config.control_hz)
+    try: calibrate_force_at_terminal(self.hand, load_retarget(self.retarget_path), self.force_path,
+                                     rate_hz=self.config.control_hz)
     finally:
         if watched: self.hand.arm_watchdog()
     print("Force calibration saved to", self.force_path)

@@ -33,15 +33,18 @@ def _typed_newtons(ask, prompt, say=print) -> float:
         except ValueError: pass
         say(f"  expected a number of newtons >= 0, got {text!r}; type it again")
 
-def calibrate_glove_at_terminal(driver, ask=input, say=print, levels=TERMINAL_LEVELS_N, advance=None, user: str | None = None) -> GloveCalibration:
+def calibrate_glove_at_terminal(driver, ask=input, say=print, levels=TERMINAL_LEVELS_N, advance=None,
+                                user: str | None = None) -> GloveCalibration:
     "00's glove calibration (`run_calibration`) with a person at the keyboard."
     user = user if user is not None else ask("Who is wearing the glove? ").strip()
     prompts = dict(open="Hold your hand OPEN and flat, fingers straight; press ENTER and keep still for a second ",
                    fist="Make a FIST; press ENTER and keep still for a second ",
                    neutral="Rest the hand in the NEUTRAL pose (palm down, wrist straight): this is the IMU's zero; press ENTER ")
     def press(i, lv):
-        return _typed_newtons(ask, f"Press the {FINGERS[i]} fingertip on the scale at about {lv:g} N and hold it; type the scale's reading (N), ENTER, keep holding ", say)
-    return run_calibration(driver, lambda name: ask(prompts[name]), press, lambda i: ask(f"Lift the {FINGERS[i]} fingertip off the scale; press ENTER "),
+        return _typed_newtons(ask,
+                              f"Press the {FINGERS[i]} fingertip on the scale at about {lv:g} N and hold it; type the scale's reading (N), ENTER, keep holding ", say)
+    return run_calibration(driver, lambda name: ask(prompts[name]), press,
+                           lambda i: ask(f"Lift the {FINGERS[i]} fingertip off the scale; press ENTER "),
                            user, levels, advance)
 
 # %% ../../nbs/19c_lerobot_glove.ipynb #49ce0968

@@ -35,7 +35,8 @@ def summary(steps: list, contact_n: float = 0.3) -> dict:
                work_ms_p99=float(np.percentile(w * 1000, 99)), fingers={})
     for i, f in enumerate(FINGERS):
         m = (g[:, i] > contact_n) | (e[:, i] > contact_n)
-        out["fingers"][f] = dict(contact_steps=int(m.sum()), glove_peak_n=float(g[:, i].max()), estimate_peak_n=float(e[:, i].max()),
+        out["fingers"][f] = dict(contact_steps=int(m.sum()), glove_peak_n=float(g[:, i].max()),
+                                 estimate_peak_n=float(e[:, i].max()),
                                  mean_abs_diff_n=float(np.abs(g[m, i] - e[m, i]).mean()) if m.any() else None)
     return out
 
@@ -48,7 +49,8 @@ def format_step(s: TeleopStep) -> str:
     )
 
 # %% ../../nbs/19d_teleop.ipynb #aabfb285
-def teleoperate(robot, glove, seconds: float | None = None, rate_hz: float = 50.0, on_step=None, stop: threading.Event | None = None) -> list:
+def teleoperate(robot, glove, seconds: float | None = None, rate_hz: float = 50.0, on_step=None,
+                stop: threading.Event | None = None) -> list:
     "Glove -> retargeting -> hand, with the force estimate read back; returns the steps."
     steps, t0, k = [], time.monotonic(), 0
     try:
@@ -86,7 +88,8 @@ class TeleopPanel(Panel):
         self.est_bars = [W.FloatProgress(min=0.0, max=max_n, description="estimate", bar_style="info") for f in FINGERS]
         self.numbers = W.HTML()
         self.steps, self.error, self._thread, self._stop, self._shown = [], None, None, threading.Event(), -1.0
-        self.box = W.VBox([W.HBox([self.start_btn, self.stop_btn]), *[W.HBox([g, e]) for g, e in zip(self.glove_bars, self.est_bars)],
+        self.box = W.VBox([W.HBox([self.start_btn, self.stop_btn]),
+                           *[W.HBox([g, e]) for g, e in zip(self.glove_bars, self.est_bars)],
                            self.numbers, self.status])
 
     @property

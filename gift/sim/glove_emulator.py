@@ -38,8 +38,10 @@ class GraspCycle:
     def _cycle(self, k):
         if k not in self._cycles:
             r = self.rng
-            self._cycles[k] = dict(force=max(0.3, r.normal(self.hold, 0.3)), t_close=r.uniform(0.8, 1.4), yaw=r.normal(0, 8),
-                                   share=np.array([1.0, 1.0, r.uniform(0.2, 0.4), r.uniform(0.1, 0.25), r.uniform(0.0, 0.1)]))
+            self._cycles[k] = dict(force=max(0.3, r.normal(self.hold, 0.3)), t_close=r.uniform(0.8, 1.4),
+                                   yaw=r.normal(0, 8),
+                                   share=np.array([1.0, 1.0, r.uniform(0.2, 0.4), r.uniform(0.1, 0.25),
+                                                   r.uniform(0.0, 0.1)]))
         return self._cycles[k]
     def __call__(self, t):
         k, u = divmod(t, self.period)
@@ -140,7 +142,8 @@ class GloveEmulator(PtyEmulator):
     "A protocol-v1 glove behind a pty, driven by a hand model."
     device = "glove"
 
-    def __init__(self, hand=None, seed=0, rate_hz=500, glove_id="GIFT-EMU-0001", realtime=True, faults: GloveFaults | None = None,
+    def __init__(self, hand=None, seed=0, rate_hz=500, glove_id="GIFT-EMU-0001", realtime=True,
+                 faults: GloveFaults | None = None,
                  link_dir=None, clock_ppm=None, max_outbox=1 << 20, unit_seed=None):
         self.hand = hand if hand is not None else GraspCycle(seed)
         # which physical glove

@@ -45,7 +45,8 @@ class HandEmulator(PtyEmulator):
     "Aero Hand Open firmware v0.1.0 behind a pty, backed by `world.hand`."
     device = "hand"
 
-    def __init__(self, world: World | None = None, realtime: bool = True, link_dir=None, homing_s: float = 7.0, dt: float = 0.002):
+    def __init__(self, world: World | None = None, realtime: bool = True, link_dir=None, homing_s: float = 7.0,
+                 dt: float = 0.002):
         self.world = world or World()
         self.lock = getattr(self.world, "lock", None) or threading.RLock()
         self.world.lock = self.lock

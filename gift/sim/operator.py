@@ -29,7 +29,8 @@ __all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'WearerPanel', 'loc
            'tiny_policy_kit']
 
 # %% ../../nbs/18a_operator.ipynb #438cc586
-def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator", levels=LEVELS_N) -> GloveCalibration:
+def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator",
+                       levels=LEVELS_N) -> GloveCalibration:
     "Run the whole calibration procedure against an emulated glove: the posed hand and the virtual scale stand in for the person."
     hand.release()
     hand.wrist(0, 0, 0)
@@ -105,7 +106,8 @@ def human_scene_fn(demo, emu):
         return Scene(demo.c.copy(), height, shift, 1.0, max(0.0, -height), "intact", 1.0, t < emu.cue_until)
     return scene
 
-def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_path=None, target_n: float = 1.2, end_cue: bool = False,
+def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_path=None, target_n: float = 1.2,
+                     end_cue: bool = False,
                      camera_size=(96, 128), params=None, glove_seed: int = 0):
     "Record one emulated demonstration session into `folder`; returns the folder. `seed`: the session (person, cup, noise); `glove_seed`: the glove unit."
     p = params or WorldParams(seed=seed)
@@ -153,7 +155,8 @@ def operator_anchors(dataset_root, params=None) -> list:
     ]
 
 # %% ../../nbs/18a_operator.ipynb #11b60904
-def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None, period_s: float = 4.0,
+def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None,
+                             period_s: float = 4.0,
                              reporting: bool = True) -> tuple[Path, Path | None]:
     "Deployment and (unless `reporting=False`) reporting force calibrations of an emulated hand: (deployment path, reporting path or None)."
     out = Path(out_dir)
@@ -167,11 +170,13 @@ def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: F
             bl = fit_baseline(sweep)
             scale = fingertip_scale(w, contact_flex_u=0.5)
             rows = contact_log(hand, rt, scale, flex_steps=np.linspace(0.45, 0.8, 25), advance=emu.advance)
-            dep = save_force_calibration(out / "force_deployment.json", bl, fit_newtons(rows, bl, cap), cap, sweep, rows, fsr_range)
+            dep = save_force_calibration(out / "force_deployment.json", bl, fit_newtons(rows, bl, cap), cap, sweep,
+                                         rows, fsr_range)
             rep = None
             if reporting:
                 rows2 = contact_log(hand, rt, scale, flex_steps=np.linspace(0.42, 0.85, 44), advance=emu.advance)
-                rep = save_force_calibration(out / "force_reporting.json", bl, fit_newtons(rows2, bl, cap), cap, sweep, rows2, None, role="reporting")
+                rep = save_force_calibration(out / "force_reporting.json", bl, fit_newtons(rows2, bl, cap), cap, sweep,
+                                             rows2, None, role="reporting")
     finally: emu.close()
     return dep, rep
 
@@ -184,8 +189,10 @@ def emulated_kit(out_dir, seed: int = 0, capture_s: float = 12.0, period_s: floa
     if all(p.exists() for p in kit.values()): return kit                 # made before, for this folder
     glove = calibrate_glove_emulated(out / "glove.json", seed=seed)
     if not (out / "dataset").exists():                                 # 02's anchors come from the wearer's own grasps
-        build_dataset([capture_emulated(out / "session", seed=seed, seconds=capture_s, calibration_path=glove, camera_size=(48, 64), glove_seed=seed)], out / "dataset", progress=False)
-    rt = save_retarget(Retargeter(operator_anchors(out / "dataset")), out / "retarget.json", hold_source="emulated_kit: operator_anchors")
+        build_dataset([capture_emulated(out / "session", seed=seed, seconds=capture_s, calibration_path=glove,
+                                        camera_size=(48, 64), glove_seed=seed)], out / "dataset", progress=False)
+    rt = save_retarget(Retargeter(operator_anchors(out / "dataset")), out / "retarget.json",
+                       hold_source="emulated_kit: operator_anchors")
     dep, _ = calibrate_force_emulated(out, rt, seed=seed, period_s=period_s, reporting=False)
     return dict(glove=glove, retarget=rt, force=dep)
 
@@ -198,7 +205,8 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
     lab = Lab(seed=seed, realtime=True, glove_hand=GraspCycle(seed)).start()
     lab.world.new_trial()
     d = Path(kit["glove"]).parent
-    robot = GiftAeroSO101(GiftAeroSO101Config(id="emulated", calibration_dir=d, hand_port=lab.ports["hand"], arm_port=lab.ports["arm"],
+    robot = GiftAeroSO101(GiftAeroSO101Config(id="emulated", calibration_dir=d, hand_port=lab.ports["hand"],
+                                              arm_port=lab.ports["arm"],
                                               retarget_path=kit["retarget"], force_calibration_path=kit["force"], arm_pose="grasp",
                                               arm_speed_deg_s=60.0, control_hz=float(rate_hz)))
     glove = GiftGlove(
@@ -220,7 +228,8 @@ def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
     d = Path(out_dir)
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     size = {} if camera_size is None else dict(camera_size=camera_size)
-    build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, **size)], d / "ds", progress=False)
+    build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, **size)], d / "ds",
+                  progress=False)
     base = TrainConfig.small(
         dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10
     )

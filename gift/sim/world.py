@@ -310,7 +310,8 @@ class HumanDemonstrator:
         self.secure_s = self.secure_s + dt if (f[0] + f[1]) / 2 > p.human_secure_n else 0.0
         if self.lift_t is None and self.secure_s >= p.human_secure_s: self.lift_t = t
         tremor = 1 + p.human_tremor * math.sin(2 * math.pi * p.human_tremor_hz * t)
-        wrist = np.array([p.human_wrist_roll_deg * math.sin(p.human_wrist_roll_rad_s * t), p.human_wrist_pitch_deg, 0.0])
+        wrist = np.array([p.human_wrist_roll_deg * math.sin(p.human_wrist_roll_rad_s * t), p.human_wrist_pitch_deg,
+                          0.0])
         return HandState(self.c.copy(), f * tremor, wrist)
 
 # %% ../../nbs/13_world.ipynb #bea43c32

@@ -1,0 +1,119 @@
+"""Wrap code lines over 120 characters in the notebooks' code cells, each cell's AST proven unchanged.
+
+Only two rewrites, each kept only when the cell parses to the same AST as before: a trailing comment moved to its own
+line above the code, and a break after a comma inside brackets (the shallowest that leaves the head within the limit,
+aligned under the bracket; never inside an f-string, a comprehension or a `for` statement's targets). Strings and
+docstrings are never split: what it cannot wrap it leaves for a person. Cells with IPython magics are skipped.
+Run: .venv/bin/python scripts/wrap_long_lines.py nbs/*.ipynb && nbdev-export && nbdev-clean
+"""
+import ast, io, json, sys, tokenize
+LIMIT = 120
+
+def trailing_comment(line, toks):
+    "Move a trailing comment above the code (same indent), if the code alone fits."
+    com = [t for t in toks if t.type == tokenize.COMMENT]
+    code = [t for t in toks if t.type not in (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT)]
+    if not com or not code: return None
+    c = com[-1]
+    head = line[:c.start[1]].rstrip()
+    if len(head) > LIMIT or c.start[0] != code[-1].end[0]: return None
+    ind = line[:len(line) - len(line.lstrip())]
+    if len(ind + c.string) > LIMIT: return None
+    return [ind + c.string, head]
+
+def split_at_comma(line, toks):
+    "Break inside brackets after a comma: the shallowest that leaves the head within the limit, never in an f-string or a comprehension."
+    # pass 1: which brackets hold a `for` at their own depth (a comprehension)
+    stack, comp, fdepth = [], set(), 0
+    for k, t in enumerate(toks):
+        if t.type == tokenize.FSTRING_START: fdepth += 1
+        elif t.type == tokenize.FSTRING_END: fdepth -= 1
+        elif fdepth: continue
+        elif t.type == tokenize.OP and t.string in '([{': stack.append(k)
+        elif t.type == tokenize.OP and t.string in ')]}':
+            if stack: stack.pop()
+        elif t.type == tokenize.NAME and t.string == 'for' and stack: comp.add(stack[-1])
+    # a `for` statement's target list (before its `in`) is never broken
+    target_end = -1
+    if line.lstrip().startswith(('for ', 'async for ')):
+        depth = 0
+        for t in toks:
+            if t.type == tokenize.OP and t.string in '([{': depth += 1
+            elif t.type == tokenize.OP and t.string in ')]}': depth -= 1
+            elif t.type == tokenize.NAME and t.string == 'in' and depth == 0:
+                target_end = t.start[1]
+                break
+    # pass 2: the candidates
+    stack, fdepth, cands = [], 0, []
+    for k, t in enumerate(toks):
+        if t.type == tokenize.FSTRING_START: fdepth += 1
+        elif t.type == tokenize.FSTRING_END: fdepth -= 1
+        elif fdepth: continue
+        elif t.type == tokenize.OP and t.string in '([{': stack.append(k)
+        elif t.type == tokenize.OP and t.string in ')]}':
+            if stack: stack.pop()
+        elif t.type == tokenize.OP and t.string == ',' and stack and t.end[1] <= LIMIT - 1:
+            if any(b in comp for b in stack) or t.start[1] < target_end: continue
+            rest = line[t.end[1]:].strip()
+            if rest and not rest.startswith('#'):
+                cands.append((len(stack), -t.end[1], t.end[1], toks[stack[-1]].start[1] + 1))
+    if not cands: return None
+    _, _, cut, col = min(cands)
+    head, tail = line[:cut].rstrip(), line[cut:].strip()
+    ind = ' ' * col
+    if len(ind) > 70: return None
+    return [head, ind + tail]
+
+def line_tokens(code, lineno):
+    toks = list(tokenize.generate_tokens(io.StringIO(code).readline))
+    return [t for t in toks if t.start[0] == lineno and t.end[0] == lineno]
+
+def fix_cell(code):
+    try: before = ast.dump(ast.parse(code))
+    except SyntaxError: return code, 0
+    lines, n = code.split('\n'), 0
+    for _ in range(200):
+        long_ = [i for i, l in enumerate(lines) if len(l) > LIMIT]
+        changed = False
+        for i in long_:
+            cur = '\n'.join(lines)
+            try: toks = line_tokens(cur, i + 1)
+            except (tokenize.TokenError, IndentationError, SyntaxError): continue
+            # a line that is part of a multi-line token (a docstring) is left alone
+            if not toks: continue
+            new = trailing_comment(lines[i], toks) or split_at_comma(lines[i], toks)
+            if not new: continue
+            cand = lines[:i] + new + lines[i + 1:]
+            try: ok = ast.dump(ast.parse('\n'.join(cand))) == before
+            except SyntaxError: ok = False
+            if ok:
+                lines, changed, n = cand, True, n + 1
+                break
+        if not changed: break
+    return '\n'.join(lines), n
+
+def load(p): return json.load(open(p))
+def save(nb, p): open(p, "w").write(json.dumps(nb, indent=1, ensure_ascii=False) + "\n")
+def src(c): return "".join(c["source"])
+
+def set_src(c, s):
+    lines = s.split("\n")
+    c["source"] = [l + "\n" for l in lines[:-1]] + ([lines[-1]] if lines[-1] else [])
+
+if __name__ == '__main__':
+    total = 0
+    for p in sys.argv[1:]:
+        nb = load(p)
+        k = 0
+        for c in nb['cells']:
+            if c['cell_type'] != 'code': continue
+            s = src(c)
+            if any(l.lstrip().startswith(('%', '!')) for l in s.split('\n')): continue
+            new, n = fix_cell(s)
+            if n:
+                set_src(c, new)
+                k += n
+        if k: save(nb, p)
+        total += k
+        print(p, k)
+    print('edits', total)
