@@ -21,42 +21,35 @@ def trailing_comment(line, toks):
     if len(ind + c.string) > LIMIT: return None
     return [ind + c.string, head]
 
+def code_tokens(toks):
+    "(index, token, open brackets' indices) for each token outside f-strings, brackets excluded."
+    stack, fdepth = [], 0
+    for k, t in enumerate(toks):
+        if t.type == tokenize.FSTRING_START: fdepth += 1
+        elif t.type == tokenize.FSTRING_END: fdepth -= 1
+        elif fdepth: continue
+        elif t.type == tokenize.OP and t.string in '([{': stack.append(k)
+        elif t.type == tokenize.OP and t.string in ')]}':
+            if stack: stack.pop()
+        else: yield k, t, stack
+
+def for_target_end(line, toks) -> int:
+    "Where a `for` statement's target list ends (its `in`), -1 if the line is no `for` statement."
+    if not line.lstrip().startswith(('for ', 'async for ')): return -1
+    for k, t, stack in code_tokens(toks):
+        if t.type == tokenize.NAME and t.string == 'in' and not stack: return t.start[1]
+    return -1
+
 def split_at_comma(line, toks):
-    "Break inside brackets after a comma: the shallowest that leaves the head within the limit, never in an f-string or a comprehension."
-    # pass 1: which brackets hold a `for` at their own depth (a comprehension)
-    stack, comp, fdepth = [], set(), 0
-    for k, t in enumerate(toks):
-        if t.type == tokenize.FSTRING_START: fdepth += 1
-        elif t.type == tokenize.FSTRING_END: fdepth -= 1
-        elif fdepth: continue
-        elif t.type == tokenize.OP and t.string in '([{': stack.append(k)
-        elif t.type == tokenize.OP and t.string in ')]}':
-            if stack: stack.pop()
-        elif t.type == tokenize.NAME and t.string == 'for' and stack: comp.add(stack[-1])
-    # a `for` statement's target list (before its `in`) is never broken
-    target_end = -1
-    if line.lstrip().startswith(('for ', 'async for ')):
-        depth = 0
-        for t in toks:
-            if t.type == tokenize.OP and t.string in '([{': depth += 1
-            elif t.type == tokenize.OP and t.string in ')]}': depth -= 1
-            elif t.type == tokenize.NAME and t.string == 'in' and depth == 0:
-                target_end = t.start[1]
-                break
-    # pass 2: the candidates
-    stack, fdepth, cands = [], 0, []
-    for k, t in enumerate(toks):
-        if t.type == tokenize.FSTRING_START: fdepth += 1
-        elif t.type == tokenize.FSTRING_END: fdepth -= 1
-        elif fdepth: continue
-        elif t.type == tokenize.OP and t.string in '([{': stack.append(k)
-        elif t.type == tokenize.OP and t.string in ')]}':
-            if stack: stack.pop()
-        elif t.type == tokenize.OP and t.string == ',' and stack and t.end[1] <= LIMIT - 1:
-            if any(b in comp for b in stack) or t.start[1] < target_end: continue
-            rest = line[t.end[1]:].strip()
-            if rest and not rest.startswith('#'):
-                cands.append((len(stack), -t.end[1], t.end[1], toks[stack[-1]].start[1] + 1))
+    "Break inside brackets after a comma: the shallowest that leaves the head within the limit, never in an f-string, a comprehension or a for-target."
+    comp = {stack[-1] for k, t, stack in code_tokens(toks) if t.type == tokenize.NAME and t.string == 'for' and stack}
+    target_end, cands = for_target_end(line, toks), []
+    for k, t, stack in code_tokens(toks):
+        if not (t.type == tokenize.OP and t.string == ',' and stack and t.end[1] <= LIMIT - 1): continue
+        if any(b in comp for b in stack) or t.start[1] < target_end: continue
+        rest = line[t.end[1]:].strip()
+        if rest and not rest.startswith('#'):
+            cands.append((len(stack), -t.end[1], t.end[1], toks[stack[-1]].start[1] + 1))
     if not cands: return None
     _, _, cut, col = min(cands)
     head, tail = line[:cut].rstrip(), line[cut:].strip()
