@@ -116,7 +116,7 @@ class ArmDriver:
         "Open the bus, then write the calibration and the configuration (each step tried `attempts` times)."
         self._open(attempts)
         # a write whose acknowledgement was lost on a busy host took effect: the whole (idempotent) set is sent again
-        for k in range(attempts):
+        for _ in range(attempts):
             try:
                 self._configure()
                 return self
@@ -133,7 +133,7 @@ class ArmDriver:
 
     def _open(self, attempts: int):
         # a reply lost on a busy host is not a missing motor: try again
-        for k in range(attempts):
+        for _ in range(attempts):
             try:
                 self.bus.connect()
                 return

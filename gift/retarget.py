@@ -14,9 +14,9 @@ from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, OUTPUTS_OF_FINGER, THUMB_J
 from .panel import Panel, show_figure
 
 # %% auto #0
-__all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'RetargetError',
-           'validate_anchors', 'Retargeter', 'default_anchors', 'median_hold_command', 'contact_onset_flex',
-           'save_retarget', 'load_retarget', 'RetargetPanel']
+__all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'default_anchors', 'RetargetError',
+           'validate_anchors', 'Retargeter', 'median_hold_command', 'contact_onset_flex', 'save_retarget',
+           'load_retarget', 'RetargetPanel']
 
 # %% ../nbs/02_retarget_fit.ipynb #89a822ef
 def thumb_joints(abd_act, cmc_flex_act, tendon_act) -> tuple:
@@ -48,6 +48,13 @@ def pin_hold(anchors: list, hold_flex) -> list:
     if not any(a.name == "hold" for a in anchors):
         raise ValueError("there is no 'hold' anchor to pin: capture the task hold pose first")
     return [anchor(a.name, hold_flex, a.actuations) if a.name == "hold" else a for a in anchors]
+
+# %% ../nbs/02_retarget_fit.ipynb #2d7336af
+def default_anchors(hold_flex: float = 0.8) -> list:
+    "Open, two apertures and a hold pose, as joint poses through the SDK's forward model."
+    poses = [("open", 0.0, (5, 0, 0, 0)), ("aperture-1", 0.3, (55, 12, 18, 25)), ("aperture-2", 0.55, (80, 28, 40, 50)),
+             ("hold", hold_flex, (92, 40, 60, 72))]
+    return [anchor(n, x, actuations_from_joints(abd, cmc, mcp, [fj] * 4)) for n, x, (abd, cmc, mcp, fj) in poses]
 
 # %% ../nbs/02_retarget_fit.ipynb #99fd30c8
 class RetargetError(ValueError): "A retargeting fit that breaks a validation rule (the message says which)."
@@ -124,13 +131,6 @@ class Retargeter:
     def decode_array(self, flex) -> np.ndarray:
         "Vectorised decode for (N, 5) flex: (N, 7)."
         return np.array([self.decode(row) for row in np.asarray(flex, float)])
-
-# %% ../nbs/02_retarget_fit.ipynb #2d7336af
-def default_anchors(hold_flex: float = 0.8) -> list:
-    "Open, two apertures and a hold pose, as joint poses through the SDK's forward model."
-    poses = [("open", 0.0, (5, 0, 0, 0)), ("aperture-1", 0.3, (55, 12, 18, 25)), ("aperture-2", 0.55, (80, 28, 40, 50)),
-             ("hold", hold_flex, (92, 40, 60, 72))]
-    return [anchor(n, x, actuations_from_joints(abd, cmc, mcp, [fj] * 4)) for n, x, (abd, cmc, mcp, fj) in poses]
 
 # %% ../nbs/02_retarget_fit.ipynb #6bd5e0b9
 def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
