@@ -12,9 +12,10 @@ export UV_COMPILE_BYTECODE=1              # this machine sets PYTHONDONTWRITEBYT
 find_python() {
     for cand in python3.12 "$(pyenv prefix 3.12 2>/dev/null)/bin/python3.12" /usr/bin/python3.12 python3; do
         [ -n "$cand" ] || continue
-        # print the real interpreter, not a pyenv shim: uv would otherwise see a new Python and rebuild .venv
+        # print the real interpreter, not a pyenv shim (uv would otherwise see a new Python and rebuild .venv), and
+        # not another project's virtual environment that happens to be active (it has no pip to install uv with)
         if command -v "$cand" >/dev/null 2>&1 && "$cand" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 12))' 2>/dev/null; then
-            "$cand" -c 'import sys; print(sys.executable)'; return 0
+            "$cand" -c 'import sys; print(getattr(sys, "_base_executable", None) or sys.executable)'; return 0
         fi
     done
     echo "gift: no Python 3.12 found. Install it (pyenv install 3.12, apt install python3.12 or uv python install 3.12) and rerun." >&2
