@@ -111,7 +111,8 @@ class SessionWriter:
         if not len(s): return
         self._msg("glove", float(s.t_host[0]),
                   dict(seq=s.seq.tolist(), t_device=s.t_device.tolist(), t_rx=s.t_rx.tolist(), t_host=s.t_host.tolist(),
-                                                    adc=s.adc.tolist(), imu_deg=np.round(s.imu_deg, 4).tolist(), flags=s.flags.tolist()))
+                                                    adc=s.adc.tolist(), imu_deg=np.round(s.imu_deg, 4).tolist(),
+                       flags=s.flags.tolist()))
         self.counts["glove_samples"] += len(s)
 
     def frame(self, f):
@@ -155,7 +156,8 @@ class CaptureSession:
                    calibration_sha256=sha256_file(calibration_path) if calibration_path else None)
         self.meta = dict(glove_id=glove.identity["glove_id"] if glove.identity else None,
                          glove_firmware=(glove.identity or {}).get("firmware"),
-                         glove_rate_hz=(glove.identity or {}).get("rate_hz"), camera_fps=fps, operator=operator, task=task, cue_ms=cue_ms, **cal)
+                         glove_rate_hz=(glove.identity or {}).get("rate_hz"), camera_fps=fps, operator=operator,
+                         task=task, cue_ms=cue_ms, **cal)
         self.folder, self.writer = Path(folder), None
 
     def start(self):
@@ -256,7 +258,8 @@ def load_session(folder) -> Session:
         elif topic == "/events": ev.append(d)
     glove = dict(seq=np.array(g["seq"], np.int64), t_device=np.array(g["t_device"]), t_rx=np.array(g["t_rx"]),
                  t_host_online=np.array(g["t_host"]),
-                 adc=np.array(g["adc"], np.uint16).reshape(-1, 10), imu_deg=np.array(g["imu_deg"]).reshape(-1, 3), flags=np.array(g["flags"], np.uint16))
+                 adc=np.array(g["adc"], np.uint16).reshape(-1, 10), imu_deg=np.array(g["imu_deg"]).reshape(-1, 3),
+                 flags=np.array(g["flags"], np.uint16))
     glove["t_host"] = refit_host_times(glove["t_device"], glove["t_rx"])
     frames = {k: np.array(v) for k, v in fr.items()}
     return Session(folder, meta, glove, frames, ev, recovered=bool(meta.get("recovered")) or not complete)

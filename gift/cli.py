@@ -571,7 +571,8 @@ def _teleop_devices(args, stack):
     )
     robot = GiftAeroSO101(GiftAeroSO101Config(id="teleop", hand_port=args.hand, arm_port=args.arm,
                                               retarget_path=Path(args.retarget),
-                                              force_calibration_path=Path(args.force_calibration), arm_pose=args.arm_pose, control_hz=float(args.rate)))
+                                              force_calibration_path=Path(args.force_calibration),
+                                              arm_pose=args.arm_pose, control_hz=float(args.rate)))
     glove.connect(calibrate=False)
     stack.callback(glove.disconnect)
     robot.connect(calibrate=False)

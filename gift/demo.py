@@ -76,7 +76,8 @@ class DemoConfig:
     def train_config(self, dataset_root: str):
         from gift.policy import TrainConfig
         kw = dict(dataset_root=dataset_root, steps=self.steps, batch_size=self.batch_size, chunk_size=self.chunk_size,
-                  n_action_steps=self.n_action_steps, seed=1000 + self.seed, device=self.device, save_every=max(1, self.steps // 4))
+                  n_action_steps=self.n_action_steps, seed=1000 + self.seed, device=self.device,
+                  save_every=max(1, self.steps // 4))
         return TrainConfig(**kw) if self.size == "paper" else TrainConfig.small(**kw)
 
 # %% ../nbs/07_demo.ipynb #a5e2c131
@@ -368,7 +369,8 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
           f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
           "fraction of hold-phase steps whose force input sat at the training ceiling, and (emulated lab only) the hold medians of the "
           "grip pair's force input, estimate and true fingertip force:", "",
-          "| policy | at ceiling (thumb) | at ceiling (index) | input (N) | estimate (N) | true force (N) |", "|---|---|---|---|---|---|"]
+          "| policy | at ceiling (thumb) | at ceiling (index) | input (N) | estimate (N) | true force (N) |",
+          "|---|---|---|---|---|---|"]
     for k in (p.policy_a, p.policy_b):
         c, ch = r.get("ceiling", {}).get(k, {}), channel.get(k, {})
         pc = lambda x: "n/a" if x is None else f"{100 * x:.0f} %"
@@ -396,7 +398,8 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
               "> to end; its statistics mean nothing.", ""]
     stopped = (tallies or {}).get("stopped")
     if stopped: L += [f"> **The evaluation session stopped early** ({stopped}). The run's safety rule ends a session whose slot is "
-                      "interrupted three times in a row; the statistics below cover the rollouts completed before it.", ""]
+                      "interrupted three times in a row; the statistics below cover the rollouts completed before it.",
+                      ""]
     L += ["## What the run found", ""] + [f"- {x}" for x in findings(r)] + [""]
     L += ["## Settings", "",
           f"- kit {__version__}, Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs, device `{cfg.device}`",
@@ -418,9 +421,12 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
             ("LeRobot dataset", out / "dataset"),
             ("retargeting fit", out / "retarget.json"), ("deployment force calibration", out / "force_deployment.json"),
             ("reporting force calibration", out / "force_reporting.json"), ("policies (checkpoints)", out / "policies"),
-            ("frozen protocol", out / "evaluation" / "protocol.json"), ("force-reliance probe", out / "evaluation" / PROBE_FILE),
-            ("rollout logs and probes", out / "evaluation" / "logs"), ("true forces (simulation only)", out / "evaluation" / "truth"),
-            ("JSON report", out / "report.json"), ("figures and tables", out / "figures"), ("log of this run", out / "demo.log")]
+            ("frozen protocol", out / "evaluation" / "protocol.json"),
+            ("force-reliance probe", out / "evaluation" / PROBE_FILE),
+            ("rollout logs and probes", out / "evaluation" / "logs"),
+            ("true forces (simulation only)", out / "evaluation" / "truth"),
+            ("JSON report", out / "report.json"), ("figures and tables", out / "figures"),
+            ("log of this run", out / "demo.log")]
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]
     L += [f"Protocol `{p.name}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: {r['force_source']}.", ""]
     return atomic_write(out / "report.md", "\n".join(L))

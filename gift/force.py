@@ -76,7 +76,7 @@ class Baseline:
         return np.array(self.free_current_list(list(map(float, pos)), list(direction)))
 
     def free_current_list(self, pos: list, direction: list) -> list:
-        "The same on plain lists: the per-step path (a few microseconds, no numpy)."
+        "The same on plain lists, no numpy (the control loop's per-step path is `ResidualFilter.update`)."
         out, br = [], bisect.bisect_right
         for k, (model, lin, b, cl, op) in enumerate(zip(self.model, self.linear, self.bins, self.closing,
                                                         self.opening)):

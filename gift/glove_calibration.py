@@ -181,7 +181,8 @@ class GloveCalibration:
     def to_dict(self) -> dict:
         return dict(schema=SCHEMA, version=VERSION, glove_id=self.glove_id, user=self.user,
                     date=self.date or dt.date.today().isoformat(),
-                    divider=asdict(self.divider), fsr={k: asdict(v) for k, v in self.fsr.items()}, flex=asdict(self.flex), imu_zero_deg=list(self.imu_zero_deg))
+                    divider=asdict(self.divider), fsr={k: asdict(v) for k, v in self.fsr.items()},
+                    flex=asdict(self.flex), imu_zero_deg=list(self.imu_zero_deg))
 
     def save(self, path) -> Path:
         return atomic_write(path, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")

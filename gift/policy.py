@@ -172,10 +172,13 @@ def act_config(cfg: TrainConfig, meta):
     inp = {k: f for k, f in feats.items() if k not in out}
     return ACTConfig(input_features=inp, output_features=out, device=cfg.device, push_to_hub=False,
                      pretrained_backbone_weights=None,
-                     chunk_size=cfg.chunk_size, n_action_steps=cfg.n_action_steps, dim_model=cfg.dim_model, n_heads=cfg.n_heads,
-                     dim_feedforward=cfg.dim_feedforward, n_encoder_layers=cfg.n_encoder_layers, n_decoder_layers=cfg.n_decoder_layers,
+                     chunk_size=cfg.chunk_size, n_action_steps=cfg.n_action_steps, dim_model=cfg.dim_model,
+                     n_heads=cfg.n_heads,
+                     dim_feedforward=cfg.dim_feedforward, n_encoder_layers=cfg.n_encoder_layers,
+                     n_decoder_layers=cfg.n_decoder_layers,
                      n_vae_encoder_layers=cfg.n_vae_encoder_layers, latent_dim=cfg.latent_dim, kl_weight=cfg.kl_weight,
-                     optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone, optimizer_weight_decay=cfg.weight_decay)
+                     optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone,
+                     optimizer_weight_decay=cfg.weight_decay)
 
 # %% ../nbs/04_train_act.ipynb #e8db8f8e
 # per dataset: decoded frames, and LeRobot's items before augmentation, shared by the variants trained in one process
@@ -324,7 +327,8 @@ def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: Trai
     atomic_write(pm / "gift_train.json",
                  json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg),
                                  dataset=dataset_identity(cfg.dataset_root),
-                                                         code=code_version(), masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
+                                                         code=code_version(),
+                                 masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
                                                          constant_dims=list(tset.constant),
                                                          step=step), indent=1) + "\n")
     tensors, plain = _optimizer_state(opt)
@@ -715,9 +719,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
                             curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
     return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"],
-                dataset=fr["dataset"],
-                frames=n, force_range_n=[0.0,
-                                         fr["force_hi_n"]], step=step, reliance=head, verdict=probe_verdict(head), probes=probes)
+                dataset=fr["dataset"], frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, reliance=head,
+                verdict=probe_verdict(head), probes=probes)
 
 def probe_verdict(ci) -> str:
     "What the grip-pair reliance (mean, lo, hi) says, in words."

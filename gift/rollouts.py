@@ -546,7 +546,8 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash,
                          fps=self.rig.rate_hz, key=self.key,
                          slot=slot.slot, role=slot.role, checkpoint=ck, checkpoint_sha256=self.p.artefacts.get(ck),
-                         n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw), operator=self.operator,
+                         n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw),
+                         operator=self.operator,
                          lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
                          force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n)
     video = RolloutVideo(self.folder / "video" / f"rollout-{self.next_rollout:04d}", self.rig.rate_hz)

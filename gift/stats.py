@@ -129,7 +129,8 @@ def summarise_log(log: RolloutLog, p: Protocol, ceiling: dict | None = None, cou
     return dict(rollout=log.rollout, session=log.session, policy=log.policy, outcome=log.outcome,
                 hold_median_n=hold_median(log, p), peak_n=peak, peak_censored=censored, status=log.status,
                 excluded=exclusion_reason(log, p, count_unverified), source=str(log.path),
-                protocol_sha256=log.header.get("protocol_sha256"), slot=log.header.get("slot"), verified=log.unverified is None, **(ceiling if ceiling is not None else ceiling_fractions(log, p)))
+                protocol_sha256=log.header.get("protocol_sha256"), slot=log.header.get("slot"),
+                verified=log.unverified is None, **(ceiling if ceiling is not None else ceiling_fractions(log, p)))
 
 # %% ../nbs/06_stats.ipynb #f47f7084
 def reporting_forces(log: RolloutLog, calibration_path) -> np.ndarray:
@@ -239,7 +240,8 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
         named = (p.policy_a, p.policy_b, p.vision_only) if p is not None else None
         if named and r["policy"] not in named:
             raise FileProblem(path, f"line {i}: policy {r['policy']!r} is not one of the protocol's {list(named)}",
-                              "name each rollout's policy as the protocol does, or analyse it under its own protocol", "policy")
+                              "name each rollout's policy as the protocol does, or analyse it under its own protocol",
+                              "policy")
         med = _num(
             r["hold_median_n"],
             path,
@@ -252,10 +254,12 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
         validate(SummaryRowFile,
                  dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med,
                       peak_n=peak),
-                 f"{path}, line {i}", "one rollout per line: its run-order number (1, 2, ...), session, policy, outcome, hold median in N")
+                 f"{path}, line {i}",
+                 "one rollout per line: its run-order number (1, 2, ...), session, policy, outcome, hold median in N")
         rows.append(dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med,
                          peak_n=peak,
-                         peak_censored=cens, status="completed", excluded=_csv_excluded(r.get("excluded"), path, i), source=f"{path}:{i}", protocol_sha256=None))
+                         peak_censored=cens, status="completed", excluded=_csv_excluded(r.get("excluded"), path, i),
+                         source=f"{path}:{i}", protocol_sha256=None))
     out = pd.DataFrame(rows)
     dup = out.rollout[out.rollout.duplicated()].tolist()
     if dup: raise FileProblem(path, f"rollout number(s) {dup} appear more than once",

@@ -2,7 +2,8 @@
 
 Only two rewrites, each kept only when the cell parses to the same AST as before: a trailing comment moved to its own
 line above the code, and a break after a comma inside brackets (the shallowest that leaves the head within the limit,
-aligned under the bracket; never inside an f-string, a comprehension or a `for` statement's targets). Strings and
+aligned under the bracket, brackets opened on earlier lines included; never inside an f-string, a comprehension or a
+`for` statement's targets). A line is rewrapped only where every piece of it then fits. Strings and
 docstrings are never split: what it cannot wrap it leaves for a person. Cells with IPython magics are skipped.
 Run: .venv/bin/python scripts/wrap_long_lines.py nbs/*.ipynb && nbdev-export && nbdev-clean
 """
@@ -11,6 +12,7 @@ LIMIT = 120
 
 def trailing_comment(line, toks):
     "Move a trailing comment above the code (same indent), if the code alone fits."
+    toks = [t for t in toks if t.start[0] == toks[-1].end[0]]
     com = [t for t in toks if t.type == tokenize.COMMENT]
     code = [t for t in toks if t.type not in (tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT)]
     if not com or not code: return None
@@ -36,6 +38,7 @@ def code_tokens(toks):
 def for_target_end(line, toks) -> int:
     "Where a `for` statement's target list ends (its `in`), -1 if the line is no `for` statement."
     if not line.lstrip().startswith(('for ', 'async for ')): return -1
+    toks = [t for t in toks if t.start[0] == toks[-1].end[0]]
     for k, t, stack in code_tokens(toks):
         if t.type == tokenize.NAME and t.string == 'in' and not stack: return t.start[1]
     return -1
@@ -44,7 +47,9 @@ def split_at_comma(line, toks):
     "Break inside brackets after a comma: the shallowest that leaves the head within the limit, never in an f-string, a comprehension or a for-target."
     comp = {stack[-1] for k, t, stack in code_tokens(toks) if t.type == tokenize.NAME and t.string == 'for' and stack}
     target_end, cands = for_target_end(line, toks), []
+    lineno = toks[-1].end[0]
     for k, t, stack in code_tokens(toks):
+        if t.start[0] != lineno: continue
         if not (t.type == tokenize.OP and t.string == ',' and stack and t.end[1] <= LIMIT - 1): continue
         if any(b in comp for b in stack) or t.start[1] < target_end: continue
         rest = line[t.end[1]:].strip()
@@ -58,31 +63,35 @@ def split_at_comma(line, toks):
     return [head, ind + tail]
 
 def line_tokens(code, lineno):
+    "The cell's tokens up to the end of line `lineno` (brackets opened on earlier lines stay open)."
     toks = list(tokenize.generate_tokens(io.StringIO(code).readline))
-    return [t for t in toks if t.start[0] == lineno and t.end[0] == lineno]
+    if not any(t.start[0] == lineno and t.end[0] == lineno for t in toks): return []
+    return [t for t in toks if t.end[0] <= lineno]
+
+def wrap_line(lines, i):
+    "Lines i.. rewrapped until every piece of line i fits, or None where some piece cannot be made to fit."
+    end = i + 1
+    while True:
+        k = next((j for j in range(i, end) if len(lines[j]) > LIMIT), None)
+        if k is None: return lines
+        try: toks = line_tokens('\n'.join(lines), k + 1)
+        except (tokenize.TokenError, IndentationError, SyntaxError): return None
+        # a line inside a multi-line token (a docstring) is left alone
+        new = (trailing_comment(lines[k], toks) or split_at_comma(lines[k], toks)) if toks else None
+        if not new: return None
+        lines, end = lines[:k] + new + lines[k + 1:], end + len(new) - 1
 
 def fix_cell(code):
+    "The cell with each long line wrapped where all its pieces fit and the AST stays the same; and how many."
     try: before = ast.dump(ast.parse(code))
     except SyntaxError: return code, 0
-    lines, n = code.split('\n'), 0
-    for _ in range(200):
-        long_ = [i for i, l in enumerate(lines) if len(l) > LIMIT]
-        changed = False
-        for i in long_:
-            cur = '\n'.join(lines)
-            try: toks = line_tokens(cur, i + 1)
-            except (tokenize.TokenError, IndentationError, SyntaxError): continue
-            # a line that is part of a multi-line token (a docstring) is left alone
-            if not toks: continue
-            new = trailing_comment(lines[i], toks) or split_at_comma(lines[i], toks)
-            if not new: continue
-            cand = lines[:i] + new + lines[i + 1:]
+    lines, n, i = code.split('\n'), 0, 0
+    while i < len(lines):
+        if len(lines[i]) > LIMIT and (cand := wrap_line(lines, i)) is not None:
             try: ok = ast.dump(ast.parse('\n'.join(cand))) == before
             except SyntaxError: ok = False
-            if ok:
-                lines, changed, n = cand, True, n + 1
-                break
-        if not changed: break
+            if ok: lines, n = cand, n + 1
+        i += 1
     return '\n'.join(lines), n
 
 def load(p): return json.load(open(p))

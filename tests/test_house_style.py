@@ -8,7 +8,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "nbs").glob("*.ipynb"))
 MODULES = [p for p in NOTEBOOKS if p.name != "index.ipynb"]
-LONG_LINES_AT_MOST = 212  # 616 when #18 was filed
+LONG_LINES_AT_MOST = 188  # 616 when #18 was filed
 UNTESTED_EXPORTS_AT_MOST = 60  # of 319 exported cells (152 at the start of this wave)
 
 

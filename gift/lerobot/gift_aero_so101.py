@@ -73,7 +73,8 @@ class TypedScale:
             self.say(f"  expected five numbers >= 0 (or nothing), got {' '.join(text)!r}; type them again")
 
 def calibrate_force_at_terminal(hand, retargeter, path, ask=input, say=print, start: float = 0.3, step: float = 0.015,
-                                after_contact: int = 12, period_s: float = 6.0, rate_hz: float = 30.0, advance=None) -> Path:
+                                after_contact: int = 12, period_s: float = 6.0, rate_hz: float = 30.0,
+                                advance=None) -> Path:
     "03's force calibration with a person at the keyboard: free-space sweep, contact log with typed scale readings, fit, save."
     from gift.force import contact_log, fit_baseline, fit_newtons, free_space_sweep, save_force_calibration
     cap = hand.limits.cap_ma

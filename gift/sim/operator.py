@@ -207,7 +207,8 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
     d = Path(kit["glove"]).parent
     robot = GiftAeroSO101(GiftAeroSO101Config(id="emulated", calibration_dir=d, hand_port=lab.ports["hand"],
                                               arm_port=lab.ports["arm"],
-                                              retarget_path=kit["retarget"], force_calibration_path=kit["force"], arm_pose="grasp",
+                                              retarget_path=kit["retarget"], force_calibration_path=kit["force"],
+                                              arm_pose="grasp",
                                               arm_speed_deg_s=60.0, control_hz=float(rate_hz)))
     glove = GiftGlove(
         GiftGloveConfig(
