@@ -1018,6 +1018,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                             'gift.stats._arm': ('stats.html#_arm', 'gift/stats.py'),
                             'gift.stats._ceiling_summary': ('stats.html#_ceiling_summary', 'gift/stats.py'),
                             'gift.stats._clean': ('stats.html#_clean', 'gift/stats.py'),
+                            'gift.stats._complete_rows': ('stats.html#_complete_rows', 'gift/stats.py'),
                             'gift.stats._csv_excluded': ('stats.html#_csv_excluded', 'gift/stats.py'),
                             'gift.stats._force_and_success': ('stats.html#_force_and_success', 'gift/stats.py'),
                             'gift.stats._force_session': ('stats.html#_force_session', 'gift/stats.py'),

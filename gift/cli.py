@@ -9,9 +9,9 @@ from pathlib import Path
 from . import __version__
 
 # %% auto #0
-__all__ = ['summary_text', 'cmd_stats', 'cmd_capture_recover', 'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run',
+__all__ = ['main', 'summary_text', 'cmd_stats', 'cmd_capture_recover', 'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run',
            'cmd_train_compare', 'cmd_train_probe', 'cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status',
-           'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop', 'main']
+           'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop']
 
 # %% ../nbs/09_cli.ipynb #9822bf34
 class _Parser(argparse.ArgumentParser):
@@ -55,18 +55,18 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="analyse the bundled example evaluation (a reconstruction consistent with the paper)",
     )
-    st.set_defaults(func=cmd_stats)
+    st.set_defaults(func="cmd_stats")
     cp = sub.add_parser(
         "capture", help="capture sessions (01_capture): qa, recover", description="Work with recorded capture sessions."
     )
     csub = cp.add_subparsers(dest="capture_command", metavar="ACTION", required=True)
     rc = csub.add_parser("recover", help="repair an interrupted session in place")
     rc.add_argument("session")
-    rc.set_defaults(func=cmd_capture_recover)
+    rc.set_defaults(func="cmd_capture_recover")
     qa = csub.add_parser("qa", help="the QA table of one or more sessions")
     qa.add_argument("sessions", nargs="+")
     qa.add_argument("--calibration", help="glove calibration (default: the one each session names)")
-    qa.set_defaults(func=cmd_capture_qa)
+    qa.set_defaults(func="cmd_capture_qa")
     dp = sub.add_parser(
         "dataset",
         help="LeRobot datasets (01a_dataset): build",
@@ -79,7 +79,7 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--repo-id", default="local/gift_cup")
     b.add_argument("--calibration")
     b.add_argument("--include-flagged", action="store_true")
-    b.set_defaults(func=cmd_dataset_build)
+    b.set_defaults(func="cmd_dataset_build")
     tp = sub.add_parser(
         "train", help="ACT policies (04_train_act): run, compare", description="Train and compare the policy variants."
     )
@@ -93,11 +93,11 @@ def _parser() -> argparse.ArgumentParser:
     tr.add_argument("--steps", type=_at_least(1))
     tr.add_argument("--device", default="cpu")
     tr.add_argument("--resume", action="store_true")
-    tr.set_defaults(func=cmd_train_run)
+    tr.set_defaults(func="cmd_train_run")
     tc = tsub.add_parser("compare", help="are two checkpoints the same except the variant?")
     tc.add_argument("a")
     tc.add_argument("b")
-    tc.set_defaults(func=cmd_train_compare)
+    tc.set_defaults(func="cmd_train_compare")
     tpr = tsub.add_parser("probe", help="does a policy use its force input? (the force-reliance probe)")
     tpr.add_argument("checkpoint")
     tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
@@ -105,7 +105,7 @@ def _parser() -> argparse.ArgumentParser:
     tpr.add_argument("--step", type=_at_least(0), default=0,
                      help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 the last one served")
     tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
-    tpr.set_defaults(func=cmd_train_probe)
+    tpr.set_defaults(func="cmd_train_probe")
     ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
                         description="Freeze a protocol over its artefacts, run its rollouts in the pre-registered order, see where a session stands.")
     rsub = ro.add_subparsers(dest="rollout_command", metavar="ACTION", required=True)
@@ -130,7 +130,7 @@ def _parser() -> argparse.ArgumentParser:
         help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)",
     )
     rg.add_argument("--no-probe", action="store_true", help="register without the force-reliance pre-flight check")
-    rg.set_defaults(func=cmd_rollout_register)
+    rg.set_defaults(func="cmd_rollout_register")
     rr = rsub.add_parser("run", help="run the next rollouts of a session (Ctrl-C is the e-stop)")
     rr.add_argument("--protocol", required=True)
     rr.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
@@ -153,11 +153,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     rr.add_argument("--operator", default="")
     rr.add_argument("--device", default="cpu")
-    rr.set_defaults(func=cmd_rollout_run)
+    rr.set_defaults(func="cmd_rollout_run")
     rs = rsub.add_parser("status", help="where a session stands: tallies, exclusions, what comes next")
     rs.add_argument("--protocol", required=True)
     rs.add_argument("--logs", required=True)
-    rs.set_defaults(func=cmd_rollout_status)
+    rs.set_defaults(func="cmd_rollout_status")
     dm = sub.add_parser("demo", help="the whole pipeline end to end on the emulated lab (07_demo)",
                         description="Calibrate, capture, build the dataset, fit the adapters, train the three policies, run the pre-registered "
                                     "evaluation and analyse it, all on the emulated lab through the real drivers. Rerun with the same --out to continue.")
@@ -176,14 +176,14 @@ def _parser() -> argparse.ArgumentParser:
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
     dm.add_argument("--seed", type=_at_least(0), default=0)
     dm.add_argument("--device", default="cpu", help="cpu or cuda")
-    dm.set_defaults(func=cmd_demo)
+    dm.set_defaults(func="cmd_demo")
     bp = sub.add_parser("bench",
                         help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
                         description="Run benchmarks/*.py one after another and print one table; --quick is the smoke size (CI).")
     bp.add_argument("--quick", action="store_true")
     bp.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
     bp.add_argument("--only", nargs="+", metavar="NAME", help="just these benchmarks (e.g. bench_adapters)")
-    bp.set_defaults(func=cmd_bench)
+    bp.set_defaults(func="cmd_bench")
     em = sub.add_parser("emulate", help="start emulated devices behind serial ports (wall clock) until interrupted",
                         description="Start an emulated device; prints one `name=port` line per serial device first, then runs until Ctrl-C.")
     em.add_argument(
@@ -197,7 +197,7 @@ def _parser() -> argparse.ArgumentParser:
     em.add_argument(
         "--camera-port", type=int, default=0, help="lab: TCP port of the head camera's stream (default: any free one)"
     )
-    em.set_defaults(func=cmd_emulate)
+    em.set_defaults(func="cmd_emulate")
     tl = sub.add_parser("teleop",
                         help="live teleoperation: the glove drives the hand through the retargeting, force estimate beside the glove's",
                         description="The glove drives the (emulated or real) hand through the retargeting decoder at the glove's rate, and prints "
@@ -225,8 +225,34 @@ def _parser() -> argparse.ArgumentParser:
     tl.add_argument(
         "--print-every", type=_positive_seconds, default=0.5, help="seconds between printed lines (default 0.5)"
     )
-    tl.set_defaults(func=cmd_teleop)
+    tl.set_defaults(func="cmd_teleop")
     return ap
+
+# %% ../nbs/09_cli.ipynb #31092f8a
+_DEVICE_ERRORS = ("HandError", "ArmError", "CameraError", "SessionError", "GloveError")
+
+def main(argv=None) -> int:
+    "The console script: parse `argv` and run its subcommand; a bad input is one line on stderr and exit status 2."
+    from gift.files import FileProblem
+    ap = _parser()
+    args = ap.parse_args(argv)
+    if not getattr(args, "func", None):
+        ap.print_help()
+        return 0
+    try: return globals()[args.func](args)
+    except (FileProblem, ValueError) as e:
+        print(f"gift {args.command}: error: {e}", file=sys.stderr)
+        return 2
+    # an unwritable or unreadable path: the one the user gave
+    except OSError as e:
+        what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if e.filename and e.strerror else str(e)
+        print(f"gift {args.command}: error: {what}", file=sys.stderr)
+        return 2
+    # a device or session that cannot go on: its message has the fix
+    except RuntimeError as e:
+        if type(e).__name__ not in _DEVICE_ERRORS: raise
+        print(f"gift {args.command}: error: {e}", file=sys.stderr)
+        return 2
 
 # %% ../nbs/09_cli.ipynb #80ee9f9a
 def _fmt(x, spec=".3g"): return "n/a" if x is None else format(x, spec)
@@ -612,31 +638,6 @@ def cmd_teleop(args) -> int:
         )
         print(f"  {f:6s} glove peak {v['glove_peak_n']:.2f} N, estimate peak {v['estimate_peak_n']:.2f} N, {d}")
     return 0
-
-# %% ../nbs/09_cli.ipynb #31092f8a
-_DEVICE_ERRORS = ("HandError", "ArmError", "CameraError", "SessionError", "GloveError")
-
-def main(argv=None) -> int:
-    from gift.files import FileProblem
-    ap = _parser()
-    args = ap.parse_args(argv)
-    if not getattr(args, "func", None):
-        ap.print_help()
-        return 0
-    try: return args.func(args)
-    except (FileProblem, ValueError) as e:
-        print(f"gift {args.command}: error: {e}", file=sys.stderr)
-        return 2
-    # an unwritable or unreadable path: the one the user gave
-    except OSError as e:
-        what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if e.filename and e.strerror else str(e)
-        print(f"gift {args.command}: error: {what}", file=sys.stderr)
-        return 2
-    # a device or session that cannot go on: its message has the fix
-    except RuntimeError as e:
-        if type(e).__name__ not in _DEVICE_ERRORS: raise
-        print(f"gift {args.command}: error: {e}", file=sys.stderr)
-        return 2
 
 # %% ../nbs/09_cli.ipynb #e3314931
 if __name__ == "__main__": sys.exit(main())

@@ -208,7 +208,7 @@ class ResidualFilter:
 
 # %% ../nbs/03_free_space_baseline.ipynb #a4e1c6b4
 def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8, rate_hz: float = 30.0, advance=None):
-    "Per closure step: the five tendons' mean residual over the settled part of the step, and the scale's five readings."
+    "Per closure step: the hand's mean positions and currents over the settled half of the step, and the scale's five readings."
     import time
     flex_steps = np.linspace(0.4, 1.0, 41) if flex_steps is None else flex_steps
     rows = []
@@ -227,6 +227,7 @@ def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8,
         rows.append(dict(flex=float(x), pos=pos, current=cur, scale_n=np.asarray(scale.readings(), float)))
     return rows
 
+# %% ../nbs/03_free_space_baseline.ipynb #d773aa8b
 # a current within 3 % of its torque cap is censored: the servo is stalled at the cap, not measuring
 CAP_MARGIN = 0.97
 

@@ -18,8 +18,8 @@ from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_
 # %% auto #0
 __all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROCESSOR_STEPS', 'PROBE_FINGERS', 'TrainConfig',
            'fsr_baselines', 'grip_frames', 'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats',
-           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'save_checkpoint', 'TrainRun',
-           'random_state', 'set_random_state', 'same_random_state', 'open_run', 'next_batches', 'train_together',
+           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
+           'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
            'train', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
            'loss_figure', 'heldout_actions', 'heldout_figure', 'probe_frames', 'force_probe', 'probe_verdict',
            'probe_line', 'probe_figure', 'StopTraining', 'TrainPanel']
@@ -83,8 +83,9 @@ def fsr_baselines(state: np.ndarray, episode: np.ndarray, open_below: float = 0.
     out = {}
     for e in np.unique(episode):
         s = state[episode == e]
+        force = s[:, FORCE_DIMS]
         out[int(e)] = np.array(
-            [np.median(s[s[:, f] < open_below, 5 + f]) if (s[:, f] < open_below).any() else 0.0 for f in range(5)]
+            [np.median(force[s[:, f] < open_below, f]) if (s[:, f] < open_below).any() else 0.0 for f in range(5)]
         )
     return out
 
@@ -117,8 +118,7 @@ def preprocessing_figure(state: np.ndarray, baseline=None, path=None):
     fig = Figure(figsize=(7, 3), layout="constrained")
     axs = fig.subplots(1, 2, sharey=True)
     for ax, s, title in ((axs[0], state, "recorded"), (axs[1], after, "preprocessed")):
-        ax.plot(s[:, 5], label="thumb")
-        ax.plot(s[:, 6], label="index")
+        for g in GRIP_FINGERS: ax.plot(s[:, FORCE_DIMS.start + g], label=FINGERS[g])
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("frame")
     axs[0].set_ylabel("force (N)")
@@ -313,39 +313,6 @@ def _load_optimizer_state(opt, tensors, plain):
         sd["state"].setdefault(int(pid), {})[k] = v
     opt.load_state_dict(sd)
 
-# %% ../nbs/04_train_act.ipynb #ef1b0fd9
-def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: TrainConfig, tset: TrainingSet,
-                    losses: list) -> Path:
-    from safetensors.torch import save_file
-    d = Path(out) / "checkpoints" / f"{step:06d}"
-    tmp = d.with_name(d.name + ".tmp")
-    pm = tmp / "pretrained_model"
-    pm.mkdir(parents=True, exist_ok=True)
-    policy.save_pretrained(pm)
-    pre.save_pretrained(pm)
-    post.save_pretrained(pm)
-    atomic_write(pm / "gift_train.json",
-                 json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg),
-                                 dataset=dataset_identity(cfg.dataset_root),
-                                                         code=code_version(),
-                                 masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
-                                                         constant_dims=list(tset.constant),
-                                                         step=step), indent=1) + "\n")
-    tensors, plain = _optimizer_state(opt)
-    import torch
-    tensors["_generator"] = gen.get_state()
-    tensors["_torch_rng"] = torch.get_rng_state()
-    save_file(tensors, str(tmp / "training_state.safetensors"))
-    atomic_write(tmp / "training_state.json", json.dumps(dict(step=step, optimizer=plain, losses=losses)) + "\n")
-    if d.exists():
-        import shutil
-        shutil.rmtree(d)
-    tmp.rename(d)
-    last = Path(out) / "checkpoints" / "last"
-    if last.is_symlink() or last.exists(): last.unlink()
-    last.symlink_to(d.name)
-    return d
-
 # %% ../nbs/04_train_act.ipynb #1406eb9d
 @dataclass
 class TrainRun:
@@ -447,6 +414,39 @@ def save_if_due(self: TrainRun, acc):
     set_random_state(self.rng)
     self.checkpoint = save_checkpoint(self.out, self.step, acc.unwrap_model(self.policy), self.pre, self.post, self.opt,
                                       self.gen, self.cfg, self.tset, self.losses)
+
+# %% ../nbs/04_train_act.ipynb #ef1b0fd9
+def save_checkpoint(out: Path, step: int, policy, pre, post, opt, gen, cfg: TrainConfig, tset: TrainingSet,
+                    losses: list) -> Path:
+    from safetensors.torch import save_file
+    d = Path(out) / "checkpoints" / f"{step:06d}"
+    tmp = d.with_name(d.name + ".tmp")
+    pm = tmp / "pretrained_model"
+    pm.mkdir(parents=True, exist_ok=True)
+    policy.save_pretrained(pm)
+    pre.save_pretrained(pm)
+    post.save_pretrained(pm)
+    atomic_write(pm / "gift_train.json",
+                 json.dumps(dict(schema="gift.train", version=1, config=asdict(cfg),
+                                 dataset=dataset_identity(cfg.dataset_root),
+                                                         code=code_version(),
+                                 masked_dims=list(MASKED_DIMS[cfg.variant]), imu_hold_deg=tset.imu_hold,
+                                                         constant_dims=list(tset.constant),
+                                                         step=step), indent=1) + "\n")
+    tensors, plain = _optimizer_state(opt)
+    import torch
+    tensors["_generator"] = gen.get_state()
+    tensors["_torch_rng"] = torch.get_rng_state()
+    save_file(tensors, str(tmp / "training_state.safetensors"))
+    atomic_write(tmp / "training_state.json", json.dumps(dict(step=step, optimizer=plain, losses=losses)) + "\n")
+    if d.exists():
+        import shutil
+        shutil.rmtree(d)
+    tmp.rename(d)
+    last = Path(out) / "checkpoints" / "last"
+    if last.is_symlink() or last.exists(): last.unlink()
+    last.symlink_to(d.name)
+    return d
 
 # %% ../nbs/04_train_act.ipynb #ecb1eba6
 def _shares_batches(a: TrainRun, b: TrainRun) -> bool:

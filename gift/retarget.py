@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .schemas import RetargetFile, validate
-from .spec import ACT_HI, ACT_LO, ACTUATORS, FINGERS, OUTPUTS_OF_FINGER, THUMB_JOINT_HI
+from .spec import (ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, GRIP_FINGERS, OUTPUTS_OF_FINGER,
+                       THUMB_JOINT_HI)
 from .panel import Panel, show_figure
 
 # %% auto #0
@@ -137,7 +138,8 @@ def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
     "Per finger, the median action over the dataset's hold-phase frames (grip-pair force above the threshold)."
     c = dataset_columns(dataset_root, ["observation.state", "action"])
     st, ac = c["observation.state"], c["action"]
-    hold = (st[:, 5] + st[:, 6]) / 2 > contact_threshold_n
+    grip = st[:, FORCE_DIMS][:, list(GRIP_FINGERS)]
+    hold = grip.sum(1) / len(GRIP_FINGERS) > contact_threshold_n
     if not hold.any():
         raise ValueError(
             f"{dataset_root}: no frame has a grip above {contact_threshold_n} N: the demonstrations never held the cup"
@@ -148,22 +150,23 @@ def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
     "Per finger, the median flex at which the demonstrations' fingertips first touch (None: never): where the force leaves zero, extrapolated back from the first frame above the threshold."
     c = dataset_columns(dataset_root, ["observation.state", "episode_index"])
     st, ep = c["observation.state"], c["episode_index"]
+    force = st[:, FORCE_DIMS]
     out = []
     for f in range(5):
         at = []
         for e in np.unique(ep):
-            s_ = st[ep == e]
-            k = np.flatnonzero(s_[:, 5 + f] > contact_threshold_n)
+            s_, f_ = st[ep == e], force[ep == e, f]
+            k = np.flatnonzero(f_ > contact_threshold_n)
             if not k.size or k[0] == 0: continue
             # the last frame before it with no force
             j = k[0]
-            z = np.flatnonzero(s_[:j, 5 + f] <= 0.02)
+            z = np.flatnonzero(f_[:j] <= 0.02)
             if not z.size: continue
             i = z[-1]
-            df_, dx = s_[j, 5 + f] - s_[i, 5 + f], s_[j, f] - s_[i, f]
+            df_, dx = f_[j] - f_[i], s_[j, f] - s_[i, f]
             slope = df_ / dx if dx > 1e-6 else np.inf                          # N per flex over the closing step
             at.append(
-                float(s_[j, f] - (s_[j, 5 + f] / slope if np.isfinite(slope) and slope > 0 else 0.0))
+                float(s_[j, f] - (f_[j] / slope if np.isfinite(slope) and slope > 0 else 0.0))
                 if (i + 1 == j)
                 else float(s_[i + 1, f])
             )

@@ -16,12 +16,12 @@ from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
 # %% auto #0
-__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'write_synthetic_log', 'grip_force',
-           'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason', 'ceiling_fractions',
-           'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv', 'mann_whitney', 'fisher',
-           'arm_summary', 'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse', 'paper_consistent_rows',
-           'example_dir', 'load_rows', 'reporting_calibration', 'analyse_input', 'verification', 'force_reliance',
-           'write_report']
+__all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'OPTIONAL_ROW_DEFAULTS', 'write_synthetic_log',
+           'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason',
+           'ceiling_fractions', 'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv',
+           'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse',
+           'paper_consistent_rows', 'example_dir', 'load_rows', 'reporting_calibration', 'analyse_input',
+           'verification', 'force_reliance', 'write_report']
 
 # %% ../nbs/06_stats.ipynb #bdf4c867
 from .rollout_log import RolloutLogWriter
@@ -431,11 +431,24 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
         done.setdefault(k, int(r.rollout))
     return out
 
+# a column rows may leave out, and what its absence means
+OPTIONAL_ROW_DEFAULTS = dict(peak_n=None, peak_censored=False, status="completed", excluded=None, source="",
+                             protocol_sha256=None)
+
+def _complete_rows(rows: pd.DataFrame) -> pd.DataFrame:
+    "The rows with every optional column (its default where absent); a missing required column is refused."
+    missing = [c for c in SUMMARY_COLUMNS if c not in rows]
+    if missing:
+        raise ValueError(f"analyse: the rows lack column(s) {missing}: read them with load_rows (a log folder or a "
+                         f"summary CSV), or give every row {list(SUMMARY_COLUMNS)}")
+    return rows.assign(**{c: v for c, v in OPTIONAL_ROW_DEFAULTS.items() if c not in rows})
+
 def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", protocol_source: str | None = None,
             force_source: str = "logged deployment estimate") -> dict:
     "The evaluation report (a JSON-ready dict) for per-rollout `rows` under protocol `p`."
     p = p or Protocol()
     rows = rows.astype(object).where(rows.notna(), None)
+    rows = _complete_rows(rows)
     inc = rows[rows.excluded.isna()].copy()
     fs = _force_session(inc, p)
     policies = _policies(inc, p, fs)
@@ -443,7 +456,6 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
     primary_p = target["p"] if p.primary_metric == "target_deviation" else force["p"]
     cmp_rows = inc[(inc.session == fs) & inc.policy.isin([p.policy_a, p.policy_b]) & inc.hold_median_n.notna()]
     phash = protocol_hash(p)
-    logged = rows.protocol_sha256.dropna() if "protocol_sha256" in rows else pd.Series([], dtype=object)
     report = dict(
         schema="gift.stats_report", version=1, kit_version=__version__, input=str(source),
         protocol=dict(name=p.name, sha256=phash, source=protocol_source, frozen_at=p.frozen_at),

@@ -1,15 +1,18 @@
 """The nbdev house style, checked on every notebook: the opening (`#| default_exp`, a title, a one-line summary), no `;`
-joining statements, and two ratchets that may only go down as the backlog of #18 is worked off: code lines over 120
-characters, and exported cells followed by another exported cell instead of their test or example."""
+joining statements, code lines over 120 characters (a ratchet that may only go down), and every exported cell followed
+by its test or example before the next exported cell, unless the markdown right after it says where it is tested
+(`*Tested below*`, `*Tested in `FILE`*`), which is checked: a later test cell (or FILE) must use what it defines."""
 
-import io, json, tokenize
+import ast, io, json, re, tokenize
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "nbs").glob("*.ipynb"))
 MODULES = [p for p in NOTEBOOKS if p.name != "index.ipynb"]
 LONG_LINES_AT_MOST = 188  # 616 when #18 was filed
-UNTESTED_EXPORTS_AT_MOST = 60  # of 319 exported cells (152 at the start of this wave)
+UNTESTED_EXPORTS_AT_MOST = 0  # of the exported cells (152 at the start of this wave)
+# exported cells whose test is further down (a panel or LeRobot device built once all its methods exist) or elsewhere
+EXPLAINED_EXPORTS_AT_MOST = 15
 
 
 def cells(p: Path) -> list:
@@ -61,21 +64,71 @@ def test_long_lines_do_not_grow():
     )
 
 
+# a markdown cell right after an exported cell that says where its test is, and so why none follows it
+REASON = re.compile(r"^\*Tested (below|in )")
+
+
+def defined_names(code: str) -> set:
+    "Top-level classes and functions a cell defines; for a `@patch` method, the class it patches."
+    try: tree = ast.parse("\n".join(l for l in code.split("\n") if not l.lstrip().startswith(("#|", "%", "!"))))
+    except SyntaxError: return set()
+    out = set()
+    for n in tree.body:
+        if isinstance(n, (ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)): out.add(n.name)
+        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n.args.args and n.args.args[0].annotation is not None:
+            out.add(ast.unparse(n.args.args[0].annotation))
+    return out
+
+
+def export_sites(cs: list) -> list:
+    "(exported cell's source, the markdown between it and the next code cell, the code after it) for each exported cell."
+    out, k = [], 0
+    for i, c in enumerate(cs):
+        if c["cell_type"] != "code" or not src(c).startswith("#| export"): continue
+        j = i + 1
+        while j < len(cs) and cs[j]["cell_type"] != "code": j += 1
+        prose = [src(x) for x in cs[i + 1:j]]
+        later = [src(x) for x in cs[j:] if x["cell_type"] == "code" and not src(x).startswith("#| export")]
+        out.append((src(c), prose, src(cs[j]) if j < len(cs) else None, later))
+    return out
+
+
 def untested_exports(cs: list) -> int:
-    "Exported cells whose next code cell is another exported cell (or none): no test or example right after them."
-    code = [src(c) for c in cs if c["cell_type"] == "code"]
+    "Exported cells whose next code cell is another exported cell (or none), with no stated reason: no test after them."
     return sum(
-        s.startswith("#| export") and (k + 1 == len(code) or code[k + 1].startswith("#| export"))
-        for k, s in enumerate(code)
+        (nxt is None or nxt.startswith("#| export")) and not any(REASON.match(m) for m in prose)
+        for _, prose, nxt, _ in export_sites(cs)
     )
+
+
+def explained_exports(p: Path) -> list:
+    "(cell's names, the reason, whether it holds) for each exported cell whose test is elsewhere, said in the prose."
+    out = []
+    for code, prose, nxt, later in export_sites(cells(p)):
+        if nxt is not None and not nxt.startswith("#| export"): continue
+        why = next((m for m in prose if REASON.match(m)), None)
+        if why is None: continue
+        names = defined_names(code)
+        if why.startswith("*Tested below"): where = later
+        else: where = [(ROOT / q).read_text() if (ROOT / q).is_file() else "" for q in re.findall(r"`([^`]+)`", why.split("*", 2)[1])]
+        holds = bool(where) and all(where) and any(re.search(rf"\b{re.escape(n)}\b", w) for n in names for w in where)
+        out.append((sorted(names), why.split("\n")[0][:80], holds))
+    return out
 
 
 def test_exported_cells_untested_do_not_grow():
     n = sum(untested_exports(cells(p)) for p in MODULES)
     assert n <= UNTESTED_EXPORTS_AT_MOST, (
         f"{n} exported cells are followed by another exported cell (at most {UNTESTED_EXPORTS_AT_MOST}): "
-        "put each new definition's test or example right after it"
+        "put each new definition's test or example right after it, or say where it is tested ('*Tested below*: why')"
     )
+
+
+def test_a_stated_reason_holds():
+    "'*Tested below*' needs a later test cell of the notebook that uses what the cell defines; '*Tested in `F`*' needs F to."
+    found = [(p.name, *e) for p in MODULES for e in explained_exports(p)]
+    assert [f for f in found if not f[-1]] == []
+    assert len(found) <= EXPLAINED_EXPORTS_AT_MOST, f"{len(found)} exported cells tested elsewhere: {found}"
 
 
 def test_untested_exports_counts_what_it_should():
@@ -87,3 +140,18 @@ def test_untested_exports_counts_what_it_should():
         mk("code", "test_eq(g(), None)"),
     ]
     assert untested_exports(cs) == 1
+    why = mk("markdown", "*Tested below, as a whole*: built once its methods exist.")
+    assert untested_exports([cs[0], why, *cs[2:]]) == 0
+
+
+def test_a_stated_reason_is_checked(tmp_path, monkeypatch):
+    mk = lambda kind, s: {"cell_type": kind, "source": [s]}
+    nb = lambda cs: json.dumps(dict(cells=cs))
+    body = [mk("code", "#| export\nclass P: pass"), mk("markdown", "*Tested below*: its methods follow."),
+            mk("code", "#| export\n@patch\ndef go(self: P): pass")]
+    (tmp_path / "a.ipynb").write_text(nb(body + [mk("code", "P().go()")]))
+    (tmp_path / "b.ipynb").write_text(nb(body + [mk("code", "print(1)")]))
+    assert [e[-1] for e in explained_exports(tmp_path / "a.ipynb")] == [True]
+    # no later cell uses P: the reason does not hold
+    assert [e[-1] for e in explained_exports(tmp_path / "b.ipynb")] == [False]
+    assert defined_names("#| export\n@patch\ndef go(self: P): pass") == {"go", "P"}
