@@ -18,7 +18,8 @@ __all__ = ['TRAJ_SCHEMA', 'default_calibration', 'make_bus', 'Segment', 'Traject
 
 # %% ../nbs/16_arm.ipynb #e65c68ae
 def default_calibration() -> dict:
-    "Full-range calibration (offset 0, 0..4095) of each body motor: the emulated arm's, and a starting point for a real one."
+    ("Full-range calibration (offset 0, 0..4095) of each body motor: the emulated arm's, and a starting "
+     "point for a real one.")
     from lerobot.motors import MotorCalibration
     return {m: MotorCalibration(id=i, drive_mode=0, homing_offset=0, range_min=0, range_max=4095) for m, i in ARM_MOTORS.items()}
 
@@ -158,14 +159,16 @@ class ArmDriver:
         self.bus.enable_torque(num_retry=3)
 
     def pose(self) -> np.ndarray:
-        "Present joint angles, degrees, in ARM_MOTORS order (a corrupted reply is retried; a silent motor is an ArmError)."
+        ("Present joint angles, degrees, in ARM_MOTORS order (a corrupted reply is retried; a silent "
+         "motor is an ArmError).")
         self._drop_stale()
         try: v = self.bus.sync_read("Present_Position", num_retry=3)
         except (ConnectionError, RuntimeError) as e: raise self._bus_error("reading the pose", e) from None
         return np.array([v[m] for m in ARM_MOTORS])
 
     def _drop_stale(self):
-        "Discard replies that came after the SDK stopped waiting: its clearPort flushes only output, so they would answer the next read."
+        ("Discard replies that came after the SDK stopped waiting: its clearPort flushes only output, so they would "
+         "answer the next read.")
         try: self.bus.port_handler.ser.reset_input_buffer()
         # not open yet, or gone: the read itself says so
         except (AttributeError, OSError, ValueError): pass
@@ -176,7 +179,8 @@ class ArmDriver:
 
     def _bus_error(self, what, e) -> "ArmError":
         msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        return ArmError(f"{self.port}: {what} failed ({msg}). Fix: check the daisy-chain cable to the motor that does not answer and the 12 V supply; "
+        return ArmError(f"{self.port}: {what} failed ({msg}). Fix: check the daisy-chain cable to the motor that does "
+                        "not answer and the 12 V supply; "
                         "then reconnect (ArmDriver.connect)")
 
     def close(self):

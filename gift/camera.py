@@ -28,15 +28,18 @@ class Camera:
         self.cv2, self.source, self.size = cv2, source, size
         self.cap = cv2.VideoCapture(source)
         if not self.cap.isOpened():
-            raise CameraError(f"cannot open camera source {source!r}. Fix: check the device index (ls /dev/video*), the file path or the "
-                              "stream URL, and that no other program holds the camera; without a camera use gift.camera.SimCamera")
+            raise CameraError(f"cannot open camera source {source!r}. Fix: check the device index (ls /dev/video*), "
+                              "the file path or the "
+                              "stream URL, and that no other program holds the camera; without a camera use "
+                              "gift.camera.SimCamera")
         if fps: self.cap.set(cv2.CAP_PROP_FPS, fps)
         self.index = 0
 
     def read(self) -> Frame:
         ok, bgr = self.cap.read()
         t = time.monotonic()
-        if not ok: raise CameraError(f"camera {self.source!r} returned no frame (unplugged, or the end of the file). Fix: reconnect it, or reopen the source")
+        if not ok: raise CameraError(f"camera {self.source!r} returned no frame (unplugged, or the end of the file). "
+                                     "Fix: reconnect it, or reopen the source")
         img = self.cv2.cvtColor(bgr, self.cv2.COLOR_BGR2RGB)
         if self.size: img = self.cv2.resize(img, (self.size[1], self.size[0]), interpolation=self.cv2.INTER_AREA)
         self.index += 1

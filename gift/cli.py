@@ -42,14 +42,16 @@ def _parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"gift {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
     st = sub.add_parser("stats", help="analyse a rollout evaluation (06_stats): report JSON, figures, tables",
-                        description="Analyse a folder of rollout logs or a per-rollout summary CSV under a pre-registered protocol.")
+                        description="Analyse a folder of rollout logs or a per-rollout summary CSV under a "
+                                    "pre-registered protocol.")
     st.add_argument("input", nargs="?",
                     help="folder of rollout logs, or a summary CSV (rollout,session,policy,outcome,hold_median_n)")
     st.add_argument("--protocol", help="the frozen protocol JSON (default: the paper's protocol)")
     st.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
     st.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
     st.add_argument("--count-unverified", action="store_true",
-                    help="count logs whose seal cannot be checked with the protocol's session key (reported as unverified)")
+                    help="count logs whose seal cannot be checked with the protocol's session key "
+                         "(reported as unverified)")
     st.add_argument(
         "--example",
         action="store_true",
@@ -103,11 +105,13 @@ def _parser() -> argparse.ArgumentParser:
     tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
     tpr.add_argument("--frames", type=_at_least(1), default=48, help="grip frames to probe (default 48)")
     tpr.add_argument("--step", type=_at_least(0), default=0,
-                     help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 the last one served")
+                     help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 "
+                          "the last one served")
     tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
     tpr.set_defaults(func="cmd_train_probe")
     ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
-                        description="Freeze a protocol over its artefacts, run its rollouts in the pre-registered order, see where a session stands.")
+                        description="Freeze a protocol over its artefacts, run its rollouts in the pre-registered "
+                                    "order, see where a session stands.")
     rsub = ro.add_subparsers(dest="rollout_command", metavar="ACTION", required=True)
     rg = rsub.add_parser("register", help="freeze a protocol that names and hashes every artefact")
     rg.add_argument("--out", required=True, help="the protocol file to write")
@@ -159,8 +163,10 @@ def _parser() -> argparse.ArgumentParser:
     rs.add_argument("--logs", required=True)
     rs.set_defaults(func="cmd_rollout_status")
     dm = sub.add_parser("demo", help="the whole pipeline end to end on the emulated lab (07_demo)",
-                        description="Calibrate, capture, build the dataset, fit the adapters, train the three policies, run the pre-registered "
-                                    "evaluation and analyse it, all on the emulated lab through the real drivers. Rerun with the same --out to continue.")
+                        description="Calibrate, capture, build the dataset, fit the adapters, train the three "
+                                    "policies, run the pre-registered "
+                                    "evaluation and analyse it, all on the emulated lab through the real drivers. "
+                                    "Rerun with the same --out to continue.")
     dm.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")
     dm.add_argument(
         "--paper",
@@ -168,24 +174,29 @@ def _parser() -> argparse.ArgumentParser:
         help="the paper's sizes: 73 sessions, the paper's ACT for 20k steps, 25 + 25 + 18 rollouts (use a GPU)",
     )
     dm.add_argument("--world", default="default", choices=["default", "positive-control"],
-                    help="the simulated world: the documented default, or the positive control where touch is necessary (13_world)")
+                    help="the simulated world: the documented default, or the positive control where touch is "
+                         "necessary (13_world)")
     dm.add_argument("--force-normalisation", default="clip", choices=["clip", "none", "affine"],
-                    help="how the force estimate becomes the with-force policy's input (the protocol's force_normalisation; 03)")
+                    help="how the force estimate becomes the with-force policy's input (the protocol's "
+                         "force_normalisation; 03)")
     dm.add_argument("--deploy-action-steps", type=_at_least(1), default=None, metavar="N",
-                    help="actions served from each chunk before the policy reads its observation again (default: as trained)")
+                    help="actions served from each chunk before the policy reads its observation again "
+                         "(default: as trained)")
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
     dm.add_argument("--seed", type=_at_least(0), default=0)
     dm.add_argument("--device", default="cpu", help="cpu or cuda")
     dm.set_defaults(func="cmd_demo")
     bp = sub.add_parser("bench",
                         help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
-                        description="Run benchmarks/*.py one after another and print one table; --quick is the smoke size (CI).")
+                        description="Run benchmarks/*.py one after another and print one table; --quick is "
+                                    "the smoke size (CI).")
     bp.add_argument("--quick", action="store_true")
     bp.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
     bp.add_argument("--only", nargs="+", metavar="NAME", help="just these benchmarks (e.g. bench_adapters)")
     bp.set_defaults(func="cmd_bench")
     em = sub.add_parser("emulate", help="start emulated devices behind serial ports (wall clock) until interrupted",
-                        description="Start an emulated device; prints one `name=port` line per serial device first, then runs until Ctrl-C.")
+                        description="Start an emulated device; prints one `name=port` line per serial device first, "
+                                    "then runs until Ctrl-C.")
     em.add_argument(
         "device",
         choices=["glove", "hand", "arm", "lab"],
@@ -199,9 +210,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     em.set_defaults(func="cmd_emulate")
     tl = sub.add_parser("teleop",
-                        help="live teleoperation: the glove drives the hand through the retargeting, force estimate beside the glove's",
-                        description="The glove drives the (emulated or real) hand through the retargeting decoder at the glove's rate, and prints "
-                                    "per finger the glove's force beside the robot's force estimate: check retargeting and force calibration by feel.")
+                        help="live teleoperation: the glove drives the hand through the retargeting, force "
+                             "estimate beside the glove's",
+                        description="The glove drives the (emulated or real) hand through the retargeting decoder at "
+                                    "the glove's rate, and prints "
+                                    "per finger the glove's force beside the robot's force estimate: check retargeting "
+                                    "and force calibration by feel.")
     tl.add_argument("--emulated", action="store_true",
                     help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
     tl.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
@@ -264,13 +278,15 @@ def summary_text(r: dict) -> str:
         lines.append(f"  {name:<14} n={s['n']:<3} grasp {s['grasps']}/{s['n']}  hold {s['successes']}/{s['n']}  "
                      f"median {_fmt(s['median_n'], '.2f')} N (IQR {_fmt(s['q1_n'], '.2f')}-{_fmt(s['q3_n'], '.2f')})")
     fc, sc = r["force_comparison"], r["success_comparison"]
-    lines.append(f"grip force {fc['a']} {'<' if fc['alternative'] == 'less' else '>'} {fc['b']}: U={_fmt(fc['u'])} z={_fmt(fc['z'], '.2f')} "
+    lines.append(f"grip force {fc['a']} {'<' if fc['alternative'] == 'less' else '>'} {fc['b']}: U={_fmt(fc['u'])} "
+                 f"z={_fmt(fc['z'], '.2f')} "
                  f"p={_fmt(fc['p'], '.2g')} reduction={_fmt(fc['reduction'] and 100 * fc['reduction'], '.0f')}%"
                  + (f"  ({fc['reason']})" if fc.get("reason") else ""))
     lines.append(f"success: Fisher p={_fmt(sc['fisher_p'], '.2g')} difference={_fmt(sc['difference_pp'], '.0f')} pp")
     if r["ablation"]:
         a = r["ablation"]
-        lines.append(f"vision-only {a['vision_only_successes']}/{a['vision_only_n']} vs controls {a['control_successes']}/{a['control_n']}: Fisher p={_fmt(a['fisher_p'], '.2g')}")
+        lines.append(f"vision-only {a['vision_only_successes']}/{a['vision_only_n']} vs controls "
+                     f"{a['control_successes']}/{a['control_n']}: Fisher p={_fmt(a['fisher_p'], '.2g')}")
     lines.append(f"drift corr(run, median) = {_fmt(r['drift']['corr'], '.2f')}")
     lines.append(f"headline: {r['headline']}")
     lines.append(
@@ -432,7 +448,8 @@ def _ask_label(r):
     from gift.rollouts import SessionError
     while True:
         try: o = input(f"rollout {r.rollout} ({r.policy}, {r.status}): outcome {'/'.join(OUTCOMES)}? ").strip()
-        except EOFError: raise SessionError(f"no label for rollout {r.rollout}: its log stays unlabelled (.part) and is excluded as truncated. "
+        except EOFError: raise SessionError(f"no label for rollout {r.rollout}: its log stays unlabelled (.part) and "
+                                            "is excluded as truncated. "
                                             "Fix: label every rollout; run again to continue with the next slot") from None
         if o in OUTCOMES:
             try: return o, input("note (optional): ").strip()
@@ -502,7 +519,8 @@ def cmd_rollout_status(args) -> int:
     ses = RolloutSession.for_reading(args.protocol, args.logs)
     t = ses.tallies()
     bad = verify_artefacts(ses.p, args.protocol)
-    print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout {t['next_rollout']}"
+    print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout "
+          f"{t['next_rollout']}"
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
     for k, v in t["policies"].items():
         print(f"  {k}: run {v['run']}, completed {v['completed']}, held {v['held']}, excluded {v['excluded']}")

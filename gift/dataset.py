@@ -26,7 +26,8 @@ def dataset_features(image_shape) -> dict:
 
 # %% ../nbs/01a_dataset.ipynb #9d3294c5
 def check_session_files(folder, calibration=None):
-    "Validate a session's `session.json` and its calibration (the glove it names, the file's hash) without reading its streams."
+    ("Validate a session's `session.json` and its calibration (the glove it names, the file's hash) without "
+     "reading its streams.")
     from types import SimpleNamespace
     session_calibration(SimpleNamespace(folder=Path(folder), meta=read_session_json(folder)), calibration)
 
@@ -87,7 +88,8 @@ def episode_arrays(s: Session, images: np.ndarray, cal) -> dict:
 
 # %% ../nbs/01a_dataset.ipynb #cb2bc218
 def video_encoder():
-    "LeRobot's encoder settings for the head camera: H.264, CRF 23, a keyframe every 2 frames, repeatable (x264's mbtree off)."
+    ("LeRobot's encoder settings for the head camera: H.264, CRF 23, a keyframe every 2 frames, repeatable "
+     "(x264's mbtree off).")
     from lerobot.configs.video import RGBEncoderConfig
     return RGBEncoderConfig(vcodec="h264", crf=23, g=2, extra_options={"x264-params": "mbtree=0"})
 

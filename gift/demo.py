@@ -56,7 +56,8 @@ class DemoConfig:
         return WORLDS[self.world](seed=seed)
 
     def protocol_fields(self) -> dict:
-        "What the demo's protocol declares beyond the paper's defaults: sizes, the demonstrators' target, the world's primary metric."
+        ("What the demo's protocol declares beyond the paper's defaults: sizes, the demonstrators' target, the "
+         "world's primary metric.")
         return dict(rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
                     control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
                     force_normalisation=self.force_normalisation, n_action_steps=self.deploy_action_steps,
@@ -125,7 +126,8 @@ def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
     return d
 
 def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> dict:
-    "The training sessions, and held-out sessions (other people's grasps of other cups: other seeds) for the force-reliance probe."
+    ("The training sessions, and held-out sessions (other people's grasps of other cups: other seeds) for the "
+     "force-reliance probe.")
     train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + k) for k in range(cfg.sessions)]
     probe = [
         _capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + 900 + k)
@@ -147,7 +149,8 @@ def stage_retarget(out: Path, cfg: DemoConfig) -> Path:
     rt = Retargeter(operator_anchors(out / "dataset"))
     hold = next(a for a in rt.anchors if a.name == "hold")
     return save_retarget(rt, out / "retarget.json",
-                         hold_source=f"median hold command of {out / 'dataset'}: {np.round(hold.flex, 3).tolist()}; contact and hold posed at the cup (operator_anchors)")
+                         hold_source=f"median hold command of {out / 'dataset'}: {np.round(hold.flex, 3).tolist()}; "
+                                     "contact and hold posed at the cup (operator_anchors)")
 
 # %% ../nbs/07_demo.ipynb #7ebfc75b
 def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
@@ -223,7 +226,8 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None 
             run_protocol(ses, label, on_interrupt=lambda r: True, say=tell, progress_bar=progress)
             if ses.next_slot is None: return ses.tallies()
             return dict(ses.tallies(),
-                        stopped=f"stopped before slot {ses.next_slot.slot} of {len(ses.slots)}: {said[-1] if said else ses}")
+                        stopped=f"stopped before slot {ses.next_slot.slot} of {len(ses.slots)}: "
+                                f"{said[-1] if said else ses}")
         finally: ses.close()
 
 # %% ../nbs/07_demo.ipynb #161e8616
@@ -243,7 +247,8 @@ def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     return dict(report=report, figures={k: str(v) for k, v in figs.items()}, channel=channel)
 
 def force_channel_summary(ev: Path, report: dict, p) -> dict:
-    "Per compared policy, over its successful rollouts: hold-phase medians of the grip pair's force input, estimate and the world's true force."
+    ("Per compared policy, over its successful rollouts: hold-phase medians of the grip pair's force input, estimate "
+     "and the world's true force.")
     from gift.rollout_log import read_rollout_log, log_name
     grip, out = [FINGERS.index(f) for f in p.grip_fingers], {}
     for r in report["rollouts"]:
@@ -261,7 +266,8 @@ def force_channel_summary(ev: Path, report: dict, p) -> dict:
             for k, v in out.items()}
 
 def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -> dict:
-    "The probe's curves (`force_reliance.png`) and, per rollout, the policy's force input against the world's true force (`force_channel.png`)."
+    ("The probe's curves (`force_reliance.png`) and, per rollout, the policy's force input against the world's true "
+     "force (`force_channel.png`).")
     from matplotlib.figure import Figure
     from gift.policy import probe_figure
     figs, fd = {}, out / "figures"
@@ -304,7 +310,8 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
     a, b = fc["a"], fc["b"]
     pa, pb = pol.get(a, {}), pol.get(b, {})
     out = [f"Success (held): {a} {sc['successes_a']}/{sc['n_a']}, {b} {sc['successes_b']}/{sc['n_b']} "
-           f"(Fisher exact p = {_n(sc['fisher_p'], '.3g')}); headline by the pre-declared rule: **{report['headline']}**."]
+           f"(Fisher exact p = {_n(sc['fisher_p'], '.3g')}); headline by the pre-declared rule: "
+           f"**{report['headline']}**."]
     if fc["p"] is None:
         out.append(f"Grip force could not be compared: {fc.get('reason', 'too few successful rollouts with a hold')}.")
     else:
@@ -314,17 +321,22 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
                    f"z = {_n(fc['z'])}, p = {_n(fc['p'], '.3g')}" + (f", a {100 * fc['reduction']:.0f} % reduction." if fc["reduction"] is not None else "."))
         lighter = fc["p"] < alpha and (fc["reduction"] or 0) > 0
         same_success = sc["fisher_p"] is None or sc["fisher_p"] >= alpha
-        if lighter and same_success: out.append("The paper's effect **appeared**: at indistinguishable success, the policy with force inputs held lighter.")
-        elif lighter: out.append("The with-force policy held lighter, but success differed between the policies, so this is not the paper's \"equal success\" finding.")
-        else: out.append("The paper's effect **did not appear** in this run: the with-force policy did not hold significantly lighter.")
+        if lighter and same_success: out.append("The paper's effect **appeared**: at indistinguishable success, the "
+                                                "policy with force inputs held lighter.")
+        elif lighter: out.append("The with-force policy held lighter, but success differed between the policies, so "
+                                 "this is not the paper's \"equal success\" finding.")
+        else: out.append("The paper's effect **did not appear** in this run: the with-force policy did not hold "
+                         "significantly lighter.")
     if ab:
         out.append(f"Ablation: vision-only grasped {ab['vision_only_successes']}/{ab['vision_only_n']} against "
-                   f"{ab['control_successes']}/{ab['control_n']} for interleaved controls (Fisher exact p = {_n(ab['fisher_p'], '.3g')}).")
+                   f"{ab['control_successes']}/{ab['control_n']} for interleaved controls (Fisher exact p = "
+                   f"{_n(ab['fisher_p'], '.3g')}).")
     fr = report.get("force_reliance")
     if fr:
         r_a = fr["policies"].get(a)
         if r_a: out.append(f"Force reliance of {a} (pre-flight probe on {r_a['frames']} held-out grip frames): "
-                           f"{r_a['reliance_flex_per_n'][0]:+.4f} flex/N (95 % CI {r_a['reliance_flex_per_n'][1]:+.4f} to "
+                           f"{r_a['reliance_flex_per_n'][0]:+.4f} flex/N (95 % CI "
+                           f"{r_a['reliance_flex_per_n'][1]:+.4f} to "
                            f"{r_a['reliance_flex_per_n'][2]:+.4f}): {r_a['verdict']}.")
         out += [f"**Warning**: {w}." for w in fr["warnings"]]
     ceil = report.get("ceiling", {}).get(a, {})
@@ -333,15 +345,18 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
                    ", ".join(f"{100 * v:.0f} % ({k})" for k, v in ceil.items() if v is not None) + " of hold-phase steps.")
     tc = report.get("target_comparison")
     if tc and tc.get("p") is not None:
-        out.append(f"Distance of the hold median from the declared target {tc['target_n']:.2f} N: {a} {_n(tc['median_deviation_a_n'])} N, "
-                   f"{b} {_n(tc['median_deviation_b_n'])} N (one-sided Mann-Whitney U = {_n(tc['u'], '.1f')}, p = {_n(tc['p'], '.3g')})"
+        out.append(f"Distance of the hold median from the declared target {tc['target_n']:.2f} N: {a} "
+                   f"{_n(tc['median_deviation_a_n'])} N, "
+                   f"{b} {_n(tc['median_deviation_b_n'])} N (one-sided Mann-Whitney U = {_n(tc['u'], '.1f')}, p = "
+                   f"{_n(tc['p'], '.3g')})"
                    + (" (the declared primary metric)." if report.get("primary_metric") == "target_deviation" else "."))
     if report["excluded"]:
         out.append(f"{len(report['excluded'])} rollout(s) excluded by the declared rules (listed below).")
     return out
 
 def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, str]:
-    "The positive control passes when the with-force policy's reliance is clearly negative and its hold is significantly closer to the target."
+    ("The positive control passes when the with-force policy's reliance is clearly negative and its hold is "
+     "significantly closer to the target.")
     fr, tc = report.get("force_reliance"), report.get("target_comparison")
     a = report["force_comparison"]["a"]
     rel = fr["policies"][a]["reliance_flex_per_n"] if fr and a in fr["policies"] else None
@@ -355,26 +370,32 @@ def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, s
 
 # %% ../nbs/07_demo.ipynb #e6dd6e23
 def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[str]:
-    "report.md's sections on the force channel: the pre-flight probe, the ceiling, input against truth, the positive control's verdict."
+    ("report.md's sections on the force channel: the pre-flight probe, the ceiling, input against truth, the "
+     "positive control's verdict.")
     L = []
     fr = r.get("force_reliance")
     if fr:
         L += ["## Force reliance (pre-flight probe)", "",
-              f"Counterfactual probe on the grip frames of `{fr['dataset']}`: the change of the grip-pair target per newton of thumb "
-              "and index force input, image, flex and IMU as recorded (`04_train_act`). Below 0: the policy closes less when it feels more.", "",
+              f"Counterfactual probe on the grip frames of `{fr['dataset']}`: the change of the grip-pair target "
+              "per newton of thumb "
+              "and index force input, image, flex and IMU as recorded (`04_train_act`). Below 0: the policy closes "
+              "less when it feels more.", "",
               "| policy | reliance (flex/N) | 95 % CI | verdict |", "|---|---|---|---|"]
-        L += [f"| {k} | {v['reliance_flex_per_n'][0]:+.4f} | {v['reliance_flex_per_n'][1]:+.4f} to {v['reliance_flex_per_n'][2]:+.4f} | {v['verdict']} |"
+        L += [f"| {k} | {v['reliance_flex_per_n'][0]:+.4f} | {v['reliance_flex_per_n'][1]:+.4f} to "
+              f"{v['reliance_flex_per_n'][2]:+.4f} | {v['verdict']} |"
               for k, v in fr["policies"].items()] + [""] + [f"> **{w}**" for w in fr["warnings"]] + ([""] if fr["warnings"] else [])
     L += ["## The force channel", "",
           f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
-          "fraction of hold-phase steps whose force input sat at the training ceiling, and (emulated lab only) the hold medians of the "
+          "fraction of hold-phase steps whose force input sat at the training ceiling, and (emulated lab only) the "
+          "hold medians of the "
           "grip pair's force input, estimate and true fingertip force:", "",
           "| policy | at ceiling (thumb) | at ceiling (index) | input (N) | estimate (N) | true force (N) |",
           "|---|---|---|---|---|---|"]
     for k in (p.policy_a, p.policy_b):
         c, ch = r.get("ceiling", {}).get(k, {}), channel.get(k, {})
         pc = lambda x: "n/a" if x is None else f"{100 * x:.0f} %"
-        L.append(f"| {k} | {pc(c.get('thumb'))} | {pc(c.get('index'))} | {_n(ch.get('median_input_n'))} | {_n(ch.get('median_estimate_n'))} | "
+        L.append(f"| {k} | {pc(c.get('thumb'))} | {pc(c.get('index'))} | {_n(ch.get('median_input_n'))} | "
+                 f"{_n(ch.get('median_estimate_n'))} | "
                  f"{_n(ch.get('median_true_n'))} |")
     L += [""]
     if cfg.world == "positive-control":
@@ -394,15 +415,18 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     rel = lambda q: os.path.relpath(q, out)
     L = ["# GIFT demo report", ""]
     if cfg.size == "quick":
-        L += ["> **SMOKE RUN (`--quick`)**: a handful of demonstrations, a few training steps and rollouts. It shows the pipeline runs end",
+        L += ["> **SMOKE RUN (`--quick`)**: a handful of demonstrations, a few training steps and rollouts. It shows "
+              "the pipeline runs end",
               "> to end; its statistics mean nothing.", ""]
     stopped = (tallies or {}).get("stopped")
-    if stopped: L += [f"> **The evaluation session stopped early** ({stopped}). The run's safety rule ends a session whose slot is "
+    if stopped: L += [f"> **The evaluation session stopped early** ({stopped}). The run's safety rule ends a "
+                      "session whose slot is "
                       "interrupted three times in a row; the statistics below cover the rollouts completed before it.",
                       ""]
     L += ["## What the run found", ""] + [f"- {x}" for x in findings(r)] + [""]
     L += ["## Settings", "",
-          f"- kit {__version__}, Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs, device `{cfg.device}`",
+          f"- kit {__version__}, Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} CPUs, "
+          f"device `{cfg.device}`",
           f"- written {dt.datetime.now(dt.timezone.utc).isoformat(timespec='seconds')}", ""]
     L += ["| setting | value |", "|---|---|"] + [f"| `{k}` | {v} |" for k, v in asdict(cfg).items()] + [""]
     L += ["## Stage times", "", "| stage | seconds |",
@@ -428,7 +452,8 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
             ("JSON report", out / "report.json"), ("figures and tables", out / "figures"),
             ("log of this run", out / "demo.log")]
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]
-    L += [f"Protocol `{p.name}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: {r['force_source']}.", ""]
+    L += [f"Protocol `{p.name}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: "
+          f"{r['force_source']}.", ""]
     return atomic_write(out / "report.md", "\n".join(L))
 
 # %% ../nbs/07_demo.ipynb #ae53ec33
@@ -459,7 +484,8 @@ def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     cfg_file = out / "demo_config.json"
     if cfg_file.exists() and _read_config(cfg_file) != json.loads(json.dumps(asdict(cfg))):
-        raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun with the same settings")
+        raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun "
+                         "with the same settings")
     atomic_write(cfg_file, json.dumps(asdict(cfg), indent=1) + "\n")
     log = StageLog(out, len(STAGES), quiet)
     log.say(f"gift demo ({cfg.size}, seed {cfg.seed}, {cfg.world} world) into {out}")

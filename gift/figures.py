@@ -54,7 +54,8 @@ def ablation_chart(report: dict, path=None, p: Protocol | None = None):
             note = "no grip-force\ndistribution"
             ab = report.get("ablation")
             if name == p.vision_only and ab:
-                note += f"\n\ncontrols in its session\ngrasp {ab['control_successes']}/{ab['control_n']}, Fisher p = {ab['fisher_p']:.2g}"
+                note += (f"\n\ncontrols in its session\ngrasp {ab['control_successes']}/{ab['control_n']}, Fisher p = "
+                         f"{ab['fisher_p']:.2g}")
             ax.text(i, 0.25, note, ha="center", va="bottom", fontsize=8, color="0.4")
         ax.text(i, 1.02, f"grasp {s['grasps']}/{s['n']}\nhold {s['successes']}/{s['n']}",
                 transform=ax.get_xaxis_transform(),
@@ -130,7 +131,8 @@ def ablation_table_markdown(report: dict, p: Protocol | None = None) -> str:
 
 # %% ../nbs/06a_figures.ipynb #8359505d
 def write_figures(report: dict, out, p: Protocol | None = None, logs_folder=None, reporting=None) -> dict:
-    "Write ablation.png/.pdf, ablation_table.tex/.md and (from logs) force_traces.png into `out` (forces recomputed with `reporting`, if given)."
+    ("Write ablation.png/.pdf, ablation_table.tex/.md and (from logs) force_traces.png into `out` (forces recomputed "
+     "with `reporting`, if given).")
     from gift.rollout_log import read_rollout_log, log_name
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

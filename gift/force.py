@@ -138,7 +138,8 @@ def fit_baseline(sweep: dict, rate_hz: float = 30.0, gate_s: float = 0.3, n_bins
 
 # %% ../nbs/03_free_space_baseline.ipynb #69b69889
 def _free_tables(bl: Baseline) -> list:
-    "Per actuator, what one step needs, in plain floats: (linear?, a, b, bin centres, closing, opening, ends, last bin)."
+    ("Per actuator, what one step needs, in plain floats: (linear?, a, b, bin centres, closing, "
+     "opening, ends, last bin).")
     rows = zip(bl.model, bl.linear, bl.bins, bl.closing, bl.opening)
     return [(m == "linear", lin[0], lin[1], b, cl, op, b[0], b[-1], len(b) - 2) for m, lin, b, cl, op in rows]
 
@@ -158,7 +159,8 @@ class ResidualFilter:
     def value(self) -> np.ndarray: return np.array(self._value)
 
     def update(self, pos, current) -> list:
-        "One step: the filtered residual per actuator (7, mA; the filter's own list: copy it to keep it). O(1), plain Python."
+        ("One step: the filtered residual per actuator (7, mA; the filter's own list: copy it to keep it). "
+         "O(1), plain Python.")
         pos = pos.tolist() if hasattr(pos, "tolist") else [float(x) for x in pos]
         # a list of floats (the estimator's) is read as it is: the current is not kept past this step
         if type(current) is not list:
@@ -208,7 +210,8 @@ class ResidualFilter:
 
 # %% ../nbs/03_free_space_baseline.ipynb #a4e1c6b4
 def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8, rate_hz: float = 30.0, advance=None):
-    "Per closure step: the hand's mean positions and currents over the settled half of the step, and the scale's five readings."
+    ("Per closure step: the hand's mean positions and currents over the settled half of the step, and the "
+     "scale's five readings.")
     import time
     flex_steps = np.linspace(0.4, 1.0, 41) if flex_steps is None else flex_steps
     rows = []
@@ -300,7 +303,8 @@ class ForceEstimator:
         self.newtons_n = np.zeros(5)
 
     def set_normalisation(self, mode: str):
-        "How the newton estimate becomes the policy's input: `clip` to the training range (the paper's), `none`, or `affine`."
+        ("How the newton estimate becomes the policy's input: `clip` to the training range (the paper's), "
+         "`none`, or `affine`.")
         if mode not in NORMALISATIONS: raise ValueError(f"force normalisation {mode!r} is not one of {NORMALISATIONS}")
         self.normalisation, rng = mode, self.range
         top = list(map(float, rng.max_n)) if rng else None

@@ -110,7 +110,8 @@ def samples_from_frames(s: np.ndarray, t_rx: float, clock: ClockMap) -> GloveSam
 class GloveError(RuntimeError): "The glove cannot be used; the message says why and what to do."
 
 def _no_glove(port, why):
-    return GloveError(f"{port}: {why}. Fix: plug the glove in (it appears as /dev/ttyACM* or /dev/serial/by-id/...), check the cable, "
+    return GloveError(f"{port}: {why}. Fix: plug the glove in (it appears as /dev/ttyACM* or "
+                      "/dev/serial/by-id/...), check the cable, "
                       "or start an emulated glove with `gift emulate glove` and pass the path it prints")
 
 # %% ../nbs/12_glove_driver.ipynb #65495eb3
@@ -240,7 +241,8 @@ def _command(self: GloveDriver, cmd, value=None, want=T_ACK, timeout=1.0):
         try: ftype, payload, t_rx = self._replies.get(timeout=left)
         except queue.Empty: break
         if ftype == want and (want != T_ACK or payload[0] == cmd): return payload, t_rx
-    raise GloveError(f"{self.port}: no reply to command 0x{cmd:02x} within {timeout} s. Fix: check that the device on this port "
+    raise GloveError(f"{self.port}: no reply to command 0x{cmd:02x} within {timeout} s. Fix: check that the "
+                     "device on this port "
                      "is a GIFT glove running firmware with protocol v1 (the identify command must answer)")
 
 @patch

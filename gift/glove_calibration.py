@@ -88,7 +88,8 @@ class FSRFit:
         return f, g > self.valid_us[1] * 1.02
 
 def _hysteresis_pct(g, f, loading):
-    "Median relative conductance difference, unloading against loading, at the same force (the datasheet's (RF+ - RF-)/RF+)."
+    ("Median relative conductance difference, unloading against loading, at the same force (the "
+     "datasheet's (RF+ - RF-)/RF+).")
     gl, fl = g[loading], f[loading]
     gu, fu = g[~loading], f[~loading]
     if len(gl) < 2 or not len(gu): return float("nan")
@@ -153,7 +154,8 @@ def fit_flex(open_counts, fist_counts) -> FlexCal:
     o, oi = pose_stats(open_counts, "open")
     f, fi = pose_stats(fist_counts, "fist")
     close = [f"{FINGERS[i]} ({abs(f[i] - o[i]):.0f} counts)" for i in np.flatnonzero(np.abs(f - o) < MIN_FLEX_SPAN)]
-    if close: raise ValueError(f"open and fist readings are too close for {', '.join(close)}: the sensor is not bending with the finger "
+    if close: raise ValueError(f"open and fist readings are too close for {', '.join(close)}: the sensor is not "
+                               "bending with the finger "
                                "(check its sleeve) or a pose was not made; capture both poses again")
     return FlexCal(o.tolist(), f.tolist(), oi.tolist(), fi.tolist())
 
@@ -189,7 +191,8 @@ class GloveCalibration:
 
 # %% ../nbs/00_glove_calibration.ipynb #cd669009
 def load_glove_calibration(path, glove_id: str | None = None) -> GloveCalibration:
-    "Read and validate a glove calibration (`gift.schemas.GloveCalibrationFile`); with `glove_id`, refuse another glove's."
+    ("Read and validate a glove calibration (`gift.schemas.GloveCalibrationFile`); with `glove_id`, "
+     "refuse another glove's.")
     d = read_json(path, SCHEMA, (VERSION,), fix="recalibrate the glove with 00_glove_calibration")
     c = validate(GloveCalibrationFile, d, path, "recalibrate the glove with 00_glove_calibration")
     if glove_id is not None and c.glove_id != glove_id:
@@ -235,7 +238,8 @@ def calibrate_samples(cal: GloveCalibration, samples):
 
 # %% ../nbs/00_glove_calibration.ipynb #79af8621
 def collect(driver, seconds: float, advance=None, rate_hz: float = 500, timeout: float = 10.0):
-    "Samples over a hold of `seconds`: wall time, or simulated time through `advance` (then exactly the samples it emitted)."
+    ("Samples over a hold of `seconds`: wall time, or simulated time through `advance` (then exactly the "
+     "samples it emitted).")
     from gift.glove import GloveSamples
     if advance is None: return driver.read_for(seconds)
     before = driver.read()
@@ -264,7 +268,8 @@ def fsr_count(samples, finger: int) -> float:
     return float(np.median(samples.adc[len(samples) // 3:, 5 + finger]))
 
 def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advance=None) -> GloveCalibration:
-    "The procedure, whoever performs it: `pose(name)` for 'open', 'fist', 'neutral'; `press(finger, newtons)` holds a press and returns the scale's reading; `lift(finger)`."
+    ("The procedure, whoever performs it: `pose(name)` for 'open', 'fist', 'neutral'; `press(finger, newtons)` holds a "
+     "press and returns the scale's reading; `lift(finger)`.")
     pose("open")
     open_s = collect(driver, 1.0, advance)
     pose("fist")
@@ -383,7 +388,8 @@ def capture_point(self: CalibrationPanel):
     self.points[self.finger.value].append((count, float(self.scale_n.value), self.branch.value == "loading"))
     self._refit()
     self.draw()
-    self.say(f"{self.finger.value}: point {len(self.points[self.finger.value])} ({count:.0f} counts at {self.scale_n.value:.2f} N)")
+    self.say(f"{self.finger.value}: point {len(self.points[self.finger.value])} ({count:.0f} counts at "
+             f"{self.scale_n.value:.2f} N)")
 
 @patch
 def undo_point(self: CalibrationPanel):
@@ -420,7 +426,8 @@ def figure(self: CalibrationPanel):
     if fit:
         gg = np.linspace(fit.valid_us[0], fit.valid_us[1], 100)
         ax.plot(gg, fit.newtons_from_conductance(gg)[0], "k-", lw=1, label=f"{fit.model} fit")
-        ax.set_title(f"{f}: {fit.model}, R² {fit.r2:.3f}, RMSE {fit.rmse_n:.2f} N, hysteresis {fit.hysteresis_pct:.0f} %", fontsize=9)
+        ax.set_title(f"{f}: {fit.model}, R² {fit.r2:.3f}, RMSE {fit.rmse_n:.2f} N, hysteresis "
+                     f"{fit.hysteresis_pct:.0f} %", fontsize=9)
     ax.set_xlabel("FSR conductance (µS)")
     ax.set_ylabel("reference scale (N)")
     if self.points[f]: ax.legend(fontsize=8)

@@ -110,7 +110,8 @@ def _call(self: HandDriver, what: str, fn):
             except Exception: pass
         time.sleep(self.gap * (attempt + 1))
     self.counts["read_failures"] += 1
-    raise HandError(f"{self.port}: {what} failed {self.retries} times (the SDK said: {printed or 'nothing'}). Fix: check the USB cable "
+    raise HandError(f"{self.port}: {what} failed {self.retries} times (the SDK said: {printed or 'nothing'}). Fix: "
+                    "check the USB cable "
                     "and the hand's power; if it persists, re-home the hand (HandDriver.home)")
 
 @patch
@@ -141,7 +142,8 @@ def read_currents(self: HandDriver) -> tuple[np.ndarray, np.ndarray]:
 
 @patch
 def _check_fresh(self: HandDriver, pos, cur):
-    "Live telemetry never repeats exactly (current noise); `frozen_reads` identical readings in a row mean the firmware's cache froze."
+    ("Live telemetry never repeats exactly (current noise); `frozen_reads` identical readings in a row mean the "
+     "firmware's cache froze.")
     key = (tuple(pos), tuple(cur))
     self._same, self._last_key = (self._same + 1 if key == self._last_key else 0), key
     if self._same >= self.limits.frozen_reads:
@@ -155,7 +157,8 @@ def _check_fresh(self: HandDriver, pos, cur):
 # %% ../nbs/15_hand_driver.ipynb #1dcee3f6
 @patch
 def command(self: HandDriver, actuations_deg):
-    if self.tripped: raise HandError(f"{self.port}: the hand is stopped ({self.tripped}). Fix: find the cause, then call reset_trip()")
+    if self.tripped: raise HandError(f"{self.port}: the hand is stopped ({self.tripped}). Fix: find the cause, "
+                                     "then call reset_trip()")
     self._send(actuations_deg)
 
 @patch
@@ -167,7 +170,8 @@ def _send(self: HandDriver, actuations_deg):
         buf = io.StringIO()
         with self.lock, contextlib.redirect_stdout(buf):
             try: self.sdk.set_actuations(a.tolist())
-            except Exception as e: raise HandError(f"{self.port}: sending the command failed ({type(e).__name__}: {e}). Fix: check the cable and power; reconnect") from None
+            except Exception as e: raise HandError(f"{self.port}: sending the command failed ({type(e).__name__}: "
+                                                   f"{e}). Fix: check the cable and power; reconnect") from None
         if "Error" not in buf.getvalue(): break
         self.counts["write_retries"] += 1
     self._last_cmd = time.monotonic()
@@ -179,7 +183,8 @@ def open_hand(self: HandDriver):
 
 @patch
 def open_safely(self: HandDriver, tries: int = 3) -> str | None:
-    "Open the hand, retrying; None once it is sent, else what failed (kept in `open_error`: the hand may still be closed)."
+    ("Open the hand, retrying; None once it is sent, else what failed (kept in `open_error`: the hand "
+     "may still be closed).")
     err = None
     for attempt in range(tries):
         try:

@@ -11,7 +11,8 @@ __all__ = ['HARDWARE_ENV', 'Panel', 'Ticker', 'figure_png', 'show_figure', 'in_j
 
 # %% ../nbs/002_panel.ipynb #92a0b59d
 class Panel:
-    "Base of the operator panels: `status` line, `say`, error capture and a busy state for button handlers, Jupyter display of `box`."
+    ("Base of the operator panels: `status` line, `say`, error capture and a busy state for button handlers, "
+     "Jupyter display of `box`.")
     errors = (ValueError, RuntimeError, TimeoutError, OSError)
 
     def __init__(self):
@@ -108,7 +109,8 @@ def figure_png(fig, dpi: int = 100) -> bytes:
     return buf.getvalue()
 
 def show_figure(output, fig):
-    "Replace what an `Output` widget shows with `fig`, as a PNG image (set as the widget's output, so no kernel context is needed)."
+    ("Replace what an `Output` widget shows with `fig`, as a PNG image (set as the widget's output, so no kernel "
+     "context is needed).")
     import base64
     png = base64.b64encode(figure_png(fig)).decode()
     output.outputs = ({"output_type": "display_data", "metadata": {},

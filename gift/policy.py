@@ -134,7 +134,8 @@ def constant_dims(std, floors=(0.001, 0.01, 0.01)) -> tuple:
     return tuple(int(d) for d in np.flatnonzero(np.asarray(std, float) < floor))
 
 def masked_stats(stats: dict, variant: str, state_stats: dict | None = None, constant: tuple = ()) -> dict:
-    "Dataset stats with the state's masked dims (the variant's, and the `constant` ones) set to mean 0, std inf (normalised to exactly 0)."
+    ("Dataset stats with the state's masked dims (the variant's, and the `constant` ones) set to mean 0, std inf "
+     "(normalised to exactly 0).")
     out = {k: {kk: np.array(vv, dtype=np.float32, copy=True) for kk, vv in v.items()} for k, v in stats.items()}
     if state_stats: out["observation.state"].update({k: np.asarray(v, np.float32) for k, v in state_stats.items()})
     st = out["observation.state"]
@@ -226,7 +227,8 @@ class TrainingSet:
         return str(root.resolve()), (root / "meta" / "info.json").stat().st_mtime_ns
 
     def _cache_frames(self, limit_bytes: int = 1 << 30) -> dict | None:
-        "Decode each video frame once and keep it (a small dataset's frames fit in memory; decoding was most of a CPU step)."
+        ("Decode each video frame once and keep it (a small dataset's frames fit in memory; decoding was "
+         "most of a CPU step).")
         reader = self.ds._ensure_reader()
         if reader.hf_dataset is None: reader.load_and_activate()
         keys = self.meta.video_keys
@@ -510,11 +512,18 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = N
 
 # %% ../nbs/04_train_act.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:
-    "A checkpoint's `pretrained_model` folder (given the checkpoint or the folder itself)."
-    return Path(ckpt) / "pretrained_model" if (Path(ckpt) / "pretrained_model").exists() else Path(ckpt)
+    ("A checkpoint's `pretrained_model` folder (given the checkpoint or the folder itself); a training "
+     "run's folder is refused.")
+    p = Path(ckpt)
+    if (p / "pretrained_model").exists(): return p / "pretrained_model"
+    if (p / "checkpoints").is_dir():
+        raise FileProblem(p, "a training run's folder, not a checkpoint",
+                          "point at its checkpoints/last (or checkpoints/NNNNNN)")
+    return p
 
 def read_train_meta(ckpt) -> dict:
-    "The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, masked and constant dims."
+    ("The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, "
+     "masked and constant dims.")
     return read_json(
         pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)"
     )
@@ -529,9 +538,11 @@ PROCESSOR_STEPS = {
 }
 
 def vet_checkpoint(ckpt) -> Path:
-    "Refuse a checkpoint whose files could make LeRobot import or call anything but the known ACT processor steps (before LeRobot reads them)."
+    ("Refuse a checkpoint whose files could make LeRobot import or call anything but the known ACT processor steps "
+     "(before LeRobot reads them).")
     pm = pretrained_dir(ckpt)
-    fix = "use a checkpoint written by gift's training (04_train_act); never load processor files from an untrusted source"
+    fix = ("use a checkpoint written by gift's training (04_train_act); never load processor files from "
+           "an untrusted source")
     if not (pm / "model.safetensors").exists():
         raise FileProblem(
             pm,
@@ -550,14 +561,18 @@ def vet_checkpoint(ckpt) -> Path:
             fld = f"steps[{i}]"
             if not isinstance(st, dict) or set(st) - {"registry_name", "config", "state_file"}:
                 raise FileProblem(q,
-                                  f"step {i} has keys {sorted(st) if isinstance(st, dict) else st!r}: a step may name only a registered processor", fix, fld)
+                                  f"step {i} has keys {sorted(st) if isinstance(st, dict) else st!r}: a step may name "
+                                  "only a registered processor", fix, fld)
             known = PROCESSOR_STEPS.get(st.get("registry_name"))
             if known is None: raise FileProblem(q,
-                                                f"step {i} names {st.get('registry_name')!r}, not one of the kit's processor steps {sorted(PROCESSOR_STEPS)}", fix, fld)
+                                                f"step {i} names {st.get('registry_name')!r}, not one of the kit's "
+                                                f"processor steps {sorted(PROCESSOR_STEPS)}", fix, fld)
             conf = st.get("config", {})
             if not isinstance(conf, dict) or set(conf) - set(known):
                 raise FileProblem(q,
-                                  f"step {i} ({st['registry_name']}) has config keys {sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}", fix, fld)
+                                  f"step {i} ({st['registry_name']}) has config keys "
+                                  f"{sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}",
+                                  fix, fld)
             for k, t in known.items():
                 if k in conf and not isinstance(conf[k], t): raise FileProblem(q, f"step {i} ({st['registry_name']}): {k} is {conf[k]!r}", fix, f"{fld}.config.{k}")
             sf = st.get("state_file")
@@ -567,7 +582,8 @@ def vet_checkpoint(ckpt) -> Path:
     return pm
 
 def load_policy(ckpt, device: str = "cpu"):
-    "(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot, once its files are vetted."
+    ("(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot, once "
+     "its files are vetted.")
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     pm = vet_checkpoint(ckpt)
     meta = read_train_meta(pm)
@@ -649,7 +665,8 @@ PROBE_FINGERS = {"grip pair": list(GRIP_FINGERS), **{f: [k] for k, f in enumerat
 def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n: float = CONTACT_N,
                  repo_id: str = "local/gift_cup",
                  cfg: dict | None = None) -> dict:
-    "Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, frames' indices, images."
+    ("Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, "
+     "frames' indices, images.")
     torch, LeRobotDataset, *_ = _lerobot()
     ds = LeRobotDataset(repo_id, root=dataset_root, episodes=episodes, video_backend="pyav")
     states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
@@ -664,7 +681,8 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     idx = np.flatnonzero(grip_frames(pre, threshold_n))
     if not len(idx): raise FileProblem(dataset_root,
                                        "no frame where the grip pair's force exceeds the contact threshold",
-                                       "probe on a dataset of grasps (the demonstrations the policy learned from, or held-out ones)")
+                                       "probe on a dataset of grasps (the demonstrations the policy learned "
+                                       "from, or held-out ones)")
     idx = idx[np.linspace(0, len(idx) - 1, min(max_frames, len(idx))).round().astype(int)]
     images = torch.stack([ds[int(i)]["observation.images.head"] for i in idx])
     hi = float(np.percentile(pre[grip_frames(pre, threshold_n)][:, FORCE_DIMS][:, list(GRIP_FINGERS)], 99))
@@ -672,7 +690,8 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
 
 # %% ../nbs/04_train_act.ipynb #6f3030e7
 def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0) -> np.ndarray:
-    "Action `step` of each observation's chunk; observations that normalise to the same input are computed once (same input, same output)."
+    ("Action `step` of each observation's chunk; observations that normalise to the same input are computed once (same "
+     "input, same output).")
     import torch
     b = pre(obs)
     key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
@@ -695,7 +714,8 @@ def _mean_ci(v, n_boot: int, rng) -> tuple:
 def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000,
                 seed: int = 0,
                 step: int = 0, **frame_kw) -> dict:
-    "The force-reliance probe of one checkpoint: per probed input, the change of each finger target per newton (mean, 95 % CI)."
+    ("The force-reliance probe of one checkpoint: per probed input, the change of each finger target per "
+     "newton (mean, 95 % CI).")
     import torch
     policy, pre, post, meta = load_policy(ckpt)
     chunk = meta["config"]["chunk_size"]
@@ -732,7 +752,8 @@ def probe_verdict(ci) -> str:
 
 def probe_line(r: dict) -> str:
     m, lo, hi = r["reliance"]
-    return f"{r['variant']}: {m:+.4f} flex/N (95 % CI {lo:+.4f} to {hi:+.4f}, {r['frames']} grip frames): {r['verdict']}"
+    return (f"{r['variant']}: {m:+.4f} flex/N (95 % CI {lo:+.4f} to {hi:+.4f}, {r['frames']} grip "
+            f"frames): {r['verdict']}")
 
 # %% ../nbs/04_train_act.ipynb #16495810
 def probe_figure(results: list, path=None):

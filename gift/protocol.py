@@ -76,7 +76,8 @@ def protocol_dict(p: Protocol) -> dict:
 LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None)
 
 def protocol_hash(p: Protocol) -> str:
-    "SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so older files keep their hash)."
+    ("SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so "
+     "older files keep their hash).")
     d = protocol_dict(p)
     d.pop("frozen_at")
     for k, v in LATER_FIELDS.items():
@@ -95,7 +96,8 @@ def refuse_frozen(path):
                           "register the new evaluation at a new path; a frozen protocol is never replaced")
 
 def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
-    "Check every field, stamp `p` as frozen now and write it to `path` (never over a frozen one); returns the frozen protocol."
+    ("Check every field, stamp `p` as frozen now and write it to `path` (never over a frozen one); returns "
+     "the frozen protocol.")
     path = Path(path)
     if not overwrite: refuse_frozen(path)
     # alpha=2 or 0 rollouts are refused now, not at rollout 1

@@ -76,7 +76,8 @@ def validate_anchors(anchors: list, samples: int = 201) -> dict:
     out = np.flatnonzero((A < ACT_LO - 1e-6) | (A > ACT_HI + 1e-6))
     if out.size:
         i, k = divmod(out[0], 7)
-        raise RetargetError(f"anchor {anchors[i].name!r}: {ACTUATORS[k]} = {A[i, k]:.1f} deg is outside the SDK's limits [{ACT_LO[k]}, {ACT_HI[k]}]")
+        raise RetargetError(f"anchor {anchors[i].name!r}: {ACTUATORS[k]} = {A[i, k]:.1f} deg is outside the SDK's "
+                            f"limits [{ACT_LO[k]}, {ACT_HI[k]}]")
     report = {}
     for f in range(5):
         x, y, names = _finger_points(anchors, f)
@@ -87,15 +88,18 @@ def validate_anchors(anchors: list, samples: int = 201) -> dict:
         for j, k in enumerate(OUTPUTS_OF_FINGER[f]):
             d = np.diff(y[:, j])
             if (d > 1e-9).any() and (d < -1e-9).any():
-                raise RetargetError(f"{FINGERS[f]}: {ACTUATORS[k]} is not monotone through anchors {names} ({np.round(y[:, j], 1).tolist()}): recapture the odd one")
+                raise RetargetError(f"{FINGERS[f]}: {ACTUATORS[k]} is not monotone through anchors {names} "
+                                    f"({np.round(y[:, j], 1).tolist()}): recapture the odd one")
         if f == 0:
             xs = np.linspace(x[0], x[-1], samples)
             ys = np.stack([PchipInterpolator(x, y[:, j])(xs) for j in range(3)], 1)
             joints = np.array([thumb_joints(*row) for row in ys])
             bad = np.flatnonzero((joints < -2.0).any(1) | (joints > np.array(THUMB_JOINT_HI) + 2.0).any(1))
             if bad.size:
-                raise RetargetError(f"thumb: at flex {xs[bad[0]]:.2f} the actuations {np.round(ys[bad[0]], 1).tolist()} imply joints "
-                                    f"{np.round(joints[bad[0]], 1).tolist()} outside the limits {THUMB_JOINT_HI}: the tendons would derail; "
+                raise RetargetError(f"thumb: at flex {xs[bad[0]]:.2f} the actuations "
+                                    f"{np.round(ys[bad[0]], 1).tolist()} imply joints "
+                                    f"{np.round(joints[bad[0]], 1).tolist()} outside the limits {THUMB_JOINT_HI}: the "
+                                    "tendons would derail; "
                                     "recapture the thumb anchors with coupled poses (set joints, not raw actuations)")
             report["thumb_joint_range"] = [joints.min(0).round(1).tolist(), joints.max(0).round(1).tolist()]
         report[FINGERS[f]] = dict(anchors=len(x), flex=[float(x[0]), float(x[-1])])
@@ -147,7 +151,8 @@ def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
     return np.median(ac[hold], axis=0).tolist()
 
 def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
-    "Per finger, the median flex at which the demonstrations' fingertips first touch (None: never): where the force leaves zero, extrapolated back from the first frame above the threshold."
+    ("Per finger, the median flex at which the demonstrations' fingertips first touch (None: never): where the force "
+     "leaves zero, extrapolated back from the first frame above the threshold.")
     c = dataset_columns(dataset_root, ["observation.state", "episode_index"])
     st, ep = c["observation.state"], c["episode_index"]
     force = st[:, FORCE_DIMS]

@@ -228,7 +228,8 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
             seal = r.get("seal", SEAL_PLAIN)
             log.unverified = _unverified(seal, key)
             if r.get("rollout") != header["rollout"]:
-                log.misfiled = f"its header says rollout {r.get('rollout')!r} but its file name says {header['rollout']}"
+                log.misfiled = (f"its header says rollout {r.get('rollout')!r} but its file name says "
+                                f"{header['rollout']}")
         elif kind == "step" and log.end is None:
             if not _valid_step(r):
                 log.truncated = True

@@ -39,7 +39,8 @@ def _rel(path, base: Path) -> str: return os.path.relpath(Path(path).resolve(), 
 def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration,
                       reporting_calibration=None,
                       probe_dataset=None) -> Protocol:
-    "Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, given a dataset), and freeze the protocol to `path`."
+    ("Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, "
+     "given a dataset), and freeze the protocol to `path`.")
     path = Path(path)
     refuse_frozen(path)                                                # before the probe rewrites anything beside it
     base = path.parent
@@ -72,12 +73,14 @@ def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
     for rel, sha in p.artefacts.items():
         q = artefact_path(protocol_path, rel)
         if not q.exists(): out.append(f"{q}: missing (the protocol was frozen with it)")
-        elif artefact_sha256(q) != sha: out.append(f"{q}: changed since the protocol was frozen (sha256 {artefact_sha256(q)[:12]} != {sha[:12]})")
+        elif artefact_sha256(q) != sha: out.append(f"{q}: changed since the protocol was frozen (sha256 "
+                                                   f"{artefact_sha256(q)[:12]} != {sha[:12]})")
     return out
 
 # %% ../nbs/05_rollouts.ipynb #c9027586
 def force_preflight(checkpoints: dict, dataset, out) -> dict:
-    "The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the plain-words warnings."
+    ("The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the "
+     "plain-words warnings.")
     from gift.policy import force_probe, probe_frames, read_train_meta
     frames = probe_frames(dataset, cfg=read_train_meta(next(iter(checkpoints.values())))["config"])
     results = {k: force_probe(ck, frames=frames) for k, ck in checkpoints.items()}
@@ -98,7 +101,8 @@ def preflight_warnings(results: dict, policy_a: str) -> list[str]:
     if lo <= 0 <= hi:
         return [f"this comparison cannot show force regulation: the {policy_a} policy ignores its force input "
                 f"(reliance {results[policy_a]['reliance'][0]:+.4f} flex/N, 95 % CI {lo:+.4f} to {hi:+.4f})"]
-    if lo > 0: return [f"the {policy_a} policy closes more when it feels more (reliance CI {lo:+.4f} to {hi:+.4f}): it does not regulate its grip"]
+    if lo > 0: return [f"the {policy_a} policy closes more when it feels more (reliance CI {lo:+.4f} to {hi:+.4f}): it "
+                       "does not regulate its grip"]
     return []
 
 # %% ../nbs/05_rollouts.ipynb #d7198998
@@ -313,7 +317,8 @@ def release(rig: Rig, trajectory, seconds: float = 2.0) -> str | None:
 
 # %% ../nbs/05_rollouts.ipynb #e689ff08
 def image_shift(ref: np.ndarray, img: np.ndarray, roi=(0.0, 0.25, 0.0, 1.0)) -> tuple[int, int]:
-    "(rows, cols) by which `img` is shifted against `ref`, inside the region `roi` (fractions top, bottom, left, right)."
+    ("(rows, cols) by which `img` is shifted against `ref`, inside the region `roi` (fractions top, "
+     "bottom, left, right).")
     h, w = ref.shape[:2]
     sl = (
         slice(int(roi[0] * h), max(int(roi[0] * h) + 2, int(roi[1] * h))),
@@ -361,8 +366,12 @@ def run_probe(rig: Rig, trajectory, p: Protocol, before_rollout: int, reference:
     if frame is None: raise RuntimeError("no camera frame for the probe: check the head camera")
     shift = (0, 0) if reference is None else image_shift(reference, frame.image, p.probe_roi)
     reasons = []
-    if err > p.probe_max_pose_error_deg: reasons.append(f"arm pose {err:.1f}° from the reference start pose (limit {p.probe_max_pose_error_deg}°): re-home or recalibrate the arm")
-    if math.hypot(*shift) > p.probe_max_shift_px: reasons.append(f"camera image shifted by {shift} px against the reference frame (limit {p.probe_max_shift_px} px): put the camera back on its mount marks")
+    if err > p.probe_max_pose_error_deg: reasons.append(f"arm pose {err:.1f}° from the reference start pose (limit "
+                                                        f"{p.probe_max_pose_error_deg}°): re-home or "
+                                                        "recalibrate the arm")
+    if math.hypot(*shift) > p.probe_max_shift_px: reasons.append(f"camera image shifted by {shift} px against the "
+                                                                 f"reference frame (limit {p.probe_max_shift_px} px): "
+                                                                 "put the camera back on its mount marks")
     at = dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
     return ProbeResult(before_rollout, at, err, shift, not reasons, reasons, reference is None), frame.image
 
@@ -380,7 +389,8 @@ class RolloutSession:
         self.p = load_protocol(self.protocol_path)
         if self.p.frozen_at is None:
             raise FileProblem(self.protocol_path, "the protocol is not frozen",
-                              "register it (gift.rollouts.register_protocol or `gift rollout register`) before the first scored rollout", "frozen_at")
+                              "register it (gift.rollouts.register_protocol or `gift rollout register`) before the "
+                              "first scored rollout", "frozen_at")
         bad = verify_artefacts(self.p, self.protocol_path)
         if bad:
             raise FileProblem(
@@ -394,7 +404,8 @@ class RolloutSession:
         if self.key is None:
             raise FileProblem(key_path(self.protocol_path),
                               "no session key beside the protocol: its logs could not be sealed",
-                              "restore protocol.key from where the protocol was registered, or register the protocol again")
+                              "restore protocol.key from where the protocol was registered, or "
+                              "register the protocol again")
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.rig, self.operator, self.device, self.estop = rig, operator, device, EStop()
@@ -422,14 +433,16 @@ class RolloutSession:
 
     def __repr__(self):
         nxt = self.next_slot
-        return (f"RolloutSession({self.p.name!r}, {self.n_done}/{len(self.slots)} slots done, next: rollout {self.next_rollout}"
+        return (f"RolloutSession({self.p.name!r}, {self.n_done}/{len(self.slots)} slots done, next: rollout "
+                f"{self.next_rollout}"
                 + (f", slot {nxt.slot} {nxt.policy}" if nxt else ", none (the protocol is complete)") + (f", PAUSED: {self.paused}" if self.paused else "") + ")")
 
 # %% ../nbs/05_rollouts.ipynb #60076027
 from fastcore.basics import patch
 
 def _check_identity(log, verify: bool):
-    "A log in a session's folder is the session's own: not edited, not a copy under another number, sealed with its key."
+    ("A log in a session's folder is the session's own: not edited, not a copy under another number, "
+     "sealed with its key.")
     fix = "restore the log as it was recorded (a backup), or move it out and report it"
     if log.tampered: raise FileProblem(log.path, "; ".join(log.problems), fix)
     if log.misfiled: raise FileProblem(log.path, log.misfiled, fix, "rollout")
@@ -446,8 +459,10 @@ def scan(self: RolloutSession):
         numbers.append(log.rollout)
         if log.header.get("protocol_sha256") != self.hash:
             raise FileProblem(log.path,
-                              f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this session's protocol is {self.hash[:12]}",
-                              "a changed protocol is a new evaluation: use a new folder, or restore the protocol the logs were recorded under", "protocol_sha256")
+                              f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this "
+                              f"session's protocol is {self.hash[:12]}",
+                              "a changed protocol is a new evaluation: use a new folder, or restore the protocol the "
+                              "logs were recorded under", "protocol_sha256")
         _check_identity(log, self.key is not None)
         slot = log.header.get("slot")
         if not isinstance(slot, int) or not 1 <= slot <= len(self.slots) or self.slots[slot - 1].policy != log.policy:
@@ -502,7 +517,8 @@ def _check_image(runner, frame, policy):
     c, h, w = runner.image_shape
     if frame is None: raise SessionError("no camera frame: check the head camera before running")
     if frame.image.shape != (h, w, c):
-        raise SessionError(f"the camera gives {frame.image.shape} images but policy {policy!r} was trained on {(h, w, c)}: "
+        raise SessionError(f"the camera gives {frame.image.shape} images but policy {policy!r} was "
+                           f"trained on {(h, w, c)}: "
                            "set the camera's size to the training size")
 
 # %% ../nbs/05_rollouts.ipynb #d8ed6896
@@ -530,9 +546,11 @@ def probe(self: RolloutSession) -> ProbeResult:
 @patch
 def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     "Run the next rollout of the schedule (or the probe, if it is due and fails). Label it with `label()`."
-    if self.pending: raise SessionError(f"rollout {self.pending[1].rollout} is waiting for its label: call label(outcome, note) first")
+    if self.pending: raise SessionError(f"rollout {self.pending[1].rollout} is waiting for its label: call "
+                                        "label(outcome, note) first")
     if self.paused: raise SessionError(f"the session is paused ({self.paused}). Fix the cause, then call resume()")
-    if self.interrupted: raise SessionError(f"the last rollout was interrupted ({self.interrupted}). Make the rig safe, then call resume()")
+    if self.interrupted: raise SessionError(f"the last rollout was interrupted ({self.interrupted}). Make the rig "
+                                            "safe, then call resume()")
     slot = self.next_slot
     if slot is None:
         raise SessionError(f"all {len(self.slots)} rollouts of the protocol are done: there are no extensions")
@@ -644,14 +662,16 @@ def _run_slots(session, labeller, count, on_interrupt, say, max_interruptions, b
         outcome, note = labeller(r)
         session.label(outcome, note)
         out.append(r)
-        say(f"rollout {r.rollout} (slot {slot.slot}/{len(session.slots)}, {slot.session}, {r.policy}): {r.status}, lift {r.lift}, {outcome}"
+        say(f"rollout {r.rollout} (slot {slot.slot}/{len(session.slots)}, {slot.session}, {r.policy}): {r.status}, "
+            f"lift {r.lift}, {outcome}"
             + (f" ({note})" if note else ""))
         bar.n = session.n_done
         bar.set_postfix_str(_tally_line(session.tallies()))
         streak = streak + 1 if r.status != "completed" else 0
         if r.status != "completed":
             if streak >= max_interruptions:
-                say(f"slot {slot.slot} was interrupted {streak} times in a row ({r.note}): stopping. This is not bad luck: find the cause before resuming.")
+                say(f"slot {slot.slot} was interrupted {streak} times in a row ({r.note}): stopping. This is not bad "
+                    "luck: find the cause before resuming.")
                 break
             if not on_interrupt(r):
                 say(f"stopped after the interruption: {r.note}. Make the rig safe and run again to resume.")
@@ -668,7 +688,8 @@ def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     pm = pretrained_dir(ckpt)
     try: shape = json.loads((pm / "config.json").read_text())["input_features"]["observation.images.head"]["shape"]
     except (OSError, ValueError, KeyError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})",
-                                                                   "point at a checkpoint trained by gift (04_train_act)") from None
+                                                                   "point at a checkpoint trained by "
+                                                                   "gift (04_train_act)") from None
     return int(shape[1]), int(shape[2])
 
 # %% ../nbs/05_rollouts.ipynb #e019ad87
@@ -732,7 +753,8 @@ def draw(self: RolloutPanel): show_figure(self.plot, self.figure())
 def refresh(self: RolloutPanel):
     s, t = self.s, self.s.tallies()
     if s.pending: nxt = f"rollout {t['awaiting_label']} awaits its label: choose an outcome and save it"
-    elif s.next_slot: nxt = f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, {s.next_slot.session}, <b>{s.next_slot.policy}</b>"
+    elif s.next_slot: nxt = (f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, "
+                             f"{s.next_slot.session}, <b>{s.next_slot.policy}</b>")
     else: nxt = "the protocol is complete"
     flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
     self.info.value = f"<b>{s.p.name}</b> (sha256 {s.hash[:12]}, frozen {s.p.frozen_at}) · next: {nxt}{flags}"

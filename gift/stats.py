@@ -98,7 +98,8 @@ ROW_COLUMNS = [
 ]
 
 def exclusion_reason(log: RolloutLog, p: Protocol, count_unverified: bool = False) -> str | None:
-    "The declared rule that excludes this rollout, with its evidence, or None (an unverified log only if `count_unverified`)."
+    ("The declared rule that excludes this rollout, with its evidence, or None (an unverified log only if "
+     "`count_unverified`).")
     if log.truncated: return "truncated log: " + "; ".join(log.problems)
     if log.tampered: return "log edited after recording: " + "; ".join(log.problems)
     if log.misfiled: return "misfiled: " + log.misfiled
@@ -107,13 +108,15 @@ def exclusion_reason(log: RolloutLog, p: Protocol, count_unverified: bool = Fals
     if log.label is None: return "unlabelled: no operator label"
     sf = stale_fraction(log, p)
     if sf > p.stale_frame_max_fraction:
-        return f"stale frames: {sf:.1%} of steps used a frame older than {p.stale_frame_age_s} s (limit {p.stale_frame_max_fraction:.0%})"
+        return (f"stale frames: {sf:.1%} of steps used a frame older than {p.stale_frame_age_s} s (limit "
+                f"{p.stale_frame_max_fraction:.0%})")
     return None
 
 CEILING_COLUMNS = [f"at_ceiling_{f}" for f in FINGERS]
 
 def ceiling_fractions(log: RolloutLog, p: Protocol) -> dict:
-    "Per finger, the fraction of hold-phase steps whose logged force input sat at the deployment ceiling (None: no ceiling)."
+    ("Per finger, the fraction of hold-phase steps whose logged force input sat at the deployment ceiling "
+     "(None: no ceiling).")
     top = log.header.get("force_ceiling_n")
     hold = np.isin(log.steps["phase"], list(p.hold_phases))
     out = dict.fromkeys(CEILING_COLUMNS)
@@ -352,7 +355,8 @@ def _target_comparison(A, B, p) -> dict | None:
                 median_deviation_a_n=arm_summary(da)["median_n"], median_deviation_b_n=arm_summary(db)["median_n"])
 
 def _ceiling_summary(inc) -> dict:
-    "Per policy and finger, the median over rollouts of the hold-phase fraction at the ceiling (None where none was recorded)."
+    ("Per policy and finger, the median over rollouts of the hold-phase fraction at the ceiling (None where "
+     "none was recorded).")
     out = {}
     for name, df in inc.groupby("policy", sort=False):
         out[name] = {c.removeprefix("at_ceiling_"): (float(np.median(v)) if len(v := [x for x in df[c] if x is not None and not pd.isna(x)]) else None)
@@ -413,7 +417,8 @@ def _clean(v):
     return v
 
 def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
-    "Logs that break the pre-registered order: a policy not the slot's, a slot completed twice, a slot completed before an earlier one."
+    ("Logs that break the pre-registered order: a policy not the slot's, a slot completed twice, a slot completed "
+     "before an earlier one.")
     if "slot" not in rows: return []
     slots, out, done = schedule(p), [], {}
     for r in rows.sort_values("rollout").itertuples():
@@ -427,7 +432,8 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
         if k in done: out.append(dict(rollout=int(r.rollout), slot=k,
                                       problem=f"slot {k} already completed by rollout {done[k]} (an extension)"))
         elif k != len(done) + 1: out.append(dict(rollout=int(r.rollout), slot=k,
-                                                 problem=f"slot {k} completed before slot {len(done) + 1} (out of order)"))
+                                                 problem=f"slot {k} completed before slot "
+                                                         f"{len(done) + 1} (out of order)"))
         done.setdefault(k, int(r.rollout))
     return out
 
@@ -565,7 +571,8 @@ def verification(rows: pd.DataFrame, key, count_unverified: bool) -> dict:
     )
 
 def force_reliance(p: Protocol, protocol_path) -> dict | None:
-    "The registration's force-reliance probe (its file checked against the frozen hash), summarised; None if none was run."
+    ("The registration's force-reliance probe (its file checked against the frozen hash), summarised; "
+     "None if none was run.")
     from gift.files import sha256_file
     if PROBE_FILE not in p.artefacts: return None
     q = Path(protocol_path).parent / PROBE_FILE

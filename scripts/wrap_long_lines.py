@@ -1,13 +1,15 @@
 """Wrap code lines over 120 characters in the notebooks' code cells, each cell's AST proven unchanged.
 
-Only two rewrites, each kept only when the cell parses to the same AST as before: a trailing comment moved to its own
-line above the code, and a break after a comma inside brackets (the shallowest that leaves the head within the limit,
+Three rewrites, each kept only when the cell parses to the same AST as before: a trailing comment moved to its own
+line above the code; a break after a comma inside brackets (the shallowest that leaves the head within the limit,
 aligned under the bracket, brackets opened on earlier lines included; never inside an f-string, a comprehension or a
-`for` statement's targets). A line is rewrapped only where every piece of it then fits. Strings and
-docstrings are never split: what it cannot wrap it leaves for a person. Cells with IPython magics are skipped.
+`for` statement's targets); and a one-line string (an f-string too, outside its {fields}) split at a space into two
+adjacent literals, which the parser joins back into the same constant (a bare string, a docstring, gets parentheses).
+A line is rewrapped only where every piece of it then fits; what it cannot wrap it leaves for a person. Triple-quoted
+strings are never touched. Cells with IPython magics are skipped.
 Run: .venv/bin/python scripts/wrap_long_lines.py nbs/*.ipynb && nbdev-export && nbdev-clean
 """
-import ast, io, json, sys, tokenize
+import ast, io, json, re, sys, tokenize
 LIMIT = 120
 
 def trailing_comment(line, toks):
@@ -62,6 +64,65 @@ def split_at_comma(line, toks):
     if len(ind) > 70: return None
     return [head, ind + tail]
 
+QUOTE = re.compile(r"([rRbBuUfF]*)('|\")")
+
+def string_spans(toks, lineno):
+    "(start, end, open brackets before it) of each string on line `lineno` that lies on it whole (an f-string whole)."
+    out, depth, brackets, start = [], 0, 0, None
+    for t in toks:
+        if t.type == tokenize.FSTRING_START:
+            if depth == 0: start = t.start
+            depth += 1
+        elif t.type == tokenize.FSTRING_END:
+            depth -= 1
+            if depth == 0 and start[0] == lineno == t.end[0]: out.append((start[1], t.end[1], brackets))
+        elif depth: continue
+        elif t.type == tokenize.STRING and t.start[0] == lineno == t.end[0]: out.append((t.start[1], t.end[1], brackets))
+        elif t.type == tokenize.OP and t.string in '([{': brackets += 1
+        elif t.type == tokenize.OP and t.string in ')]}': brackets -= 1
+    return out
+
+def literal_spaces(text, is_f):
+    "Offsets in a string's source just after a space of its literal text (in an f-string: outside its {fields})."
+    depth, k, out = 0, 0, []
+    while k < len(text):
+        ch = text[k]
+        if is_f and ch in '{}' and text[k:k + 2] in ('{{', '}}') and depth == 0: k += 2
+        elif is_f and ch == '{': depth, k = depth + 1, k + 1
+        elif is_f and ch == '}': depth, k = depth - 1, k + 1
+        elif ch == '\\': k += 2
+        else:
+            if ch == ' ' and depth == 0: out.append(k + 1)
+            k += 1
+    return out
+
+def unf(piece, n_pre):
+    "An f-string literal without a `{`, as a plain one (its prefix's f dropped)."
+    pre = piece[:n_pre]
+    if 'f' not in pre.lower() or '{' in piece: return piece
+    return pre.replace('f', '').replace('F', '') + piece[n_pre:]
+
+def split_string(line, toks):
+    "Split a one-line string that crosses the limit at a space into two adjacent literals (the parser joins them again)."
+    for s0, s1, brackets in string_spans(toks, toks[-1].end[0]):
+        if not s0 < LIMIT < s1 or LIMIT - s0 < 40: continue
+        m = QUOTE.match(line, s0)
+        if not m or line.startswith(m.group(2) * 3, m.end(1)): continue
+        pre, q = m.group(1), m.group(2)
+        shift = 0 if brackets else 1
+        body0 = m.end()
+        cuts = [body0 + c for c in literal_spaces(line[body0:s1 - len(q)], 'f' in pre.lower())]
+        cuts = [c for c in cuts if c - body0 >= 10 and c < s1 - len(q) and c + len(q) + shift <= LIMIT]
+        if not cuts: continue
+        # not a scrap of a word left for the last line, where a longer one can be had
+        cut, ind = ([c for c in cuts if s1 - c >= 20] or cuts)[-1], ' ' * (s0 + shift)
+        head, tail = line[s0:cut] + q, pre + q + line[cut:s1]
+        # a piece without a {field} need not be an f-string
+        head, tail = (unf(x, len(pre)) for x in (head, tail))
+        if brackets: return [line[:s0] + head, ind + tail + line[s1:]]
+        return [line[:s0] + '(' + head, ind + tail + ')' + line[s1:]]
+    return None
+
 def line_tokens(code, lineno):
     "The cell's tokens up to the end of line `lineno` (brackets opened on earlier lines stay open)."
     toks = list(tokenize.generate_tokens(io.StringIO(code).readline))
@@ -77,7 +138,7 @@ def wrap_line(lines, i):
         try: toks = line_tokens('\n'.join(lines), k + 1)
         except (tokenize.TokenError, IndentationError, SyntaxError): return None
         # a line inside a multi-line token (a docstring) is left alone
-        new = (trailing_comment(lines[k], toks) or split_at_comma(lines[k], toks)) if toks else None
+        new = (trailing_comment(lines[k], toks) or split_at_comma(lines[k], toks) or split_string(lines[k], toks)) if toks else None
         if not new: return None
         lines, end = lines[:k] + new + lines[k + 1:], end + len(new) - 1
 

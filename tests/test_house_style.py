@@ -9,7 +9,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "nbs").glob("*.ipynb"))
 MODULES = [p for p in NOTEBOOKS if p.name != "index.ipynb"]
-LONG_LINES_AT_MOST = 188  # 616 when #18 was filed
+LONG_LINES_AT_MOST = 38  # 616 when #18 was filed
 UNTESTED_EXPORTS_AT_MOST = 0  # of the exported cells (152 at the start of this wave)
 # exported cells whose test is further down (a panel or LeRobot device built once all its methods exist) or elsewhere
 EXPLAINED_EXPORTS_AT_MOST = 15

@@ -27,7 +27,8 @@ __all__ = ['log', 'POS_KEYS', 'CURRENT_KEYS', 'FORCE_KEYS', 'ARM_KEYS', 'GiftAer
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #603a9112
 class GiftAeroSO101(Robot):
-    "The Aero Hand Open on the SO-101 body, as a LeRobot Robot: the kit's drivers, retargeting, force estimate and limits."
+    ("The Aero Hand Open on the SO-101 body, as a LeRobot Robot: the kit's drivers, retargeting, force "
+     "estimate and limits.")
     config_class = GiftAeroSO101Config
     name = "gift_aero_so101"
 
@@ -75,7 +76,8 @@ class TypedScale:
 def calibrate_force_at_terminal(hand, retargeter, path, ask=input, say=print, start: float = 0.3, step: float = 0.015,
                                 after_contact: int = 12, period_s: float = 6.0, rate_hz: float = 30.0,
                                 advance=None) -> Path:
-    "03's force calibration with a person at the keyboard: free-space sweep, contact log with typed scale readings, fit, save."
+    ("03's force calibration with a person at the keyboard: free-space sweep, contact log with typed scale "
+     "readings, fit, save.")
     from gift.force import contact_log, fit_baseline, fit_newtons, free_space_sweep, save_force_calibration
     cap = hand.limits.cap_ma
     ask("Force calibration, step 1 of 2: take everything out of the hand (free space), then press ENTER ")
@@ -113,9 +115,11 @@ def _load_adapters(self: GiftAeroSO101):
     from gift.force import load_force_calibration
     missing = [str(p) for p in (self.retarget_path, self.force_path) if not p.is_file()]
     if missing:
-        raise FileNotFoundError(f"{self}: missing calibration {missing}. Fix: fit the retargeting with the glove in 02_retarget_fit "
+        raise FileNotFoundError(f"{self}: missing calibration {missing}. Fix: fit the retargeting with the glove "
+                                "in 02_retarget_fit "
                                 f"(save it as {self.retarget_path.name}), run the force calibration (lerobot-calibrate "
-                                f"--robot.type=gift_aero_so101, or 03_free_space_baseline), or pass --robot.retarget_path / --robot.force_calibration_path")
+                                "--robot.type=gift_aero_so101, or 03_free_space_baseline), or pass "
+                                "--robot.retarget_path / --robot.force_calibration_path")
     self.retargeter = load_retarget(self.retarget_path)
     self.estimator = load_force_calibration(self.force_path, rate_hz=self.config.control_hz)
 
@@ -125,7 +129,8 @@ def calibrate(self: GiftAeroSO101) -> None:
     if self.hand is None: raise DeviceNotConnectedError(f"{self} is not connected: connect(calibrate=False) first")
     from gift.retarget import load_retarget
     if not self.retarget_path.is_file():
-        raise FileNotFoundError(f"{self}: no retargeting fit at {self.retarget_path}. Fix: fit it with the glove in 02_retarget_fit "
+        raise FileNotFoundError(f"{self}: no retargeting fit at {self.retarget_path}. Fix: fit it with the glove "
+                                "in 02_retarget_fit "
                                 "(its anchors are glove poses, so the robot cannot make it alone), then calibrate again")
     watched = self.hand._watchdog is not None
     # the prompts pause the commands: no watchdog meanwhile
@@ -149,7 +154,8 @@ def connect(self: GiftAeroSO101, calibrate: bool = True) -> None:
         for cam in self.cameras.values(): cam.connect()
         if not self.is_calibrated and calibrate: self.calibrate()
         if self.is_calibrated: self._load_adapters()
-        else: log.warning(f"{self} is connected but not calibrated: {self.retarget_path} or {self.force_path} is missing")
+        else: log.warning(f"{self} is connected but not calibrated: {self.retarget_path} or "
+                          f"{self.force_path} is missing")
         self.configure()
     except BaseException:
         self._close_devices()
@@ -220,7 +226,8 @@ def get_observation(self: GiftAeroSO101) -> dict:
 def _targets(self: GiftAeroSO101, action: dict) -> np.ndarray:
     keys = list(self.action_features)
     missing = [k for k in keys if k not in action]
-    if missing: raise ValueError(f"{self}: the action lacks {missing} (action_space={self.config.action_space!r} expects {keys})")
+    if missing: raise ValueError(f"{self}: the action lacks {missing} "
+                                 f"(action_space={self.config.action_space!r} expects {keys})")
     v = np.array([float(action[k]) for k in keys])
     if not np.isfinite(v).all():
         raise ValueError(f"{self}: non-finite action {dict(zip(keys, v))}: refusing to command the hand")
@@ -253,7 +260,8 @@ def reset(self: GiftAeroSO101):
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #77b59a08
 def seal(cls, base):
-    "The class's abstract methods were added with @patch after it was made: check each is there, then let it be instantiated."
+    ("The class's abstract methods were added with @patch after it was made: check each is there, then let "
+     "it be instantiated.")
     missing = sorted(n for n in base.__abstractmethods__ if n not in vars(cls))
     if missing: raise TypeError(f"{cls.__name__} does not implement {missing}")
     cls.__abstractmethods__ = frozenset()

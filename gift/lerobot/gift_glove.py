@@ -39,10 +39,12 @@ def calibrate_glove_at_terminal(driver, ask=input, say=print, levels=TERMINAL_LE
     user = user if user is not None else ask("Who is wearing the glove? ").strip()
     prompts = dict(open="Hold your hand OPEN and flat, fingers straight; press ENTER and keep still for a second ",
                    fist="Make a FIST; press ENTER and keep still for a second ",
-                   neutral="Rest the hand in the NEUTRAL pose (palm down, wrist straight): this is the IMU's zero; press ENTER ")
+                   neutral="Rest the hand in the NEUTRAL pose (palm down, wrist straight): this is the "
+                           "IMU's zero; press ENTER ")
     def press(i, lv):
         return _typed_newtons(ask,
-                              f"Press the {FINGERS[i]} fingertip on the scale at about {lv:g} N and hold it; type the scale's reading (N), ENTER, keep holding ", say)
+                              f"Press the {FINGERS[i]} fingertip on the scale at about {lv:g} N and hold it; type the "
+                              "scale's reading (N), ENTER, keep holding ", say)
     return run_calibration(driver, lambda name: ask(prompts[name]), press,
                            lambda i: ask(f"Lift the {FINGERS[i]} fingertip off the scale; press ENTER "),
                            user, levels, advance)
@@ -121,7 +123,8 @@ def get_action(self: GiftGlove) -> dict:
     if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
     if self.glove_cal is None:
         raise FileNotFoundError(f"{self}: no glove calibration at {self.calibration_file}. Fix: calibrate the glove "
-                                "(00_glove_calibration, or lerobot-calibrate --teleop.type=gift_glove), or pass --teleop.calibration_path")
+                                "(00_glove_calibration, or lerobot-calibrate --teleop.type=gift_glove), or pass "
+                                "--teleop.calibration_path")
     s, deadline = self.driver.read(), time.monotonic() + self.config.stale_s
     # just connected: wait for the first sample
     while self.last is None and not len(s) and time.monotonic() < deadline:
@@ -134,7 +137,8 @@ def get_action(self: GiftGlove) -> dict:
         self.last, self.last_t = dict(zip(ACTION_NAMES + FORCE_NAMES + IMU_NAMES, map(float, v))), float(s.t_rx[-1])
     # when the newest sample arrived, not when it was read
     if now - self.last_t > self.config.stale_s:
-        raise GloveError(f"{self.config.port}: no glove sample for {now - self.last_t:.2f} s. Fix: check the glove's USB cable and power "
+        raise GloveError(f"{self.config.port}: no glove sample for {now - self.last_t:.2f} s. Fix: check the glove's "
+                         "USB cable and power "
                          "(the driver reconnects by itself when it comes back)")
     return dict(self.last)
 

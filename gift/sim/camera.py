@@ -126,7 +126,8 @@ class FrameServer:
     def address(self) -> str: return f"tcp://127.0.0.1:{self.port}"
 
     def message(self, img: np.ndarray, t: float) -> str:
-        "One frame as LeRobot's image server sends it: the RGB array JPEG-encoded as it is (its ZMQ camera expects exactly that)."
+        ("One frame as LeRobot's image server sends it: the RGB array JPEG-encoded as it is (its ZMQ camera "
+         "expects exactly that).")
         import base64, json, cv2
         ok, buf = cv2.imencode(".jpg", img, [int(cv2.IMWRITE_JPEG_QUALITY), self.quality])
         return json.dumps({"timestamps": {self.name: t}, "images": {self.name: base64.b64encode(buf).decode()}})

@@ -92,7 +92,8 @@ class FSRModel:
 
 # %% ../../nbs/11_glove_emulator.ipynb #7f0f7ccc
 class GloveSensors:
-    "The glove's sensor front end, seeded per glove: hand state in, ADC counts and IMU angles out (noise seeded apart, if `noise_seed`)."
+    ("The glove's sensor front end, seeded per glove: hand state in, ADC counts and IMU angles out (noise seeded "
+     "apart, if `noise_seed`).")
     def __init__(self, seed=0, adc_noise=3.0, noise_seed=None):
         r = np.random.default_rng(seed)
         self.flex_open = r.uniform(1100, 1400, 5)

@@ -106,7 +106,8 @@ def robot_scene(self: Lab) -> Scene:
 
 # %% ../../nbs/18_lab.ipynb #126e872c
 def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0, truth=None):
-    "A gift.rollouts.Rig on the emulated lab in lockstep, through the real hand and arm drivers (`truth`: a TruthLog to fill)."
+    ("A gift.rollouts.Rig on the emulated lab in lockstep, through the real hand and arm drivers (`truth`: "
+     "a TruthLog to fill).")
     from gift.rollouts import Rig
     last = [None]
     def frames():
@@ -118,7 +119,8 @@ def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0, truth=None):
                on_step=truth.on_step if truth is not None else None)
 
 class TruthLog:
-    "What only a simulation knows: per control step, the world's true fingertip forces beside the policy's force input and the estimate."
+    ("What only a simulation knows: per control step, the world's true fingertip forces beside the policy's force "
+     "input and the estimate.")
     def __init__(self, world, folder):
         self.world, self.folder, self.rows = world, Path(folder), []
 
@@ -126,7 +128,8 @@ class TruthLog:
         self.rows.append(np.r_[self.world.t, force_input, force_est, self.world.hand.force_n])
 
     def save(self, rollout: int) -> Path:
-        "Write the steps since the last save as `rollout-NNNN.npz` (t, input, estimate, true: per step, 5 fingers each)."
+        ("Write the steps since the last save as `rollout-NNNN.npz` (t, input, estimate, true: per "
+         "step, 5 fingers each).")
         self.folder.mkdir(parents=True, exist_ok=True)
         a = np.array(self.rows).reshape(-1, 16)
         self.rows = []

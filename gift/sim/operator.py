@@ -31,7 +31,8 @@ __all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'WearerPanel', 'loc
 # %% ../../nbs/18a_operator.ipynb #438cc586
 def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operator",
                        levels=LEVELS_N) -> GloveCalibration:
-    "Run the whole calibration procedure against an emulated glove: the posed hand and the virtual scale stand in for the person."
+    ("Run the whole calibration procedure against an emulated glove: the posed hand and the virtual scale "
+     "stand in for the person.")
     hand.release()
     hand.wrist(0, 0, 0)
     def press(i, lv):
@@ -41,7 +42,8 @@ def calibrate_emulated(driver, hand, scale, advance=None, user="emulated-operato
                            lambda i: scale.release(), user, levels, advance)
 
 def calibrate_glove_emulated(path, seed: int = 0) -> Path:
-    "Calibrate a fresh emulated glove of `seed` in lockstep and save it to `path` (the glove every emulated capture of that seed uses)."
+    ("Calibrate a fresh emulated glove of `seed` in lockstep and save it to `path` (the glove every emulated capture "
+     "of that seed uses).")
     hand = PosedHand()
     e = GloveEmulator(hand=hand, seed=seed, realtime=False).start()
     try:
@@ -98,7 +100,8 @@ def lockstep_glove(emu, driver, timeout: float = 5.0):
     return advance
 
 def human_scene_fn(demo, emu):
-    "The head camera's scene on the glove side: the demonstrator's hand reaching for, closing on and lifting the cup, and the glove's LED."
+    ("The head camera's scene on the glove side: the demonstrator's hand reaching for, closing on and lifting the cup, "
+     "and the glove's LED.")
     def scene():
         t = emu.t_sim
         height = demo.height(t)
@@ -109,7 +112,8 @@ def human_scene_fn(demo, emu):
 def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_path=None, target_n: float = 1.2,
                      end_cue: bool = False,
                      camera_size=(96, 128), params=None, glove_seed: int = 0):
-    "Record one emulated demonstration session into `folder`; returns the folder. `seed`: the session (person, cup, noise); `glove_seed`: the glove unit."
+    ("Record one emulated demonstration session into `folder`; returns the folder. `seed`: the session (person, cup, "
+     "noise); `glove_seed`: the glove unit.")
     p = params or WorldParams(seed=seed)
     demo = HumanDemonstrator(p, np.random.default_rng(seed), target_n=target_n, reach_s=1.0)
     # the glove calibrate_glove_emulated(seed=glove_seed) calibrated
@@ -158,7 +162,8 @@ def operator_anchors(dataset_root, params=None) -> list:
 def calibrate_force_emulated(out_dir, retarget_path, seed: int = 0, fsr_range: FSRRange | None = None,
                              period_s: float = 4.0,
                              reporting: bool = True) -> tuple[Path, Path | None]:
-    "Deployment and (unless `reporting=False`) reporting force calibrations of an emulated hand: (deployment path, reporting path or None)."
+    ("Deployment and (unless `reporting=False`) reporting force calibrations of an emulated hand: (deployment path, "
+     "reporting path or None).")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rt, cap = load_retarget(retarget_path), SafetyLimits().cap_ma
@@ -197,7 +202,8 @@ def emulated_kit(out_dir, seed: int = 0, capture_s: float = 12.0, period_s: floa
     return dict(glove=glove, retarget=rt, force=dep)
 
 def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
-    "(lab, robot, glove): the emulated lab on wall-clock time and the two LeRobot devices on it, connected, arm at the cup."
+    ("(lab, robot, glove): the emulated lab on wall-clock time and the two LeRobot devices on it, "
+     "connected, arm at the cup.")
     from gift.lerobot.config_gift_aero_so101 import GiftAeroSO101Config   # LeRobot is heavy: imported only here
     from gift.lerobot.config_gift_glove import GiftGloveConfig
     from gift.lerobot.gift_aero_so101 import GiftAeroSO101
@@ -225,7 +231,8 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
 
 # %% ../../nbs/18a_operator.ipynb #d0618977
 def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
-    "Every artefact a rollout session needs, made on the emulators in a minute: tiny policies, retargeting, force calibrations."
+    ("Every artefact a rollout session needs, made on the emulators in a minute: tiny policies, retargeting, "
+     "force calibrations.")
     d = Path(out_dir)
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     size = {} if camera_size is None else dict(camera_size=camera_size)

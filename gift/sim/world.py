@@ -115,7 +115,8 @@ def new_cup(p: WorldParams, rng) -> Cup:
     return Cup(cu, p.cup_stiffness_n_per_u * stiffness_factor(p, rng))
 
 def stiffness_factor(p: WorldParams, rng) -> float:
-    "This cup's wall stiffness relative to the nominal: 1 in the default world (no draw), log-uniform in the positive control."
+    ("This cup's wall stiffness relative to the nominal: 1 in the default world (no draw), log-uniform in "
+     "the positive control.")
     if p.stiffness_spread <= 1.0: return 1.0
     return float(math.exp(rng.uniform(-math.log(p.stiffness_spread), math.log(p.stiffness_spread))))
 
@@ -256,7 +257,8 @@ class Arm:
 # %% ../../nbs/13_world.ipynb #57181cf3
 @dataclass
 class HandState:
-    "What the glove senses of a hand at one moment: closure (0 open .. 1 fist), fingertip force (N), wrist angles (deg)."
+    ("What the glove senses of a hand at one moment: closure (0 open .. 1 fist), fingertip force (N), "
+     "wrist angles (deg).")
     closure: np.ndarray
     force_n: np.ndarray
     wrist_deg: np.ndarray
