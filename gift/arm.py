@@ -21,7 +21,8 @@ def default_calibration() -> dict:
     ("Full-range calibration (offset 0, 0..4095) of each body motor: the emulated arm's, and a starting "
      "point for a real one.")
     from lerobot.motors import MotorCalibration
-    return {m: MotorCalibration(id=i, drive_mode=0, homing_offset=0, range_min=0, range_max=4095) for m, i in ARM_MOTORS.items()}
+    return {m: MotorCalibration(id=i, drive_mode=0, homing_offset=0, range_min=0, range_max=4095)
+            for m, i in ARM_MOTORS.items()}
 
 def make_bus(port: str, calibration: dict | None = None):
     "LeRobot's FeetechMotorsBus for the five body motors, positions in degrees."
@@ -68,7 +69,9 @@ def load_trajectory(path=None) -> Trajectory:
             raise FileProblem(
                 path, f"unknown phase {s.get('phase')!r}", "use approach, grasp, lift, settle", f"segments[{k}].phase"
             )
-        if not isinstance(s.get("duration_s"), (int, float)) or s["duration_s"] <= 0: raise FileProblem(path, "duration must be a positive number of seconds", "correct it", f"segments[{k}].duration_s")
+        if not isinstance(s.get("duration_s"), (int, float)) or s["duration_s"] <= 0:
+            raise FileProblem(path, "duration must be a positive number of seconds", "correct it",
+                              f"segments[{k}].duration_s")
         segs.append(
             Segment(
                 s["phase"],
@@ -77,7 +80,9 @@ def load_trajectory(path=None) -> Trajectory:
                 bool(s.get("hold_until_trigger", False)),
             )
         )
-    if [s.phase for s in segs] != ["approach", "grasp", "lift", "settle"]: raise FileProblem(path, "segments must be approach, grasp, lift, settle in that order", "reorder them", "segments")
+    if [s.phase for s in segs] != ["approach", "grasp", "lift", "settle"]:
+        raise FileProblem(path, "segments must be approach, grasp, lift, settle in that order", "reorder them",
+                          "segments")
     return Trajectory(pose(d.get("start"), "start"), segs, float(d.get("rate_hz", 30.0)))
 
 # %% ../nbs/16_arm.ipynb #7aac0b5f

@@ -259,7 +259,8 @@ def main(argv=None) -> int:
         return 2
     # an unwritable or unreadable path: the one the user gave
     except OSError as e:
-        what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if e.filename and e.strerror else str(e)
+        named = e.filename and e.strerror
+        what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if named else str(e)
         print(f"gift {args.command}: error: {what}", file=sys.stderr)
         return 2
     # a device or session that cannot go on: its message has the fix
@@ -448,9 +449,10 @@ def _ask_label(r):
     from gift.rollouts import SessionError
     while True:
         try: o = input(f"rollout {r.rollout} ({r.policy}, {r.status}): outcome {'/'.join(OUTCOMES)}? ").strip()
-        except EOFError: raise SessionError(f"no label for rollout {r.rollout}: its log stays unlabelled (.part) and "
-                                            "is excluded as truncated. "
-                                            "Fix: label every rollout; run again to continue with the next slot") from None
+        except EOFError:
+            raise SessionError(f"no label for rollout {r.rollout}: its log stays unlabelled (.part) and "
+                               "is excluded as truncated. "
+                               "Fix: label every rollout; run again to continue with the next slot") from None
         if o in OUTCOMES:
             try: return o, input("note (optional): ").strip()
             except EOFError: return o, ""
@@ -634,7 +636,8 @@ def cmd_teleop(args) -> int:
             print(format_step(s), flush=True)
     with contextlib.ExitStack() as stack:
         if args.emulated:
-            kit_dir = Path(args.kit) if args.kit else Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="gift-teleop-")))
+            scratch = None if args.kit else tempfile.TemporaryDirectory(prefix="gift-teleop-")
+            kit_dir = Path(args.kit) if args.kit else Path(stack.enter_context(scratch))
             print(f"making the emulated lab's calibrations in {kit_dir} ...", flush=True)
             lab, robot, glove = emulated_teleop(emulated_kit(kit_dir, seed=args.seed), seed=args.seed,
                                                 rate_hz=args.rate)

@@ -38,7 +38,8 @@ def session_calibration(s: Session, calibration=None):
     if calibration is not None and glove is not None and calibration.glove_id != glove:
         raise FileProblem(s.folder / "session.json",
                           f"recorded with glove {glove!r}, but the calibration is for {calibration.glove_id!r}",
-                          "pass that glove's own calibration (or none: the session names the one it was recorded with)", "glove_id")
+                          "pass that glove's own calibration (or none: the session names the one it was recorded with)",
+                          "glove_id")
     if calibration is not None: return calibration
     path = s.meta.get("calibration")
     if not path:

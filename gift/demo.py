@@ -128,7 +128,8 @@ def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
 def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> dict:
     ("The training sessions, and held-out sessions (other people's grasps of other cups: other seeds) for the "
      "force-reliance probe.")
-    train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + k) for k in range(cfg.sessions)]
+    train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + k)
+             for k in range(cfg.sessions)]
     probe = [
         _capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + 900 + k)
         for k in range(cfg.probe_sessions)
@@ -253,7 +254,8 @@ def force_channel_summary(ev: Path, report: dict, p) -> dict:
     grip, out = [FINGERS.index(f) for f in p.grip_fingers], {}
     for r in report["rollouts"]:
         q = ev / "truth" / f"rollout-{r['rollout']:04d}.npz"
-        if r["excluded"] is not None or r["outcome"] != "held" or r["policy"] not in (p.policy_a, p.policy_b) or not q.exists(): continue
+        compared = r["excluded"] is None and r["outcome"] == "held" and r["policy"] in (p.policy_a, p.policy_b)
+        if not compared or not q.exists(): continue
         z, log = np.load(q), read_rollout_log(ev / "logs" / log_name(r["rollout"]))
         n = min(len(z["t"]), log.n_steps)
         true = z["true"][:n, grip].mean(1)
@@ -306,7 +308,8 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
 def _n(x, spec=".2f"): return "n/a" if x is None else format(x, spec)
 
 def findings(report: dict, alpha: float = 0.05) -> list[str]:
-    pol, fc, sc, ab = report["policies"], report["force_comparison"], report["success_comparison"], report.get("ablation")
+    pol, fc, sc = report["policies"], report["force_comparison"], report["success_comparison"]
+    ab = report.get("ablation")
     a, b = fc["a"], fc["b"]
     pa, pb = pol.get(a, {}), pol.get(b, {})
     out = [f"Success (held): {a} {sc['successes_a']}/{sc['n_a']}, {b} {sc['successes_b']}/{sc['n_b']} "
@@ -318,7 +321,8 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
         out.append(f"Hold-phase grip force (median of per-rollout medians): {a} {_n(fc['median_a_n'])} N "
                    f"(IQR {_n(pa.get('q1_n'))}-{_n(pa.get('q3_n'))}) against {b} {_n(fc['median_b_n'])} N "
                    f"(IQR {_n(pb.get('q1_n'))}-{_n(pb.get('q3_n'))}); one-sided Mann-Whitney U = {_n(fc['u'], '.1f')}, "
-                   f"z = {_n(fc['z'])}, p = {_n(fc['p'], '.3g')}" + (f", a {100 * fc['reduction']:.0f} % reduction." if fc["reduction"] is not None else "."))
+                   f"z = {_n(fc['z'])}, p = {_n(fc['p'], '.3g')}"
+                   + (f", a {100 * fc['reduction']:.0f} % reduction." if fc["reduction"] is not None else "."))
         lighter = fc["p"] < alpha and (fc["reduction"] or 0) > 0
         same_success = sc["fisher_p"] is None or sc["fisher_p"] >= alpha
         if lighter and same_success: out.append("The paper's effect **appeared**: at indistinguishable success, the "
@@ -342,7 +346,8 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
     ceil = report.get("ceiling", {}).get(a, {})
     if any(v is not None for v in ceil.values()):
         out.append(f"{a}'s force input sat at its training ceiling on a median " +
-                   ", ".join(f"{100 * v:.0f} % ({k})" for k, v in ceil.items() if v is not None) + " of hold-phase steps.")
+                   ", ".join(f"{100 * v:.0f} % ({k})" for k, v in ceil.items() if v is not None)
+                   + " of hold-phase steps.")
     tc = report.get("target_comparison")
     if tc and tc.get("p") is not None:
         out.append(f"Distance of the hold median from the declared target {tc['target_n']:.2f} N: {a} "
@@ -383,7 +388,8 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
               "| policy | reliance (flex/N) | 95 % CI | verdict |", "|---|---|---|---|"]
         L += [f"| {k} | {v['reliance_flex_per_n'][0]:+.4f} | {v['reliance_flex_per_n'][1]:+.4f} to "
               f"{v['reliance_flex_per_n'][2]:+.4f} | {v['verdict']} |"
-              for k, v in fr["policies"].items()] + [""] + [f"> **{w}**" for w in fr["warnings"]] + ([""] if fr["warnings"] else [])
+              for k, v in fr["policies"].items()] + [""]
+        L += [f"> **{w}**" for w in fr["warnings"]] + ([""] if fr["warnings"] else [])
     L += ["## The force channel", "",
           f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
           "fraction of hold-phase steps whose force input sat at the training ceiling, and (emulated lab only) the "

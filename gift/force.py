@@ -294,7 +294,8 @@ class ForceEstimator:
     def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = 30.0,
                  fsr_range: FSRRange | None = None,
                  normalisation: str = "clip", **filter_kw):
-        self.filter, self.cal, self.cap = ResidualFilter(baseline, rate_hz, **filter_kw), newtons, np.asarray(cap_ma, float)
+        self.filter = ResidualFilter(baseline, rate_hz, **filter_kw)
+        self.cal, self.cap = newtons, np.asarray(cap_ma, float)
         self.range = fsr_range
         # per finger, in plain floats: (tendon, r0, N per mA, deadband, the current that censors)
         cal = zip(TENDON_OF_FINGER, newtons.r0, newtons.a, newtons.deadband_ma)
@@ -309,7 +310,8 @@ class ForceEstimator:
         self.normalisation, rng = mode, self.range
         top = list(map(float, rng.max_n)) if rng else None
         self._maxl = top if (rng and mode == "clip") else None
-        self._gain = [t / r if r > 0 else 0.0 for t, r in zip(top, self.robot_max_n)] if (rng and mode == "affine") else None
+        affine = rng and mode == "affine"
+        self._gain = [t / r if r > 0 else 0.0 for t, r in zip(top, self.robot_max_n)] if affine else None
         self.ceiling_n = top if (rng and mode in ("clip", "affine")) else None
 
     @property

@@ -9,7 +9,8 @@ from collections import Counter, deque
 from dataclasses import dataclass, field
 import numpy as np
 from .spec import ADC_CHANNELS, IMU_AXES, IMU_LSB_DEG
-from .glove_protocol import C_CUE, C_IDENTIFY, C_RATE, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, SAMPLE_DTYPE, T_ACK, T_IDENT, FrameDecoder, decode_ack, decode_ident, encode_command
+from .glove_protocol import (C_CUE, C_IDENTIFY, C_RATE, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, SAMPLE_DTYPE, T_ACK,
+                                 T_IDENT, FrameDecoder, decode_ack, decode_ident, encode_command)
 
 # %% auto #0
 __all__ = ['ClockMap', 'GloveSamples', 'samples_from_frames', 'GloveError', 'GloveDriver']
@@ -133,7 +134,8 @@ class GloveDriver:
     @property
     def faults(self) -> dict:
         "Every fault seen so far: decoder faults, disconnects, reconnects, buffer overflow."
-        return dict(self.decoder.faults) | {k: self.counts[k] for k in ("disconnects", "reconnects", "overflow_samples")}
+        mine = ("disconnects", "reconnects", "overflow_samples")
+        return dict(self.decoder.faults) | {k: self.counts[k] for k in mine}
 
 # %% ../nbs/12_glove_driver.ipynb #52bdc39f
 from fastcore.basics import patch

@@ -85,7 +85,8 @@ def connect(self: HandDriver, apply_caps: bool = True):
         with contextlib.redirect_stdout(io.StringIO()): self.sdk = AeroHand(self.port)
     except (serial.SerialException, OSError) as e:
         raise HandError(f"{self.port}: cannot open the hand ({e}). Fix: plug the hand in and power it (6 V), use its "
-                        "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate hand`") from None
+                        "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate "
+                        "hand`") from None
     time.sleep(0.05)
     self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
     if apply_caps: self.apply_caps()

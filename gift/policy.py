@@ -574,7 +574,9 @@ def vet_checkpoint(ckpt) -> Path:
                                   f"{sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}",
                                   fix, fld)
             for k, t in known.items():
-                if k in conf and not isinstance(conf[k], t): raise FileProblem(q, f"step {i} ({st['registry_name']}): {k} is {conf[k]!r}", fix, f"{fld}.config.{k}")
+                if k in conf and not isinstance(conf[k], t):
+                    raise FileProblem(q, f"step {i} ({st['registry_name']}): {k} is {conf[k]!r}", fix,
+                                      f"{fld}.config.{k}")
             sf = st.get("state_file")
             if sf is not None and (not isinstance(sf, str) or Path(sf).name != sf or not sf.endswith(".safetensors")):
                 raise FileProblem(q, f"step {i}: state_file {sf!r} is not a .safetensors file beside it", fix,

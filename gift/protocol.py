@@ -144,7 +144,8 @@ def load_protocol(path) -> Protocol:
     if stored != protocol_hash(p):
         raise FileProblem(path,
                           "content does not match its recorded sha256: the protocol was edited after it was written",
-                          "restore the pre-registered file; a changed protocol must be registered again before scoring", "sha256")
+                          "restore the pre-registered file; a changed protocol must be registered again before scoring",
+                          "sha256")
     return p
 
 # %% ../nbs/05a_protocol.ipynb #39f87d0b

@@ -235,7 +235,8 @@ def send(self: RetargetPanel):
 def capture(self: RetargetPanel):
     "Record the hand's measured pose as an anchor at the flex slider's value."
     pos, _ = self.hand.read_currents()
-    self.anchors = [a for a in self.anchors if a.name != self.name.value] + [anchor(self.name.value, self.flex.value, pos)]
+    kept = [a for a in self.anchors if a.name != self.name.value]
+    self.anchors = kept + [anchor(self.name.value, self.flex.value, pos)]
     self.say(f"anchor {self.name.value!r} at flex {self.flex.value:.2f}: {len(self.anchors)} anchors")
     self.refit()
 

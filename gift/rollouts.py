@@ -435,7 +435,8 @@ class RolloutSession:
         nxt = self.next_slot
         return (f"RolloutSession({self.p.name!r}, {self.n_done}/{len(self.slots)} slots done, next: rollout "
                 f"{self.next_rollout}"
-                + (f", slot {nxt.slot} {nxt.policy}" if nxt else ", none (the protocol is complete)") + (f", PAUSED: {self.paused}" if self.paused else "") + ")")
+                + (f", slot {nxt.slot} {nxt.policy}" if nxt else ", none (the protocol is complete)")
+                + (f", PAUSED: {self.paused}" if self.paused else "") + ")")
 
 # %% ../nbs/05_rollouts.ipynb #60076027
 from fastcore.basics import patch
@@ -763,7 +764,8 @@ def refresh(self: RolloutPanel):
         for k, v in t["policies"].items()
     )
     ex = "".join(f"<li>rollout {x['rollout']} ({x['policy']}): {x['reason']}</li>" for x in t["excluded"])
-    self.tally.value = f"<table><tr><th>policy</th><th>run</th><th>completed</th><th>held</th><th>excluded</th></tr>{rows}</table><ul>{ex}</ul>"
+    head = "<tr><th>policy</th><th>run</th><th>completed</th><th>held</th><th>excluded</th></tr>"
+    self.tally.value = f"<table>{head}{rows}</table><ul>{ex}</ul>"
     self.label_btn.disabled = s.pending is None
     self.run_btn.disabled = s.pending is not None or (self.thread is not None and self.thread.is_alive())
 

@@ -40,7 +40,8 @@ class PolicyRunner:
     def observation(self, image: np.ndarray, force_n=None) -> dict:
         "The deployment observation: camera frame, fed-back flex, force estimate (or zeros), representative IMU."
         import torch
-        force = np.zeros(5, np.float32) if (self.variant != "with_force" or force_n is None) else np.asarray(force_n, np.float32)
+        blind = self.variant != "with_force" or force_n is None
+        force = np.zeros(5, np.float32) if blind else np.asarray(force_n, np.float32)
         state = np.concatenate([self.last_flex, force, self.imu]).astype(np.float32)
         img = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1).float() / 255.0
         return {"observation.images.head": img, "observation.state": torch.from_numpy(state),

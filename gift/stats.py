@@ -40,7 +40,8 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
         n = int(round(secs * fps))
         for k in range(n):
             if phase == "approach": g = 0.0
-            elif phase == "grasp": g = peak * math.sin(math.pi * k / max(n - 1, 1)) ** 2 if k < n // 2 else h + (peak - h) * math.exp(-(k - n // 2) / 5)
+            elif phase == "grasp" and k < n // 2: g = peak * math.sin(math.pi * k / max(n - 1, 1)) ** 2
+            elif phase == "grasp": g = h + (peak - h) * math.exp(-(k - n // 2) / 5)
             else: g = h
             g = max(0.0, g + rng.normal(0, noise)) if g else 0.0
             f = [g, g, 0.4 * g, 0.2 * g, 0.0]
@@ -181,7 +182,8 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
     order, rows = _run_order(logs), []
     for log in logs:
         ceiling = ceiling_fractions(log, p)
-        if reporting is not None and log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all():
+        usable = log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all()
+        if reporting is not None and usable:
             log.steps["force"] = reporting_forces(log, reporting)
         # the estimate in N, not the policy's normalised input
         elif "force_est" in log.steps: log.steps["force"] = log.steps["force_est"]
@@ -221,7 +223,8 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
             path, "the file is empty", "export the per-rollout summary with a header line and one line per rollout"
         )
     try: df = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
-    except (pd.errors.ParserError, UnicodeDecodeError) as e: raise FileProblem(path, f"not a readable CSV ({e})", "save it as comma-separated UTF-8 text") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as e:
+        raise FileProblem(path, f"not a readable CSV ({e})", "save it as comma-separated UTF-8 text") from None
     missing = [c for c in SUMMARY_COLUMNS if c not in df.columns]
     if missing:
         raise FileProblem(
@@ -359,7 +362,9 @@ def _ceiling_summary(inc) -> dict:
      "none was recorded).")
     out = {}
     for name, df in inc.groupby("policy", sort=False):
-        out[name] = {c.removeprefix("at_ceiling_"): (float(np.median(v)) if len(v := [x for x in df[c] if x is not None and not pd.isna(x)]) else None)
+        out[name] = {c.removeprefix("at_ceiling_"): (float(np.median(v))
+                                                     if len(v := [x for x in df[c] if x is not None and not pd.isna(x)])
+                                                     else None)
                      for c in CEILING_COLUMNS if c in df}
     return out
 
@@ -394,7 +399,8 @@ def _peaks(inc):
         n_cens = int(pk.peak_censored.sum())
         out[name] = dict(n=int(len(pk)), censored=n_cens,
                          median_n=(float(pk.peak_n.median()) if len(pk) and not n_cens else None),
-                         note=("censored at the estimator's ceiling: a lower bound, not quoted as a measurement" if n_cens else None))
+                         note=("censored at the estimator's ceiling: a lower bound, not quoted as a measurement"
+                               if n_cens else None))
     return out
 
 def _representatives(inc, p, fs, policies):
@@ -402,7 +408,8 @@ def _representatives(inc, p, fs, policies):
     out = {}
     for name in (p.policy_a, p.policy_b):
         med = policies.get(name, {}).get("median_n")
-        df = inc[(inc.policy == name) & (inc.session == fs) & inc.outcome.map(is_success).astype(bool) & inc.hold_median_n.notna()]
+        held = inc.outcome.map(is_success).astype(bool)
+        df = inc[(inc.policy == name) & (inc.session == fs) & held & inc.hold_median_n.notna()]
         if med is None or df.empty: continue
         out[name] = int(df.loc[(df.hold_median_n.astype(float) - med).abs().idxmin(), "rollout"])
     return out

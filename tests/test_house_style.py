@@ -1,5 +1,5 @@
 """The nbdev house style, checked on every notebook: the opening (`#| default_exp`, a title, a one-line summary), no `;`
-joining statements, code lines over 120 characters (a ratchet that may only go down), and every exported cell followed
+joining statements, no code line over 120 characters, and every exported cell followed
 by its test or example before the next exported cell, unless the markdown right after it says where it is tested
 (`*Tested below*`, `*Tested in `FILE`*`), which is checked: a later test cell (or FILE) must use what it defines."""
 
@@ -9,7 +9,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "nbs").glob("*.ipynb"))
 MODULES = [p for p in NOTEBOOKS if p.name != "index.ipynb"]
-LONG_LINES_AT_MOST = 38  # 616 when #18 was filed
+LONG_LINES_AT_MOST = 0  # 616 when #18 was filed; scripts/wrap_long_lines.py wraps most, AST unchanged
 UNTESTED_EXPORTS_AT_MOST = 0  # of the exported cells (152 at the start of this wave)
 # exported cells whose test is further down (a panel or LeRobot device built once all its methods exist) or elsewhere
 EXPLAINED_EXPORTS_AT_MOST = 15
@@ -81,8 +81,8 @@ def defined_names(code: str) -> set:
 
 
 def export_sites(cs: list) -> list:
-    "(exported cell's source, the markdown between it and the next code cell, the code after it) for each exported cell."
-    out, k = [], 0
+    "Per exported cell: its source, the markdown up to the next code cell, that cell (None: none), the test cells after."
+    out = []
     for i, c in enumerate(cs):
         if c["cell_type"] != "code" or not src(c).startswith("#| export"): continue
         j = i + 1
@@ -144,7 +144,7 @@ def test_untested_exports_counts_what_it_should():
     assert untested_exports([cs[0], why, *cs[2:]]) == 0
 
 
-def test_a_stated_reason_is_checked(tmp_path, monkeypatch):
+def test_a_stated_reason_is_checked(tmp_path):
     mk = lambda kind, s: {"cell_type": kind, "source": [s]}
     nb = lambda cs: json.dumps(dict(cells=cs))
     body = [mk("code", "#| export\nclass P: pass"), mk("markdown", "*Tested below*: its methods follow."),

@@ -66,7 +66,8 @@ class TypedScale:
     def __init__(self, ask=input, say=print): self.ask, self.say = ask, say
     def readings(self) -> list:
         while True:
-            text = self.ask("scale readings in N, thumb index middle ring pinky (blank = all 0): ").replace(",", " ").split()
+            text = self.ask("scale readings in N, thumb index middle ring pinky (blank = all 0): ")
+            text = text.replace(",", " ").split()
             try:
                 v = [float(x) for x in text] if text else [0.0] * 5
                 if len(v) == 5 and all(np.isfinite(v)) and min(v) >= 0: return v
@@ -131,7 +132,8 @@ def calibrate(self: GiftAeroSO101) -> None:
     if not self.retarget_path.is_file():
         raise FileNotFoundError(f"{self}: no retargeting fit at {self.retarget_path}. Fix: fit it with the glove "
                                 "in 02_retarget_fit "
-                                "(its anchors are glove poses, so the robot cannot make it alone), then calibrate again")
+                                "(its anchors are glove poses, so the robot cannot make it alone), then "
+                                "calibrate again")
     watched = self.hand._watchdog is not None
     # the prompts pause the commands: no watchdog meanwhile
     self.hand.disarm_watchdog()

@@ -11,7 +11,9 @@ from pathlib import Path
 import numpy as np
 from .ptylink import PtyEmulator, close_pty_link
 from ..spec import ADC_MAX
-from ..glove_protocol import C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample, imu_to_raw
+from ..glove_protocol import (C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE,
+                                 FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample,
+                                 imu_to_raw)
 from .world import HandState
 
 # %% auto #0
@@ -33,7 +35,8 @@ class PosedHand:
 class GraspCycle:
     "A scripted, seeded human grasp-and-hold, repeated every `period_s`."
     def __init__(self, seed=0, period_s=6.0, hold_force_n=1.5, contact_closure=0.55):
-        self.rng, self.period, self.hold, self.contact = np.random.default_rng(seed), period_s, hold_force_n, contact_closure
+        self.rng = np.random.default_rng(seed)
+        self.period, self.hold, self.contact = period_s, hold_force_n, contact_closure
         self._cycles = {}
     def _cycle(self, k):
         if k not in self._cycles:
@@ -320,7 +323,8 @@ def _close_link(self: GloveEmulator):
 class VirtualScale:
     "A digital reference scale for the emulated glove: press(finger, newtons), reading() -> N."
     def __init__(self, hand: PosedHand, noise_n: float = 0.003, resolution_n: float = 0.01, seed: int = 0):
-        self.hand, self.noise, self.res, self.rng, self.finger = hand, noise_n, resolution_n, np.random.default_rng(seed), None
+        self.hand, self.noise, self.res, self.finger = hand, noise_n, resolution_n, None
+        self.rng = np.random.default_rng(seed)
     def press(self, finger: int, newtons: float):
         self.finger = finger
         self.hand.press(finger, newtons)

@@ -21,7 +21,8 @@ HOMING, SET_ID, TRIM, CTRL_POS, CTRL_TOR, GET_ALL, GET_POS, GET_VEL, GET_CURR, G
 from ..spec import CURRENT_LSB_MA as LSB_MA, SERVO_BASELINES, SPEED_LSB_RPM as RPM_LSB, TENSION_SIGN
 RIGHT_HAND_SERVOS = SERVO_BASELINES["right"]              # (grasp, extend, dir), firmware Homing.cpp
 CURRENT_SIGN = TENSION_SIGN["right"]                      # raw register sign of tendon tension, right hand
-BOOT_TEXT = ("[BOOT] Hand Type: RIGHT_HAND\r\n[Init] Pinging servos...\r\n" + "".join(f"  ID {i}: OK\r\n" for i in range(7))
+BOOT_TEXT = ("[BOOT] Hand Type: RIGHT_HAND\r\n[Init] Pinging servos...\r\n"
+             + "".join(f"  ID {i}: OK\r\n" for i in range(7))
              + "".join(f"Servo {i} dir={d}\r\n" for i, (_, _, d) in enumerate(RIGHT_HAND_SERVOS)))
 
 def frame(op: int, words=()) -> bytes:

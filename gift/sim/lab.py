@@ -38,6 +38,7 @@ class Lab:
         self.world.arm.grasp_pose = self.trajectory.grasp_pose.copy()
         self.world.arm.q = self.trajectory.start.copy()
         self.world.arm.goal = self.trajectory.start.copy()
+        # the scene is looked up as each frame is drawn (`robot_scene` is added further down)
         self.camera = SimCamera(lambda: self.robot_scene(), size=camera_size, seed=seed, clock=lambda: self.world.t)
         self._stop, self._thread = threading.Event(), None
 

@@ -94,7 +94,8 @@ def lockstep_glove(emu, driver, timeout: float = 5.0):
         emu.advance(seconds)
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            if emu.pending_bytes() == 0 and driver.decoder.last_seq is not None and driver.decoder.last_seq >= emu.seq - 1: return
+            seq = driver.decoder.last_seq
+            if emu.pending_bytes() == 0 and seq is not None and seq >= emu.seq - 1: return
             time.sleep(0.0005)
         raise TimeoutError(f"the glove's samples did not arrive within {timeout} s (faults: {driver.faults})")
     return advance

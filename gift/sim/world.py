@@ -90,7 +90,8 @@ class WorldParams:
     human_wrist_roll_rad_s: float = 0.4                                 # ... and angular rate
     human_wrist_pitch_deg: float = -12.0                                # the wrist's pitch over the cup
     # a world built to test the pipeline (positive control, off in the default world): cups whose wall stiffness
-    # varies log-uniformly by x(1/spread .. spread), per demonstration session and per robot trial, invisible to the camera
+    # varies log-uniformly by x(1/spread .. spread), per demonstration session and per robot trial, invisible to the
+    # camera
     stiffness_spread: float = 1.0
 
 # %% ../../nbs/13_world.ipynb #51f57003
