@@ -636,8 +636,8 @@ def cmd_teleop(args) -> int:
             print(format_step(s), flush=True)
     with contextlib.ExitStack() as stack:
         if args.emulated:
-            scratch = None if args.kit else tempfile.TemporaryDirectory(prefix="gift-teleop-")
-            kit_dir = Path(args.kit) if args.kit else Path(stack.enter_context(scratch))
+            if args.kit: kit_dir = Path(args.kit)
+            else: kit_dir = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="gift-teleop-")))
             print(f"making the emulated lab's calibrations in {kit_dir} ...", flush=True)
             lab, robot, glove = emulated_teleop(emulated_kit(kit_dir, seed=args.seed), seed=args.seed,
                                                 rate_hz=args.rate)

@@ -160,7 +160,8 @@ def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
     for f in range(5):
         at = []
         for e in np.unique(ep):
-            s_, f_ = st[ep == e], force[ep == e, f]
+            this = ep == e
+            s_, f_ = st[this], force[this, f]
             k = np.flatnonzero(f_ > contact_threshold_n)
             if not k.size or k[0] == 0: continue
             # the last frame before it with no force

@@ -43,3 +43,10 @@ rm -f /tmp/gift-uv-sync.$$
 export PATH="$ROOT/.venv/bin:$PATH"
 export VIRTUAL_ENV="$ROOT/.venv"
 export GIFT_UV="$UV"
+
+# The tests' temporary folders (datasets, checkpoints, emulator links, pytest's tmp_path: a few GB a run) under one
+# folder, removed when the calling script exits, so a kept machine does not fill its disk run after run.
+scratch_tmpdir() {
+    export TMPDIR="$(mktemp -d "${TMPDIR:-/tmp}/$1.XXXXXX")"
+    trap 'rm -rf "$TMPDIR"' EXIT
+}
