@@ -36,7 +36,9 @@ def main(argv=None):
         d / "ds",
         progress=False,
     )
-    base = TrainConfig.small(dataset_root=str(d / "ds"), image_augmentation=False, save_every=10**9)
+    # the configuration LeRobot's trainer can run too: the backbone trained, every image through it
+    base = TrainConfig.small(dataset_root=str(d / "ds"), image_augmentation=False, save_every=10**9, backbone="train",
+                             feature_cache=False)
 
     def ours(steps):
         t = time.perf_counter()

@@ -24,6 +24,7 @@ SUITE = (
     ("bench_dataset_build", []),
     ("bench_train_step", []),
     ("bench_train_step", ["--steps", "50", "--pairs", "3"]),         # the longer run: the frame cache amortised
+    ("bench_train_recipe", []),                                     # the CPU recipe against today's step
     ("bench_runner", []),
     ("bench_stats", []),
 )

@@ -93,6 +93,11 @@ def _parser() -> argparse.ArgumentParser:
                     help="one variant, or all three trained together into OUT/<variant>")
     tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)")
     tr.add_argument("--steps", type=_at_least(1))
+    tr.add_argument("--backbone", choices=["train", "frozen"],
+                    help="train the ResNet (the paper's) or keep its seeded weights, its features cached (default: the "
+                         "configuration's: the paper's trains it, --small freezes it)")
+    tr.add_argument("--no-feature-cache", action="store_true",
+                    help="with a frozen backbone, run each image through it at every step instead of caching features")
     tr.add_argument("--device", default="cpu")
     tr.add_argument("--resume", action="store_true")
     tr.set_defaults(func="cmd_train_run")
@@ -361,6 +366,8 @@ def cmd_train_run(args) -> int:
     from gift.policy import VARIANTS, TrainConfig, train, train_together
     kw = dict(dataset_root=args.dataset, device=args.device)
     if args.steps: kw["steps"] = args.steps
+    if args.backbone: kw.update(backbone=args.backbone, feature_cache=args.backbone == "frozen")
+    if args.no_feature_cache: kw["feature_cache"] = False
     cfg = TrainConfig.small(**kw) if args.small else TrainConfig(**kw)
     if args.variant != "all":
         r = train(cfg.with_variant(args.variant), args.out, resume=args.resume)
@@ -372,7 +379,7 @@ def cmd_train_run(args) -> int:
     return 0
 
 def cmd_train_compare(args) -> int:
-    from gift.policy import compare_checkpoints
+    from gift.checkpoints import compare_checkpoints
     c = compare_checkpoints(args.a, args.b)
     print(f"variants: {c['variants'][0]} / {c['variants'][1]}")
     if c["constant_dims"]: print(f"constant in training, masked in both: {', '.join(c['constant_dims'])}")
@@ -383,7 +390,7 @@ def cmd_train_compare(args) -> int:
     return 1
 
 def cmd_train_probe(args) -> int:
-    from gift.policy import force_probe, probe_line
+    from gift.probe import force_probe, probe_line
     r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames, step=args.step)
     print(probe_line(r))
     for name, pr in r["probes"].items():
@@ -410,7 +417,7 @@ def cmd_rollout_register(args) -> int:
     from gift.protocol import protocol_hash
     print(f"froze {args.out}: sha256 {protocol_hash(p)[:12]} at {p.frozen_at}, {len(p.artefacts)} artefacts hashed")
     if probe is not None:
-        from gift.policy import probe_line
+        from gift.probe import probe_line
         from gift.protocol import PROBE_FILE
         pre = json.loads((Path(args.out).parent / PROBE_FILE).read_text())
         for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
@@ -440,7 +447,7 @@ def _protocol_fields(pairs) -> dict:
 def _training_dataset(ckpt) -> str | None:
     "The dataset a checkpoint was trained on, if it is still where training found it."
     if ckpt is None: return None
-    from gift.policy import read_train_meta
+    from gift.checkpoints import read_train_meta
     root = read_train_meta(ckpt)["config"]["dataset_root"]
     return root if (Path(root) / "meta" / "info.json").exists() else None
 

@@ -163,7 +163,8 @@ def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
 def stage_train(out: Path, cfg: DemoConfig, say=print, progress: bool | None = None) -> dict:
-    from gift.policy import VARIANTS, compare_checkpoints, loss_figure, train_together
+    from gift.policy import VARIANTS, loss_figure, train_together
+    from gift.checkpoints import compare_checkpoints
     base = cfg.train_config(str(out / "dataset"))
     runs = {v: out / "policies" / v / "checkpoints" / "last" for v in VARIANTS}
     def done(v):
@@ -189,7 +190,7 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     "Register the protocol, with the force-reliance probe on the held-out sessions, and say what the probe found."
     from gift.protocol import Protocol
     from gift.rollouts import register_protocol
-    from gift.policy import probe_line
+    from gift.probe import probe_line
     world = "" if cfg.world == "default" else f", {cfg.world} world"
     p = Protocol(name=f"gift demo ({cfg.size}, seed {cfg.seed}{world})", **cfg.protocol_fields())
     probe = out / "probe_dataset" if (out / "probe_dataset" / "meta" / "info.json").exists() else out / "dataset"
@@ -271,7 +272,7 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     ("The probe's curves (`force_reliance.png`) and, per rollout, the policy's force input against the world's true "
      "force (`force_channel.png`).")
     from matplotlib.figure import Figure
-    from gift.policy import probe_figure
+    from gift.probe import probe_figure
     figs, fd = {}, out / "figures"
     fd.mkdir(parents=True, exist_ok=True)
     probe = json.loads((ev / PROBE_FILE).read_text()) if (ev / PROBE_FILE).exists() else None

@@ -16,16 +16,15 @@ from fastcore.basics import patch
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['VARIANTS', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'PROCESSOR_STEPS', 'PROBE_FINGERS', 'TrainConfig',
-           'fsr_baselines', 'grip_frames', 'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats',
-           'act_config', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
-           'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
-           'train', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
-           'loss_figure', 'heldout_actions', 'heldout_figure', 'probe_frames', 'force_probe', 'probe_verdict',
-           'probe_line', 'probe_figure', 'StopTraining', 'TrainPanel']
+__all__ = ['VARIANTS', 'BACKBONES', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
+           'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config', 'TrainingSet',
+           'FeatureCache', 'backbone_digest', 'feature_cache', 'dataset_identity', 'code_version', 'TrainRun',
+           'random_state', 'set_random_state', 'same_random_state', 'open_run', 'features_as_images', 'save_checkpoint',
+           'next_batches', 'train_together', 'train', 'loss_figure', 'StopTraining', 'TrainPanel']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
+BACKBONES = ("train", "frozen")
 MASKED_DIMS = {
     "with_force": (),
     "without_force": tuple(range(13))[FORCE_DIMS],
@@ -60,21 +59,36 @@ class TrainConfig:
     constant_std_floor: tuple = (0.001, 0.01, 0.01)
     pinch_imputation: bool = True
     image_augmentation: bool = True
+    # "train": the ResNet learns at lr_backbone from its seeded initial weights (the paper's); "frozen": those weights
+    # are kept (no gradient, no optimizer state), so each frame's image features are a fixed function of the frame
+    backbone: str = "train"
+    # with a frozen backbone: each frame's features computed once and trained on (the loss of the uncached step)
+    feature_cache: bool = False
+    # with the cache and image augmentation: augmented views kept per frame (each drawn once), one picked per item
+    # (2: the demo draws each frame about twice in its 800 steps, so about as many augmentations as it saw uncached)
+    cached_views: int = 2
     save_every: int = 5_000
     device: str = "cpu"
 
     def __post_init__(self):
         if self.variant not in VARIANTS: raise ValueError(f"variant {self.variant!r} is not one of {VARIANTS}")
         if self.n_action_steps > self.chunk_size: raise ValueError("n_action_steps cannot exceed chunk_size")
+        if self.backbone not in BACKBONES: raise ValueError(f"backbone {self.backbone!r} is not one of {BACKBONES}")
+        if self.feature_cache and self.backbone != "frozen":
+            raise ValueError("feature_cache needs backbone='frozen': a backbone that learns changes every frame's "
+                             "features")
+        if self.cached_views < 1: raise ValueError(f"cached_views is {self.cached_views}: keep at least 1 view a frame")
 
     def with_variant(self, v: str) -> "TrainConfig": return dataclasses.replace(self, variant=v)
 
     @classmethod
     def small(cls, **kw) -> "TrainConfig":
-        "The CPU configuration (tests, the demo): a small transformer, short chunks, few steps."
+        ("The CPU configuration (tests, the demo): a small transformer, short chunks, few steps, the backbone frozen "
+         "and its features cached.")
         d = dict(steps=200, batch_size=8, chunk_size=20, n_action_steps=20, lr=1e-4, lr_backbone=1e-5, dim_model=64,
                  n_heads=4, dim_feedforward=128,
-                 n_encoder_layers=1, n_decoder_layers=1, n_vae_encoder_layers=1, latent_dim=8, save_every=100)
+                 n_encoder_layers=1, n_decoder_layers=1, n_vae_encoder_layers=1, latent_dim=8, save_every=100,
+                 backbone="frozen", feature_cache=True)
         return cls(**(d | kw))
 
 # %% ../nbs/04_train_act.ipynb #13475409
@@ -208,7 +222,7 @@ class TrainingSet:
         self.cfg = cfg
         # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
         self.item_key = (*self._dataset_key(), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
-                         cfg.pinch_imputation, aug)
+                         cfg.pinch_imputation, aug, cfg.backbone, cfg.feature_cache, cfg.cached_views)
         pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)),
                                                cfg.fsr_baseline_shift, cfg.pinch_imputation)
                               for e in np.unique(self.episode)])
@@ -221,6 +235,8 @@ class TrainingSet:
         self.frame_cache = self._cache_frames()
         # LeRobot's items depend on the dataset and the chunk, not on the preprocessing: item_key's first four
         self.item_cache = None if self.frame_cache is None else _ITEM_CACHES.setdefault(self.item_key[:4], {})
+        # the frozen backbone's features per frame (`FeatureCache`), set by `open_run` when the config caches them
+        self.features = None
 
     def _dataset_key(self) -> tuple:
         root = Path(self.cfg.dataset_root)
@@ -256,7 +272,8 @@ class TrainingSet:
         import torch
         item = self.raw_item(int(i))
         # as LeRobot's reader augments: each camera's image, in order, from torch's random state
-        if self.transforms is not None:
+        # (with a feature cache the views are augmented as they are cached)
+        if self.transforms is not None and self.features is None:
             for cam in self.meta.camera_keys:
                 if cam not in getattr(self.meta, "depth_keys", []): item[cam] = self.transforms(item[cam])
         e = int(item["episode_index"])
@@ -266,9 +283,74 @@ class TrainingSet:
         return item
 
     def batch(self, idx: list) -> dict:
-        "The collated training items `idx`."
+        "The collated training items `idx`; with a feature cache each camera's entry holds the items' features."
         import torch
-        return torch.utils.data.default_collate([self[i] for i in idx])
+        items = [self[i] for i in idx]
+        out = torch.utils.data.default_collate(items)
+        if self.features is None: return out
+        # one view each (none drawn where there is one: the random state then moves as without the cache)
+        views = torch.randint(self.features.views, (len(idx),)).tolist() if self.features.views > 1 else [0] * len(idx)
+        for cam in self.features.cams: out[cam] = self.features.get(cam, idx, views, self.raw_item)
+        return out
+
+# %% ../nbs/04_train_act.ipynb #ac516e59
+# per (dataset, frozen backbone, views, seed): the features kept, shared by the variants trained in one process
+_FEATURE_CACHES: dict = {}
+
+class FeatureCache:
+    "A frozen backbone's feature map of each (camera, view, frame), computed a block of frames at a time and kept."
+    def __init__(self, backbone, normalise, cams, n_frames: int, transforms=None, views: int = 1, seed: int = 0,
+                 block: int = 32, limit_bytes: int = 2 << 30):
+        self.backbone, self.normalise, self.cams, self.n_frames = backbone, normalise, list(cams), n_frames
+        self.transforms, self.views, self.seed, self.block = transforms, views, seed, block
+        self.limit_bytes = limit_bytes
+        # (camera, view, block) -> the block's features, (frames, C, h, w)
+        self.kept = {}
+
+    def _compute(self, cam: str, v: int, b: int, item_of):
+        import torch
+        frames = range(b * self.block, min(self.n_frames, (b + 1) * self.block))
+        imgs = [item_of(i)[cam] for i in frames]
+        if self.transforms is not None:
+            # LeRobot's augmentation from the (camera, view, block)'s own seed: the same views whenever asked for
+            with torch.random.fork_rng():
+                torch.manual_seed(((self.seed * 1_000_003 + b) * 64 + v) * 8 + self.cams.index(cam))
+                imgs = [self.transforms(im) for im in imgs]
+        with torch.no_grad(): f = self.backbone(self.normalise({cam: torch.stack(imgs)})[cam])["feature_map"]
+        need = f[0].numel() * f.element_size() * self.n_frames * self.views * len(self.cams)
+        if need > self.limit_bytes:
+            raise MemoryError(f"the feature cache would hold {need / 2**30:.1f} GB "
+                              f"(limit {self.limit_bytes / 2**30:.1f}): "
+                              "train with feature_cache=False (the backbone frozen, uncached) or fewer cached_views")
+        return f
+
+    def get(self, cam: str, idx: list, views: list, item_of):
+        "Features of frames `idx` (view `views[k]` of the k-th); `item_of(i)` is frame i's item, read for a new block."
+        import torch
+        out = []
+        for i, v in zip(idx, views):
+            key = (cam, v, i // self.block)
+            if key not in self.kept: self.kept[key] = self._compute(cam, v, i // self.block, item_of)
+            out.append(self.kept[key][i % self.block])
+        return torch.stack(out)
+
+def backbone_digest(policy) -> str:
+    "sha256 of an ACT policy's backbone weights: runs whose digests match compute the same features."
+    h = hashlib.sha256()
+    for k, t in policy.model.backbone.state_dict().items():
+        h.update(k.encode())
+        h.update(t.detach().cpu().contiguous().numpy().tobytes())
+    return h.hexdigest()
+
+def feature_cache(tset: TrainingSet, policy, pre) -> FeatureCache:
+    "The `FeatureCache` of a run, shared with every run of this process whose dataset, backbone and views match."
+    cfg, aug = tset.cfg, tset.transforms is not None
+    views = cfg.cached_views if aug else 1
+    key = (*tset._dataset_key(), backbone_digest(policy), aug, views, cfg.seed)
+    if key not in _FEATURE_CACHES:
+        _FEATURE_CACHES[key] = FeatureCache(policy.model.backbone, pre, tset.meta.camera_keys, len(tset),
+                                            tset.transforms, views, cfg.seed)
+    return _FEATURE_CACHES[key]
 
 # %% ../nbs/04_train_act.ipynb #ee8419f7
 def dataset_identity(root) -> dict:
@@ -383,9 +465,11 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     pcfg = act_config(cfg, tset.meta)
     pcfg.device = str(acc.device)
     policy = ACTPolicy(pcfg)
+    if cfg.backbone == "frozen": policy.model.backbone.requires_grad_(False)
     pre, post = make_pp(pcfg, dataset_stats=tset.stats)
     opt = pcfg.get_optimizer_preset().build(policy.get_optim_params())
     gen = torch.Generator().manual_seed(cfg.seed + acc.process_index)
+    if cfg.feature_cache: tset.features = feature_cache(tset, policy, pre)
     run = TrainRun(cfg, Path(out), tset, policy, pre, post, opt, gen)
     if resume: _resume(run)
     run.policy, run.opt = acc.prepare(run.policy, run.opt)
@@ -393,12 +477,35 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     run.rng = random_state()
     return run
 
+# %% ../nbs/04_train_act.ipynb #04510eb1
+@contextlib.contextmanager
+def features_as_images(policy):
+    "Inside the block, `policy`'s backbone passes its input on: the batch's images are its features already."
+    import torch
+    class FeatureMap(torch.nn.Module):
+        def forward(self, x): return {"feature_map": x}
+    model = policy.model
+    real = model.backbone
+    model.backbone = FeatureMap()
+    try: yield
+    finally: model.backbone = real
+
 # %% ../nbs/04_train_act.ipynb #9e9833e9
+@patch
+def loss(self: TrainRun, batch: dict, acc) -> tuple:
+    "The policy's (loss, info) on `batch`: LeRobot's forward pass, on the cached features where the run has them."
+    b = dict(batch)
+    feats = {} if self.tset.features is None else {cam: b.pop(cam) for cam in self.tset.features.cams}
+    b = self.pre(b)
+    if not feats: return self.policy.forward(b)
+    b.update({cam: f.to(acc.device) for cam, f in feats.items()})
+    with features_as_images(acc.unwrap_model(self.policy)): return self.policy.forward(b)
+
 @patch
 def learn(self: TrainRun, batch: dict, acc) -> dict:
     "One optimizer step on `batch` under the run's own random state; the step's loss record."
     set_random_state(self.rng)
-    loss, info = self.policy.forward(self.pre(dict(batch)))
+    loss, info = self.loss(batch, acc)
     acc.backward(loss)
     acc.clip_grad_norm_(self.policy.parameters(), self.cfg.grad_clip_norm)
     self.opt.step()
@@ -510,108 +617,7 @@ def train(cfg: TrainConfig, out, resume: bool = False, progress: bool | None = N
     tell = None if on_step is None else (lambda variant, step, loss: on_step(step, loss))
     return train_together([cfg], [out], resume, progress, log_every, tell)[0]
 
-# %% ../nbs/04_train_act.ipynb #b13c2562
-def pretrained_dir(ckpt) -> Path:
-    ("A checkpoint's `pretrained_model` folder (given the checkpoint or the folder itself); a training "
-     "run's folder is refused.")
-    p = Path(ckpt)
-    if (p / "pretrained_model").exists(): return p / "pretrained_model"
-    if (p / "checkpoints").is_dir():
-        raise FileProblem(p, "a training run's folder, not a checkpoint",
-                          "point at its checkpoints/last (or checkpoints/NNNNNN)")
-    return p
-
-def read_train_meta(ckpt) -> dict:
-    ("The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, "
-     "masked and constant dims.")
-    return read_json(
-        pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)"
-    )
-
-# the steps an ACT checkpoint of this kit has, and their config keys
-PROCESSOR_STEPS = {
-    "rename_observations_processor": dict(rename_map=dict),
-    "to_batch_processor": {},
-    "device_processor": dict(device=str, float_dtype=(str, type(None))),
-    "normalizer_processor": dict(eps=float, features=dict, norm_map=dict),
-    "unnormalizer_processor": dict(eps=float, features=dict, norm_map=dict),
-}
-
-def vet_checkpoint(ckpt) -> Path:
-    ("Refuse a checkpoint whose files could make LeRobot import or call anything but the known ACT processor steps "
-     "(before LeRobot reads them).")
-    pm = pretrained_dir(ckpt)
-    fix = ("use a checkpoint written by gift's training (04_train_act); never load processor files from "
-           "an untrusted source")
-    if not (pm / "model.safetensors").exists():
-        raise FileProblem(
-            pm,
-            "no model.safetensors: not a policy checkpoint",
-            "point at checkpoints/NNNNNN or checkpoints/last of a training run",
-        )
-    cfg = read_json_object(pm / "config.json", fix)
-    if cfg.get("type") != "act":
-        raise FileProblem(pm / "config.json", f"policy type {cfg.get('type')!r} is not 'act'", fix, "type")
-    for name in ("policy_preprocessor", "policy_postprocessor"):
-        q = pm / f"{name}.json"
-        d = read_json_object(q, fix)
-        if set(d) - {"name", "steps"} or not isinstance(d.get("steps"), list):
-            raise FileProblem(q, "not a processor pipeline (name, steps)", fix)
-        for i, st in enumerate(d["steps"]):
-            fld = f"steps[{i}]"
-            if not isinstance(st, dict) or set(st) - {"registry_name", "config", "state_file"}:
-                raise FileProblem(q,
-                                  f"step {i} has keys {sorted(st) if isinstance(st, dict) else st!r}: a step may name "
-                                  "only a registered processor", fix, fld)
-            known = PROCESSOR_STEPS.get(st.get("registry_name"))
-            if known is None: raise FileProblem(q,
-                                                f"step {i} names {st.get('registry_name')!r}, not one of the kit's "
-                                                f"processor steps {sorted(PROCESSOR_STEPS)}", fix, fld)
-            conf = st.get("config", {})
-            if not isinstance(conf, dict) or set(conf) - set(known):
-                raise FileProblem(q,
-                                  f"step {i} ({st['registry_name']}) has config keys "
-                                  f"{sorted(conf) if isinstance(conf, dict) else conf!r}, expected {sorted(known)}",
-                                  fix, fld)
-            for k, t in known.items():
-                if k in conf and not isinstance(conf[k], t):
-                    raise FileProblem(q, f"step {i} ({st['registry_name']}): {k} is {conf[k]!r}", fix,
-                                      f"{fld}.config.{k}")
-            sf = st.get("state_file")
-            if sf is not None and (not isinstance(sf, str) or Path(sf).name != sf or not sf.endswith(".safetensors")):
-                raise FileProblem(q, f"step {i}: state_file {sf!r} is not a .safetensors file beside it", fix,
-                                  f"{fld}.state_file")
-    return pm
-
-def load_policy(ckpt, device: str = "cpu"):
-    ("(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot, once "
-     "its files are vetted.")
-    torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
-    pm = vet_checkpoint(ckpt)
-    meta = read_train_meta(pm)
-    # its "Loading weights" print
-    with contextlib.redirect_stdout(io.StringIO()): policy = ACTPolicy.from_pretrained(str(pm))
-    policy.config.device = device
-    policy.to(device).eval()
-    pre, post = make_pp(policy.config, pretrained_path=str(pm))
-    return policy, pre, post, meta
-
-def compare_checkpoints(a, b) -> dict:
-    "Differences between two checkpoints' training runs, apart from the variant."
-    ma, mb = read_train_meta(a), read_train_meta(b)
-    diff = {}
-    for sect in ("config", "dataset", "code"):
-        for k in sorted(set(ma[sect]) | set(mb[sect])):
-            if sect == "config" and k == "variant": continue
-            if sect == "code" and k == "git_commit": continue
-            if ma[sect].get(k) != mb[sect].get(k): diff[f"{sect}.{k}"] = (ma[sect].get(k), mb[sect].get(k))
-    if ma["step"] != mb["step"]: diff["step"] = (ma["step"], mb["step"])
-    if ma.get("constant_dims") != mb.get("constant_dims"):
-        diff["constant_dims"] = (ma.get("constant_dims"), mb.get("constant_dims"))
-    return dict(variants=(ma["config"]["variant"], mb["config"]["variant"]), same_except_variant=not diff,
-                differences=diff,
-                constant_dims=[STATE_NAMES[d] for d in ma.get("constant_dims", [])])
-
+# %% ../nbs/04_train_act.ipynb #3d62caab
 def loss_figure(runs: dict, path=None):
     "Loss curves of {name: losses}."
     from matplotlib.figure import Figure
@@ -629,149 +635,6 @@ def loss_figure(runs: dict, path=None):
     if path: fig.savefig(path, dpi=120)
     return fig
 
-# %% ../nbs/04_train_act.ipynb #16598f15
-def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift_cup", every: int = 1) -> dict:
-    "Predicted vs demonstrated actions on one episode of a dataset (its recorded states and frames as observations)."
-    torch, LeRobotDataset, *_ = _lerobot()
-    policy, pre, post, meta = load_policy(ckpt)
-    ds = LeRobotDataset(repo_id, root=dataset_root, episodes=[episode], video_backend="pyav")
-    pred, demo = [], []
-    for i in range(0, len(ds), every):
-        it = ds[i]
-        obs = {
-            "observation.images.head": it["observation.images.head"],
-            "observation.state": it["observation.state"],
-            "task": it["task"],
-        }
-        with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))[0, 0]
-        pred.append(a.numpy())
-        demo.append(it["action"].numpy())
-    return dict(predicted=np.array(pred), demonstrated=np.array(demo), variant=meta["config"]["variant"])
-
-def heldout_figure(result: dict, path=None):
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(8, 3), layout="constrained")
-    axs = fig.subplots(1, 2, sharey=True)
-    for ax, k, name in ((axs[0], 0, "thumb"), (axs[1], 1, "index")):
-        ax.plot(result["demonstrated"][:, k], "k-", lw=1, label="demonstrated")
-        ax.plot(result["predicted"][:, k], "C1-", lw=1, label=result["variant"])
-        ax.set_title(f"target flex, {name}", fontsize=9)
-        ax.set_xlabel("frame")
-    axs[0].legend(fontsize=8)
-    if path: fig.savefig(path, dpi=120)
-    return fig
-
-# %% ../nbs/04_train_act.ipynb #83fba1c4
-PROBE_FINGERS = {"grip pair": list(GRIP_FINGERS), **{f: [k] for k, f in enumerate(FINGERS)}}
-
-def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n: float = CONTACT_N,
-                 repo_id: str = "local/gift_cup",
-                 cfg: dict | None = None) -> dict:
-    ("Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, "
-     "frames' indices, images.")
-    torch, LeRobotDataset, *_ = _lerobot()
-    ds = LeRobotDataset(repo_id, root=dataset_root, episodes=episodes, video_backend="pyav")
-    states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
-    episode = np.array(ds.hf_dataset["episode_index"])
-    shift, impute = (cfg or {}).get("fsr_baseline_shift", True), (cfg or {}).get("pinch_imputation", True)
-    base = fsr_baselines(states, episode) if shift else {}
-    pre = np.concatenate(
-        [preprocess_state(states[episode == e], base.get(int(e)), shift, impute) for e in np.unique(episode)]
-    )
-    order = np.concatenate([np.flatnonzero(episode == e) for e in np.unique(episode)])
-    pre = pre[np.argsort(order)]
-    idx = np.flatnonzero(grip_frames(pre, threshold_n))
-    if not len(idx): raise FileProblem(dataset_root,
-                                       "no frame where the grip pair's force exceeds the contact threshold",
-                                       "probe on a dataset of grasps (the demonstrations the policy learned "
-                                       "from, or held-out ones)")
-    idx = idx[np.linspace(0, len(idx) - 1, min(max_frames, len(idx))).round().astype(int)]
-    images = torch.stack([ds[int(i)]["observation.images.head"] for i in idx])
-    hi = float(np.percentile(pre[grip_frames(pre, threshold_n)][:, FORCE_DIMS][:, list(GRIP_FINGERS)], 99))
-    return dict(states=pre[idx], index=idx, images=images, force_hi_n=hi, frames=len(idx), dataset=str(dataset_root))
-
-# %% ../nbs/04_train_act.ipynb #6f3030e7
-def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0) -> np.ndarray:
-    ("Action `step` of each observation's chunk; observations that normalise to the same input are computed once (same "
-     "input, same output).")
-    import torch
-    b = pre(obs)
-    key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
-    _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in b.items()}
-    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, step].cpu().numpy()
-    return a[inv.ravel()]
-
-def _slopes(levels, y) -> np.ndarray:
-    "Per frame, the least-squares slope of y (frames, levels) against levels."
-    x = levels - levels.mean()
-    # against the first level: exactly 0 where y does not move
-    return ((y - y[:, :1]) * x).sum(1) / (x * x).sum()
-
-def _mean_ci(v, n_boot: int, rng) -> tuple:
-    if np.all(v == v[0]): return float(v[0]), float(v[0]), float(v[0])
-    boot = v[rng.integers(0, len(v), (n_boot, len(v)))].mean(1)
-    return float(v.mean()), float(np.percentile(boot, 2.5)), float(np.percentile(boot, 97.5))
-
-def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000,
-                seed: int = 0,
-                step: int = 0, **frame_kw) -> dict:
-    ("The force-reliance probe of one checkpoint: per probed input, the change of each finger target per "
-     "newton (mean, 95 % CI).")
-    import torch
-    policy, pre, post, meta = load_policy(ckpt)
-    chunk = meta["config"]["chunk_size"]
-    if not 0 <= step < chunk:
-        raise ValueError(f"step {step} is outside the policy's chunk (0..{chunk - 1}): 0 is the next target")
-    fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)
-    levels = np.linspace(0.0, fr["force_hi_n"], n_levels)
-    n, rng, probes = fr["frames"], np.random.default_rng(seed), {}
-    for name, fingers in PROBE_FINGERS.items():
-        st = np.repeat(fr["states"][:, None, :], n_levels, 1)             # (frames, levels, 13): as recorded ...
-        for f in fingers: st[:, :, FORCE_DIMS.start + f] = levels         # ... but the probed force inputs
-        obs = {"observation.images.head": fr["images"].repeat_interleave(n_levels, 0),
-               "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
-        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step).reshape(n, n_levels, -1)
-        grip = a[:, :, list(GRIP_FINGERS)].mean(2)
-        s = {
-            "grip pair target": _slopes(levels, grip),
-            **{FINGERS[k]: _slopes(levels, a[:, :, k]) for k in range(len(FINGERS))},
-        }
-        probes[name] = dict(slope_flex_per_n={k: _mean_ci(v, n_boot, rng) for k, v in s.items()},
-                            curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
-    head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
-    return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"],
-                dataset=fr["dataset"], frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, reliance=head,
-                verdict=probe_verdict(head), probes=probes)
-
-def probe_verdict(ci) -> str:
-    "What the grip-pair reliance (mean, lo, hi) says, in words."
-    mean, lo, hi = ci
-    if lo == hi == 0.0: return "ignores its force input (exactly 0)"
-    if hi < 0: return "closes less when it feels more"
-    if lo > 0: return "closes more when it feels more"
-    return "indistinguishable from 0: does not use its force input"
-
-def probe_line(r: dict) -> str:
-    m, lo, hi = r["reliance"]
-    return (f"{r['variant']}: {m:+.4f} flex/N (95 % CI {lo:+.4f} to {hi:+.4f}, {r['frames']} grip "
-            f"frames): {r['verdict']}")
-
-# %% ../nbs/04_train_act.ipynb #16495810
-def probe_figure(results: list, path=None):
-    "Grip-pair target against the thumb and index force inputs, one line per probed checkpoint."
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(4.8, 3.2), layout="constrained")
-    ax = fig.add_subplot()
-    for r in results:
-        c = r["probes"]["grip pair"]["curve"]
-        ax.plot(c["levels_n"], c["grip_target"], "o-", ms=3, label=f"{r['variant']} ({r['reliance'][0]:+.3f} flex/N)")
-    ax.set_xlabel("thumb and index force input (N)")
-    ax.set_ylabel("grip-pair target (flex)")
-    ax.set_title("force reliance: next target vs force input", fontsize=9)
-    ax.legend(fontsize=7)
-    if path: fig.savefig(path, dpi=120)
-    return fig
 
 # %% ../nbs/04_train_act.ipynb #223ed039
 class StopTraining(Exception): "Raised from `on_step` to end a training run at the step just done."

@@ -48,7 +48,7 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
     missing = [k for k in needed if k not in checkpoints]
     if missing: raise ValueError(f"no checkpoint for {missing}: the protocol runs {needed}")
-    from gift.policy import vet_checkpoint
+    from gift.checkpoints import vet_checkpoint
     # a crafted or random folder is refused here, not at rollout 1
     for k in needed: vet_checkpoint(checkpoints[k])
     ck = {k: _rel(v, base) for k, v in checkpoints.items() if k in needed}
@@ -81,7 +81,8 @@ def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
 def force_preflight(checkpoints: dict, dataset, out) -> dict:
     ("The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the "
      "plain-words warnings.")
-    from gift.policy import force_probe, probe_frames, read_train_meta
+    from gift.checkpoints import read_train_meta
+    from gift.probe import force_probe, probe_frames
     frames = probe_frames(dataset, cfg=read_train_meta(next(iter(checkpoints.values())))["config"])
     results = {k: force_probe(ck, frames=frames) for k, ck in checkpoints.items()}
     first = next(iter(results))
@@ -685,7 +686,7 @@ def _tally_line(t: dict) -> str:
 
 def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     "(height, width) of the images a checkpoint was trained on (read from its config, without loading it)."
-    from gift.policy import pretrained_dir
+    from gift.checkpoints import pretrained_dir
     pm = pretrained_dir(ckpt)
     try: shape = json.loads((pm / "config.json").read_text())["input_features"]["observation.images.head"]["shape"]
     except (OSError, ValueError, KeyError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})",

@@ -8,7 +8,7 @@ import math, os, threading, time
 from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
-from .policy import load_policy
+from .checkpoints import load_policy
 
 # %% auto #0
 __all__ = ['PolicyRunner', 'realtime_priority']

@@ -19,7 +19,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     from gift.dataset import build_dataset
     from gift.demo import DemoConfig
-    from gift.policy import force_probe, probe_frames, train
+    from gift.policy import train
+    from gift.probe import force_probe, probe_frames
     cfg = DemoConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in json.loads((args.run / "demo_config.json").read_text()).items()})
     sessions = sorted((args.run / "sessions").glob("session-*"))
     work = args.run / "dose_study"

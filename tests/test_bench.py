@@ -7,4 +7,4 @@ def test_bench_quick_suite_runs(tmp_path):
     res = json.loads((tmp_path / "bench.json").read_text())
     errors = [(x["name"], x["error"]) for x in res["rows"] if x.get("error")]
     assert r.returncode == 0 and not errors, (errors, r.stdout[-2000:], r.stderr[-2000:])
-    assert len(res["rows"]) == 8 and "| figure |" in r.stdout
+    assert len(res["rows"]) == 9 and "| figure |" in r.stdout

@@ -26,7 +26,7 @@ def test_demo_quick_end_to_end(tmp_path):
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
     ds = LeRobotDataset("local/gift_cup", root=out / "dataset", video_backend="pyav")
     assert ds.num_episodes == 3 and ds[0]["observation.state"].shape == (13,)
-    from gift.policy import load_policy
+    from gift.checkpoints import load_policy
     for v in ("with_force", "without_force", "vision_only"):
         assert load_policy(out / "policies" / v / "checkpoints" / "last")[3]["config"]["variant"] == v
     again = run_gift("demo", "--quick", "--out", out, "--seed", "2", timeout=900)                 # everything kept; the same report

@@ -211,7 +211,7 @@ def test_bad_files_name_the_file_field_and_fix(tiny_kit, tmp_path):
     from gift.protocol import Protocol, load_protocol, save_protocol
     from gift.stats import read_summary_csv
     from gift.rollout_log import read_rollout_log
-    from gift.policy import load_policy
+    from gift.checkpoints import load_policy
     save_protocol(Protocol(), tmp_path / "protocol.json")
     files = {"glove calibration": (tiny_kit["dir"] / "glove.json", load_glove_calibration),
              "retargeting fit": (tiny_kit["retarget"], load_retarget),

@@ -6,8 +6,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 GIFT = ROOT / "gift"
 HEAVY = ("torch", "lerobot", "serial", "scservo_sdk", "aero_open_sdk", "cv2", "torchvision")
-SIM_FACES = ("gift.sim", "gift.demo", "gift.cli")           # the only modules that may import gift.sim
-DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.runner", "gift.rollouts",
+SIM_FACES = ("gift.sim", "gift.demo", "gift.cli", "gift.testing")  # the only modules that may import gift.sim
+DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.checkpoints",
+              "gift.probe", "gift.runner", "gift.rollouts",
               "gift.stats", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
 
 def modules_after(stmt) -> set:
@@ -47,7 +48,7 @@ def test_imports_of_resolves_relative_and_nested(tmp_path):
     assert {"gift.sim", "gift.sim.world", "gift.sim.lab"} <= mods, mods
 
 def test_only_the_faces_import_the_simulated_lab():
-    "Nothing outside gift/sim/, gift/demo.py and gift/cli.py imports gift.sim, at module level or inside a function."
+    "Nothing outside gift/sim/, gift/demo.py, gift/cli.py and gift/testing.py imports gift.sim, at module level or inside a function."
     bad = []
     for py in sorted(GIFT.rglob("*.py")):
         name = module_name(py)
@@ -121,7 +122,8 @@ LAYERS = (
      "the hardware facts, artefact I/O (FileProblem, atomic writes, hashes), the file schemas, the panels' frame"),
     ("drivers", "gift.glove_protocol gift.glove gift.hand gift.arm gift.camera",
      "one class per device, over the real transport"),
-    ("stages", "gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.runner "
+    ("stages", "gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
+     "gift.probe gift.runner "
      "gift.protocol gift.rollout_log gift.rollouts gift.stats gift.figures",
      "a lab's deployment path and its analysis: no simulation in it"),
     ("lerobot", "gift.lerobot gift.lerobot.config_gift_aero_so101 gift.lerobot.config_gift_glove "
@@ -130,7 +132,8 @@ LAYERS = (
     ("sim", "gift.sim gift.sim.world gift.sim.ptylink gift.sim.glove_emulator gift.sim.hand_emulator "
      "gift.sim.arm_emulator gift.sim.camera gift.sim.lab gift.sim.operator",
      "the simulated lab: physics, wire-level emulators, pty links, the lab, the emulated operator"),
-    ("faces", "gift.demo gift.cli gift.bench", "the command line, the demo, the benchmark suite"),
+    ("faces", "gift.demo gift.cli gift.bench gift.testing",
+     "the command line, the demo, the benchmark suite, the test helpers"),
 )
 LAYER_OF = {m: k for k, (_, mods, _) in enumerate(LAYERS) for m in mods.split()}
 
