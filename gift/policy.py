@@ -283,14 +283,16 @@ class TrainingSet:
         return item
 
     def batch(self, idx: list) -> dict:
-        "The collated training items `idx`; with a feature cache each camera's entry holds the items' features."
+        ("The collated training items `idx`; with a feature cache the images are left out and `image_features` holds "
+         "each camera's features of the items.")
         import torch
         items = [self[i] for i in idx]
-        out = torch.utils.data.default_collate(items)
-        if self.features is None: return out
+        if self.features is None: return torch.utils.data.default_collate(items)
+        out = torch.utils.data.default_collate([{k: v for k, v in it.items() if k not in self.features.cams}
+                                                for it in items])
         # one view each (none drawn where there is one: the random state then moves as without the cache)
         views = torch.randint(self.features.views, (len(idx),)).tolist() if self.features.views > 1 else [0] * len(idx)
-        for cam in self.features.cams: out[cam] = self.features.get(cam, idx, views, self.raw_item)
+        out["image_features"] = {cam: self.features.get(cam, idx, views, self.raw_item) for cam in self.features.cams}
         return out
 
 # %% ../nbs/04_train_act.ipynb #ac516e59
@@ -493,11 +495,11 @@ def features_as_images(policy):
 # %% ../nbs/04_train_act.ipynb #9e9833e9
 @patch
 def loss(self: TrainRun, batch: dict, acc) -> tuple:
-    "The policy's (loss, info) on `batch`: LeRobot's forward pass, on the cached features where the run has them."
+    "The policy's (loss, info) on `batch`: LeRobot's forward pass, on the batch's cached features where it has them."
     b = dict(batch)
-    feats = {} if self.tset.features is None else {cam: b.pop(cam) for cam in self.tset.features.cams}
+    feats = b.pop("image_features", None)
     b = self.pre(b)
-    if not feats: return self.policy.forward(b)
+    if feats is None: return self.policy.forward(b)
     b.update({cam: f.to(acc.device) for cam, f in feats.items()})
     with features_as_images(acc.unwrap_model(self.policy)): return self.policy.forward(b)
 
