@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, read_json, read_json_object
 from .policy import _lerobot
-from .spec import STATE_NAMES
+from .spec import FLEX_DIMS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROCESSOR_STEPS', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
-           'heldout_actions', 'heldout_figure']
+           'flex_targets', 'heldout_actions', 'heldout_figure']
 
 # %% ../nbs/04b_checkpoints.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:
@@ -118,6 +118,13 @@ def compare_checkpoints(a, b) -> dict:
                 constant_dims=[STATE_NAMES[d] for d in ma.get("constant_dims", [])])
 
 
+# %% ../nbs/04b_checkpoints.ipynb #127fcf6b
+def flex_targets(meta: dict, actions, flex):
+    ("Finger targets from a policy's output `actions` (..., chunk, 5): as they are, or, for a checkpoint trained with "
+     "relative actions, added to the observation's flex (..., 5).")
+    if not meta["config"].get("relative_actions", False): return actions
+    return actions + flex[..., None, :]
+
 # %% ../nbs/04b_checkpoints.ipynb #16598f15
 def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift_cup", every: int = 1) -> dict:
     "Predicted vs demonstrated actions on one episode of a dataset (its recorded states and frames as observations)."
@@ -132,8 +139,8 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
             "observation.state": it["observation.state"],
             "task": it["task"],
         }
-        with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))[0, 0]
-        pred.append(a.numpy())
+        with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))
+        pred.append(flex_targets(meta, a.numpy(), it["observation.state"][FLEX_DIMS].numpy())[0, 0])
         demo.append(it["action"].numpy())
     return dict(predicted=np.array(pred), demonstrated=np.array(demo), variant=meta["config"]["variant"])
 

@@ -11,7 +11,7 @@ from . import __version__
 # %% auto #0
 __all__ = ['main', 'summary_text', 'cmd_stats', 'cmd_capture_recover', 'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run',
            'cmd_train_compare', 'cmd_train_probe', 'cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status',
-           'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop']
+           'train_overrides', 'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop']
 
 # %% ../nbs/09_cli.ipynb #9822bf34
 class _Parser(argparse.ArgumentParser):
@@ -187,6 +187,9 @@ def _parser() -> argparse.ArgumentParser:
     dm.add_argument("--deploy-action-steps", type=_at_least(1), default=None, metavar="N",
                     help="actions served from each chunk before the policy reads its observation again "
                          "(default: as trained)")
+    dm.add_argument("--train", action="append", default=[], metavar="FIELD=VALUE",
+                    help="a TrainConfig field the three variants' training takes instead of the recipe's (repeat "
+                         "for several; e.g. relative_actions=true): a declared recipe change, in the report")
     dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
     dm.add_argument("--seed", type=_at_least(0), default=0)
     dm.add_argument("--device", default="cpu", help="cpu or cuda")
@@ -541,6 +544,17 @@ def cmd_rollout_status(args) -> int:
         )
     return 2 if bad else 0
 
+# %% ../nbs/09_cli.ipynb #41ab5a52
+def train_overrides(pairs: list) -> dict:
+    "`FIELD=VALUE` strings as a dict, each value read as JSON where it is one (true, 0.02, 5) and as text otherwise."
+    out = {}
+    for p in pairs:
+        k, eq, v = p.partition("=")
+        if not eq or not k: raise ValueError(f"--train {p!r}: expected FIELD=VALUE, e.g. relative_actions=true")
+        try: out[k] = json.loads(v)
+        except ValueError: out[k] = v
+    return out
+
 # %% ../nbs/09_cli.ipynb #da60e412
 def cmd_demo(args) -> int:
     from gift.demo import DemoConfig, run_demo
@@ -548,7 +562,7 @@ def cmd_demo(args) -> int:
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
     res = run_demo(make(seed=args.seed, device=args.device, world=args.world,
                         force_normalisation=args.force_normalisation,
-                        deploy_action_steps=args.deploy_action_steps), args.out)
+                        deploy_action_steps=args.deploy_action_steps, train=train_overrides(args.train)), args.out)
     print(f"wrote {res['out']}; report: {res['report_md']}")
     return 0
 

@@ -45,10 +45,20 @@ class DemoConfig:
     force_normalisation: str = "clip"
     # the protocol's n_action_steps: actions served per chunk at deployment (None: as trained)
     deploy_action_steps: int | None = None
+    # TrainConfig fields that override the recipe's for the three variants alike (a declared recipe change; the
+    # report's settings show it), e.g. {"relative_actions": True}
+    train: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         from gift.sim.world import WORLDS
         if self.world not in WORLDS: raise ValueError(f"world {self.world!r} is not one of {sorted(WORLDS)}")
+        from gift.policy import TrainConfig
+        # (the sizes are the demo's own fields; the variant, seed and device the demo's to set)
+        own = {"dataset_root", "variant", "device", "seed", "steps", "batch_size", "chunk_size", "n_action_steps",
+               "save_every"}
+        known = {f.name for f in dataclasses.fields(TrainConfig)} - own
+        bad = sorted(set(self.train) - known)
+        if bad: raise ValueError(f"train overrides {bad} are not TrainConfig fields the demo may set: {sorted(known)}")
 
     def world_params(self, seed: int):
         "The simulated world's parameters for `seed`: the default world, or the declared positive control."
@@ -78,7 +88,7 @@ class DemoConfig:
         from gift.policy import TrainConfig
         kw = dict(dataset_root=dataset_root, steps=self.steps, batch_size=self.batch_size, chunk_size=self.chunk_size,
                   n_action_steps=self.n_action_steps, seed=1000 + self.seed, device=self.device,
-                  save_every=max(1, self.steps // 4))
+                  save_every=max(1, self.steps // 4)) | self.train
         return TrainConfig(**kw) if self.size == "paper" else TrainConfig.small(**kw)
 
 # %% ../nbs/07_demo.ipynb #a5e2c131

@@ -17,10 +17,11 @@ from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_
 
 # %% auto #0
 __all__ = ['VARIANTS', 'BACKBONES', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
-           'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config', 'TrainingSet',
-           'FeatureCache', 'backbone_digest', 'feature_cache', 'dataset_identity', 'code_version', 'TrainRun',
-           'random_state', 'set_random_state', 'same_random_state', 'open_run', 'features_as_images', 'save_checkpoint',
-           'next_batches', 'train_together', 'train', 'loss_figure', 'StopTraining', 'TrainPanel']
+           'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config',
+           'relative_action_stats', 'TrainingSet', 'FeatureCache', 'backbone_digest', 'feature_cache',
+           'dataset_identity', 'code_version', 'TrainRun', 'random_state', 'set_random_state', 'same_random_state',
+           'open_run', 'features_as_images', 'save_checkpoint', 'next_batches', 'train_together', 'train',
+           'loss_figure', 'StopTraining', 'TrainPanel']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
@@ -67,6 +68,15 @@ class TrainConfig:
     # with the cache and image augmentation: augmented views kept per frame (each drawn once), one picked per item
     # (2: the demo draws each frame about twice in its 800 steps, so about as many augmentations as it saw uncached)
     cached_views: int = 2
+    # the action as the change of each finger target from the state's flex (action - flex, normalised by the
+    # dataset's stats of those changes): the force-driven part of a squeeze is then what the loss sees, not a copy of
+    # the fed-back pose; deployment adds the fed-back flex back (`gift.checkpoints.flex_targets`)
+    relative_actions: bool = False
+    # std (flex units) of Gaussian noise on the state's fed-back flex in training (never at deployment): against
+    # copying the pose (ChauffeurNet's dropout on the past action); 0: none
+    flex_state_noise: float = 0.0
+    # ACT's CVAE (the paper's); False: no latent, whose per-demonstration code is absent at deployment anyway
+    use_vae: bool = True
     save_every: int = 5_000
     device: str = "cpu"
 
@@ -78,6 +88,7 @@ class TrainConfig:
             raise ValueError("feature_cache needs backbone='frozen': a backbone that learns changes every frame's "
                              "features")
         if self.cached_views < 1: raise ValueError(f"cached_views is {self.cached_views}: keep at least 1 view a frame")
+        if not self.flex_state_noise >= 0: raise ValueError(f"flex_state_noise is {self.flex_state_noise}: a std, >= 0")
 
     def with_variant(self, v: str) -> "TrainConfig": return dataclasses.replace(self, variant=v)
 
@@ -192,8 +203,21 @@ def act_config(cfg: TrainConfig, meta):
                      dim_feedforward=cfg.dim_feedforward, n_encoder_layers=cfg.n_encoder_layers,
                      n_decoder_layers=cfg.n_decoder_layers,
                      n_vae_encoder_layers=cfg.n_vae_encoder_layers, latent_dim=cfg.latent_dim, kl_weight=cfg.kl_weight,
+                     use_vae=cfg.use_vae,
                      optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone,
                      optimizer_weight_decay=cfg.weight_decay)
+
+# %% ../nbs/04_train_act.ipynb #f5e0f981
+def relative_action_stats(flex: np.ndarray, actions: np.ndarray, episode: np.ndarray, chunk: int) -> dict:
+    ("Mean, std, min and max per finger of `action[t + k] - flex[t]` over every frame t and chunk offset k inside "
+     "its episode: the normaliser of relative actions.")
+    changes = []
+    for e in np.unique(episode):
+        i = np.flatnonzero(episode == e)
+        f, a = flex[i], actions[i]
+        changes += [a[k:] - f[:len(i) - k] for k in range(min(chunk, len(i)))]
+    d = np.concatenate(changes).astype(np.float32)
+    return dict(mean=d.mean(0), std=d.std(0), min=d.min(0), max=d.max(0), count=np.array([len(d)]))
 
 # %% ../nbs/04_train_act.ipynb #e8db8f8e
 # per dataset: decoded frames, and LeRobot's items before augmentation, shared by the variants trained in one process
@@ -222,13 +246,17 @@ class TrainingSet:
         self.cfg = cfg
         # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
         self.item_key = (*self._dataset_key(), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
-                         cfg.pinch_imputation, aug, cfg.backbone, cfg.feature_cache, cfg.cached_views)
+                         cfg.pinch_imputation, aug, cfg.backbone, cfg.feature_cache, cfg.cached_views,
+                         cfg.relative_actions, cfg.flex_state_noise)
         pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)),
                                                cfg.fsr_baseline_shift, cfg.pinch_imputation)
                               for e in np.unique(self.episode)])
         self.state_stats = dict(mean=pre.mean(0), std=pre.std(0), min=pre.min(0), max=pre.max(0))
         self.constant = constant_dims(self.state_stats["std"], cfg.constant_std_floor)
         self.stats = masked_stats(self.meta.stats, cfg.variant, self.state_stats, self.constant)
+        if cfg.relative_actions:
+            actions = np.stack(self.ds.hf_dataset["action"]).astype(np.float32)
+            self.stats["action"] = relative_action_stats(states[:, FLEX_DIMS], actions, self.episode, cfg.chunk_size)
         grip = grip_frames(pre)
         self.imu_hold = np.median(pre[grip if grip.any() else slice(None)][:, IMU_DIMS], 0).tolist()
 
@@ -279,6 +307,10 @@ class TrainingSet:
         e = int(item["episode_index"])
         s = preprocess_state(item["observation.state"].numpy(), self.baselines.get(e), self.cfg.fsr_baseline_shift,
                              self.cfg.pinch_imputation)
+        # the change from the recorded flex, before any noise: deployment adds the fed-back flex to the same change
+        if self.cfg.relative_actions: item["action"] = item["action"] - torch.from_numpy(s[FLEX_DIMS])
+        if self.cfg.flex_state_noise > 0:
+            s[FLEX_DIMS] += self.cfg.flex_state_noise * torch.randn(len(FINGERS)).numpy()
         item["observation.state"] = torch.from_numpy(s)
         return item
 

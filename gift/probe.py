@@ -5,10 +5,10 @@
 # %% ../nbs/04c_force_probe.ipynb #d6db0709
 from __future__ import annotations
 import numpy as np
-from .checkpoints import load_policy
+from .checkpoints import flex_targets, load_policy
 from .files import FileProblem
 from .policy import CONTACT_N, _lerobot, fsr_baselines, grip_frames, preprocess_state
-from .spec import FINGERS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
+from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROBE_FINGERS', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line', 'probe_figure']
@@ -43,7 +43,8 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     return dict(states=pre[idx], index=idx, images=images, force_hi_n=hi, frames=len(idx), dataset=str(dataset_root))
 
 # %% ../nbs/04c_force_probe.ipynb #6f3030e7
-def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0) -> np.ndarray:
+def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0,
+                   meta: dict | None = None) -> np.ndarray:
     ("Action `step` of each observation's chunk; observations that normalise to the same input are computed once (same "
      "input, same output).")
     import torch
@@ -51,8 +52,9 @@ def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 
     key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in b.items()}
-    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, step].cpu().numpy()
-    return a[inv.ravel()]
+    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, step:step + 1].cpu().numpy()
+    flex = obs["observation.state"][:, FLEX_DIMS].cpu().numpy()
+    return flex_targets(meta or {"config": {}}, a[inv.ravel()], flex)[:, 0]
 
 def _slopes(levels, y) -> np.ndarray:
     "Per frame, the least-squares slope of y (frames, levels) against levels."
@@ -83,7 +85,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
         for f in fingers: st[:, :, FORCE_DIMS.start + f] = levels         # ... but the probed force inputs
         obs = {"observation.images.head": fr["images"].repeat_interleave(n_levels, 0),
                "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
-        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step).reshape(n, n_levels, -1)
+        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step, meta)
+        a = a.reshape(n, n_levels, -1)
         grip = a[:, :, list(GRIP_FINGERS)].mean(2)
         s = {
             "grip pair target": _slopes(levels, grip),

@@ -8,7 +8,8 @@ import math, os, threading, time
 from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
-from .checkpoints import load_policy
+from .checkpoints import flex_targets, load_policy
+from .spec import FLEX_DIMS
 
 # %% auto #0
 __all__ = ['PolicyRunner', 'realtime_priority']
@@ -52,7 +53,7 @@ class PolicyRunner:
         t = time.perf_counter()
         with torch.no_grad(): a = self.post(self.policy.predict_action_chunk(self.pre(dict(obs))))
         self.infer_ms.append((time.perf_counter() - t) * 1000)
-        return t0, a[0, :self.n].cpu().numpy()
+        return t0, flex_targets(self.meta, a[0, :self.n].cpu().numpy(), obs["observation.state"][FLEX_DIMS].numpy())
 
 # %% ../nbs/04a_policy_runner.ipynb #3242e85c
 from fastcore.basics import patch

@@ -296,3 +296,5 @@ class DemoConfigFile(Closed):
     probe_sessions: Count(0)
     force_normalisation: Literal["clip", "none", "affine"]
     deploy_action_steps: Count(1) | None = None
+    # TrainConfig fields the demo's training overrides (a declared recipe change)
+    train: dict[str, bool | int | float | str] = {}
