@@ -599,7 +599,8 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                             'gift.probe.probe_figure': ('force_probe.html#probe_figure', 'gift/probe.py'),
                             'gift.probe.probe_frames': ('force_probe.html#probe_frames', 'gift/probe.py'),
                             'gift.probe.probe_line': ('force_probe.html#probe_line', 'gift/probe.py'),
-                            'gift.probe.probe_verdict': ('force_probe.html#probe_verdict', 'gift/probe.py')},
+                            'gift.probe.probe_verdict': ('force_probe.html#probe_verdict', 'gift/probe.py'),
+                            'gift.probe.transmission': ('force_probe.html#transmission', 'gift/probe.py')},
             'gift.protocol': { 'gift.protocol.Protocol': ('protocol.html#protocol', 'gift/protocol.py'),
                                'gift.protocol.Protocol.__post_init__': ('protocol.html#protocol.__post_init__', 'gift/protocol.py'),
                                'gift.protocol.Slot': ('protocol.html#slot', 'gift/protocol.py'),
@@ -1067,6 +1068,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                             'gift.stats.verification': ('stats.html#verification', 'gift/stats.py'),
                             'gift.stats.write_report': ('stats.html#write_report', 'gift/stats.py'),
                             'gift.stats.write_synthetic_log': ('stats.html#write_synthetic_log', 'gift/stats.py')},
-            'gift.testing': { 'gift.testing.tiny_config': ('testing.html#tiny_config', 'gift/testing.py'),
+            'gift.testing': { 'gift.testing.force_only_dataset': ('testing.html#force_only_dataset', 'gift/testing.py'),
+                              'gift.testing.tiny_config': ('testing.html#tiny_config', 'gift/testing.py'),
                               'gift.testing.tiny_dataset': ('testing.html#tiny_dataset', 'gift/testing.py'),
                               'gift.testing.tiny_runs': ('testing.html#tiny_runs', 'gift/testing.py')}}}

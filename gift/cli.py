@@ -112,6 +112,9 @@ def _parser() -> argparse.ArgumentParser:
     tpr.add_argument("--step", type=_at_least(0), default=0,
                      help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 "
                           "the last one served")
+    tpr.add_argument("--served", type=_at_least(1), default=None, metavar="N",
+                     help="read the mean of the chunk's first N actions (what the robot is commanded between two "
+                          "observations) instead of one action")
     tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
     tpr.set_defaults(func="cmd_train_probe")
     ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
@@ -394,7 +397,7 @@ def cmd_train_compare(args) -> int:
 
 def cmd_train_probe(args) -> int:
     from gift.probe import force_probe, probe_line
-    r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames, step=args.step)
+    r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames, step=args.step, served=args.served)
     print(probe_line(r))
     for name, pr in r["probes"].items():
         m, lo, hi = pr["slope_flex_per_n"]["grip pair target"]

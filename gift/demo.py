@@ -393,7 +393,8 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
     if fr:
         L += ["## Force reliance (pre-flight probe)", "",
               f"Counterfactual probe on the grip frames of `{fr['dataset']}`: the change of the grip-pair target "
-              "per newton of thumb "
+              + (f"(the mean of the {fr['served']} actions served from one chunk) " if fr.get("served") else "")
+              + "per newton of thumb "
               "and index force input, image, flex and IMU as recorded (`04_train_act`). Below 0: the policy closes "
               "less when it feels more.", "",
               "| policy | reliance (flex/N) | 95 % CI | verdict |", "|---|---|---|---|"]

@@ -11,7 +11,7 @@ from .policy import CONTACT_N, _lerobot, fsr_baselines, grip_frames, preprocess_
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['PROBE_FINGERS', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line', 'probe_figure']
+__all__ = ['PROBE_FINGERS', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line', 'probe_figure', 'transmission']
 
 # %% ../nbs/04c_force_probe.ipynb #83fba1c4
 PROBE_FINGERS = {"grip pair": list(GRIP_FINGERS), **{f: [k] for k, f in enumerate(FINGERS)}}
@@ -44,17 +44,18 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
 
 # %% ../nbs/04c_force_probe.ipynb #6f3030e7
 def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0,
-                   meta: dict | None = None) -> np.ndarray:
-    ("Action `step` of each observation's chunk; observations that normalise to the same input are computed once (same "
-     "input, same output).")
+                   meta: dict | None = None, served: int | None = None) -> np.ndarray:
+    ("Action `step` of each observation's chunk, or the mean of its first `served` actions; observations that "
+     "normalise to the same input are computed once (same input, same output).")
     import torch
     b = pre(obs)
     key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
     sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in b.items()}
-    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, step:step + 1].cpu().numpy()
+    read = slice(step, step + 1) if served is None else slice(0, served)
+    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, read].cpu().numpy()
     flex = obs["observation.state"][:, FLEX_DIMS].cpu().numpy()
-    return flex_targets(meta or {"config": {}}, a[inv.ravel()], flex)[:, 0]
+    return flex_targets(meta or {"config": {}}, a[inv.ravel()], flex).mean(1)
 
 def _slopes(levels, y) -> np.ndarray:
     "Per frame, the least-squares slope of y (frames, levels) against levels."
@@ -69,7 +70,7 @@ def _mean_ci(v, n_boot: int, rng) -> tuple:
 
 def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: int = 7, n_boot: int = 2000,
                 seed: int = 0,
-                step: int = 0, **frame_kw) -> dict:
+                step: int = 0, served: int | None = None, **frame_kw) -> dict:
     ("The force-reliance probe of one checkpoint: per probed input, the change of each finger target per "
      "newton (mean, 95 % CI).")
     import torch
@@ -77,6 +78,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
     chunk = meta["config"]["chunk_size"]
     if not 0 <= step < chunk:
         raise ValueError(f"step {step} is outside the policy's chunk (0..{chunk - 1}): 0 is the next target")
+    if served is not None and not 1 <= served <= chunk:
+        raise ValueError(f"served {served} is outside 1..{chunk}: the actions served from one chunk")
     fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)
     levels = np.linspace(0.0, fr["force_hi_n"], n_levels)
     n, rng, probes = fr["frames"], np.random.default_rng(seed), {}
@@ -85,7 +88,7 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
         for f in fingers: st[:, :, FORCE_DIMS.start + f] = levels         # ... but the probed force inputs
         obs = {"observation.images.head": fr["images"].repeat_interleave(n_levels, 0),
                "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
-        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step, meta)
+        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step, meta, served)
         a = a.reshape(n, n_levels, -1)
         grip = a[:, :, list(GRIP_FINGERS)].mean(2)
         s = {
@@ -96,7 +99,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
                             curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
     return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"],
-                dataset=fr["dataset"], frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, reliance=head,
+                dataset=fr["dataset"], frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, served=served,
+                reliance=head,
                 verdict=probe_verdict(head), probes=probes)
 
 def probe_verdict(ci) -> str:
@@ -127,3 +131,18 @@ def probe_figure(results: list, path=None):
     ax.legend(fontsize=7)
     if path: fig.savefig(path, dpi=120)
     return fig
+
+# %% ../nbs/04c_force_probe.ipynb #583975cd
+def transmission(ckpt, twin, dataset_root, gain: float, repo_id: str = "local/force_only", frames: int = 48,
+                 tolerance: float = 0.3) -> dict:
+    ("The transmission check on a force-only dataset: the probe's slope of `ckpt` within `tolerance` of `gain`, and "
+     "the force-zeroed `twin`'s held-out error at least twice `ckpt`'s.")
+    from gift.checkpoints import heldout_actions
+    fr = probe_frames(dataset_root, repo_id=repo_id, max_frames=frames)
+    slope = force_probe(ckpt, frames=fr, n_boot=500)["reliance"]
+    def error(c):
+        ho = heldout_actions(c, dataset_root, episode=0, repo_id=repo_id)
+        return float(np.abs(ho["predicted"] - ho["demonstrated"]).mean())
+    err, twin_err = error(ckpt), error(twin)
+    near = abs(slope[0] - gain) <= tolerance * abs(gain)
+    return dict(gain=gain, slope=slope, error=err, twin_error=twin_err, passed=bool(near and twin_err >= 2 * err))

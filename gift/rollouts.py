@@ -56,7 +56,8 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)
     files = [*ck.values(), *(v for v in named.values() if v)]
     if probe_dataset is not None:
-        force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, base / PROBE_FILE)
+        force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, base / PROBE_FILE,
+                        p.n_action_steps)
         files.append(PROBE_FILE)
     arts = {f: artefact_sha256(base / f) for f in files}
     frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
@@ -78,18 +79,22 @@ def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
     return out
 
 # %% ../nbs/05_rollouts.ipynb #c9027586
-def force_preflight(checkpoints: dict, dataset, out) -> dict:
+def force_preflight(checkpoints: dict, dataset, out, served: int | None = None) -> dict:
     ("The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the "
-     "plain-words warnings.")
+     "plain-words warnings. It reads what the robot is commanded: the mean of the `served` actions of a chunk (the "
+     "protocol's n_action_steps; by default as trained).")
     from gift.checkpoints import read_train_meta
     from gift.probe import force_probe, probe_frames
-    frames = probe_frames(dataset, cfg=read_train_meta(next(iter(checkpoints.values())))["config"])
-    results = {k: force_probe(ck, frames=frames) for k, ck in checkpoints.items()}
+    cfg = read_train_meta(next(iter(checkpoints.values())))["config"]
+    frames = probe_frames(dataset, cfg=cfg)
+    served = served or cfg["n_action_steps"]
+    results = {k: force_probe(ck, frames=frames, served=served) for k, ck in checkpoints.items()}
     first = next(iter(results))
     res = dict(
         schema="gift.force_probe_set",
         version=1,
         dataset=str(dataset),
+        served=served,
         probes=results,
         warnings=preflight_warnings(results, first),
     )

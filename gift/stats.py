@@ -590,7 +590,7 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
             "restore the file registration wrote",
         )
     d = json.loads(q.read_text())
-    return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []),
+    return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []), served=d.get("served"),
                 policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"],
                                   force_range_n=v["force_range_n"])
                           for k, v in d["probes"].items()})

@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['tiny_dataset', 'tiny_config', 'tiny_runs']
+__all__ = ['tiny_dataset', 'tiny_config', 'tiny_runs', 'force_only_dataset']
 
 # %% ../nbs/20_testing.ipynb #091e9704
 def tiny_dataset(folder, sessions: int = 2, seconds: float = 3.0, camera_size: tuple = (48, 64)) -> Path:
@@ -34,3 +34,29 @@ def tiny_runs(folder, sessions: int = 2, seconds: float = 3.0, **kw) -> tuple:
     cfg = tiny_config(tiny_dataset(folder, sessions, seconds), **kw)
     res = train_together([cfg.with_variant(v) for v in VARIANTS], [Path(folder) / v for v in VARIANTS], progress=False)
     return cfg, dict(zip(VARIANTS, res))
+
+# %% ../nbs/20_testing.ipynb #928be119
+def force_only_dataset(root, gain: float = -0.1, episodes: int = 4, frames: int = 90, hold: int = 15, seed: int = 0,
+                       image_shape: tuple = (48, 64, 3), repo_id: str = "local/force_only") -> Path:
+    "A LeRobot dataset at `root` whose actions depend on the grip pair's force alone (flex, IMU and images are noise)."
+    import numpy as np
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+    from gift.dataset import IMAGE_KEY, TASK, dataset_features, quiet_datasets, video_encoder
+    from gift.spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
+    rng = np.random.default_rng(seed)
+    quiet_datasets()
+    ds = LeRobotDataset.create(repo_id, 30, dataset_features(image_shape), root=root, use_videos=True,
+                               video_backend="pyav", image_writer_threads=2, rgb_encoder=video_encoder())
+    for _ in range(episodes):
+        force = np.repeat(rng.uniform(0.0, 2.0, frames // hold + 1), hold)[:frames]
+        for t in range(frames):
+            s = np.zeros(len(STATE_NAMES), np.float32)
+            s[FLEX_DIMS] = rng.uniform(0.25, 0.85, len(FINGERS))
+            for g in GRIP_FINGERS: s[FORCE_DIMS.start + g] = force[t]
+            s[IMU_DIMS] = rng.normal(0.0, 1.0, IMU_DIMS.stop - IMU_DIMS.start)
+            action = np.full(len(FINGERS), 0.5 + gain * force[min(t + 1, frames - 1)], np.float32)
+            image = rng.integers(100, 140, image_shape, dtype=np.uint8)
+            ds.add_frame({IMAGE_KEY: image, "observation.state": s, "action": action, "task": TASK})
+        ds.save_episode()
+    ds.finalize()
+    return Path(root)
