@@ -77,6 +77,8 @@ class TrainConfig:
     flex_state_noise: float = 0.0
     # ACT's CVAE (the paper's); False: no latent, whose per-demonstration code is absent at deployment anyway
     use_vae: bool = True
+    # ACT's dropout in the transformer (its default)
+    dropout: float = 0.1
     save_every: int = 5_000
     device: str = "cpu"
 
@@ -203,7 +205,7 @@ def act_config(cfg: TrainConfig, meta):
                      dim_feedforward=cfg.dim_feedforward, n_encoder_layers=cfg.n_encoder_layers,
                      n_decoder_layers=cfg.n_decoder_layers,
                      n_vae_encoder_layers=cfg.n_vae_encoder_layers, latent_dim=cfg.latent_dim, kl_weight=cfg.kl_weight,
-                     use_vae=cfg.use_vae,
+                     use_vae=cfg.use_vae, dropout=cfg.dropout,
                      optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone,
                      optimizer_weight_decay=cfg.weight_decay)
 
@@ -314,7 +316,7 @@ class TrainingSet:
         item["observation.state"] = torch.from_numpy(s)
         return item
 
-    def batch(self, idx: list) -> dict:
+    def batch(self, idx: list, shard: tuple = (0, 1)) -> dict:
         ("The collated training items `idx`; with a feature cache the images are left out and `image_features` holds "
          "each camera's features of the items.")
         import torch
@@ -322,8 +324,11 @@ class TrainingSet:
         if self.features is None: return torch.utils.data.default_collate(items)
         out = torch.utils.data.default_collate([{k: v for k, v in it.items() if k not in self.features.cams}
                                                 for it in items])
-        # one view each (none drawn where there is one: the random state then moves as without the cache)
-        views = torch.randint(self.features.views, (len(idx),)).tolist() if self.features.views > 1 else [0] * len(idx)
+        # one view each (none drawn where there is one: the random state then moves as without the cache), drawn for
+        # the global batch of `shard` = (this process, processes) as the indices are
+        rank, world = shard
+        drawn = torch.randint(self.features.views, (len(idx) * world,)).tolist() if self.features.views > 1 else None
+        views = drawn[rank * len(idx):(rank + 1) * len(idx)] if drawn else [0] * len(idx)
         out["image_features"] = {cam: self.features.get(cam, idx, views, self.raw_item) for cam in self.features.cams}
         return out
 
@@ -448,6 +453,8 @@ class TrainRun:
     # torch's and numpy's global random state between this run's steps
     rng: tuple = ()
     checkpoint: Path | None = None
+    # (this process, processes): under `accelerate launch` every process draws the same global batch and takes its part
+    shard: tuple = (0, 1)
 
     @property
     def done(self) -> bool: return self.step >= self.cfg.steps
@@ -502,9 +509,9 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     if cfg.backbone == "frozen": policy.model.backbone.requires_grad_(False)
     pre, post = make_pp(pcfg, dataset_stats=tset.stats)
     opt = pcfg.get_optimizer_preset().build(policy.get_optim_params())
-    gen = torch.Generator().manual_seed(cfg.seed + acc.process_index)
+    gen = torch.Generator().manual_seed(cfg.seed)
     if cfg.feature_cache: tset.features = feature_cache(tset, policy, pre)
-    run = TrainRun(cfg, Path(out), tset, policy, pre, post, opt, gen)
+    run = TrainRun(cfg, Path(out), tset, policy, pre, post, opt, gen, shard=(acc.process_index, acc.num_processes))
     if resume: _resume(run)
     run.policy, run.opt = acc.prepare(run.policy, run.opt)
     run.policy.train()
@@ -600,14 +607,17 @@ def next_batches(runs: list) -> list:
     import torch
     groups = []
     for r in (r for r in runs if not r.done):
-        idx = torch.randint(len(r.tset), (r.cfg.batch_size,), generator=r.gen).tolist()
+        rank, world = r.shard
+        # the global batch of `world` processes, of which this process takes its own `batch_size`
+        drawn = torch.randint(len(r.tset), (r.cfg.batch_size * world,), generator=r.gen).tolist()
+        idx = drawn[rank * r.cfg.batch_size:(rank + 1) * r.cfg.batch_size]
         g = next((g for g in groups if g[1] == idx and _shares_batches(g[0][0], r)), None)
         if g is None: groups.append(([r], idx))
         else: g[0].append(r)
     out = []
     for members, idx in groups:
         set_random_state(members[0].rng)
-        batch = members[0].tset.batch(idx)
+        batch = members[0].tset.batch(idx, members[0].shard)
         after = random_state()
         for r in members: r.rng = after
         out.append((members, batch))
@@ -619,11 +629,13 @@ def train_together(cfgs: list, outs: list, resume=False, progress: bool | None =
     """Train `cfgs[k]` into `outs[k]` in one loop, sharing the batches that are provably the same (`next_batches`);
     returns [{'checkpoint': path, 'losses': [...]}] in order. `resume`: one flag, or one per run. A progress bar
     with the losses where a person watches; `on_step(variant, step, loss)` after each step of each run."""
-    from accelerate import Accelerator
+    from accelerate import Accelerator, DistributedDataParallelKwargs
     if not cfgs: return []
     devices = {c.device for c in cfgs}
     if len(devices) != 1: raise ValueError(f"runs trained together share one device, not {sorted(devices)}")
-    acc = Accelerator(cpu=devices == {"cpu"})
+    # ACT's only buffers are the frozen batch norm's constants, the same in every process: nothing to broadcast (and
+    # with cached features the backbone is out of the forward pass, so DDP would find no buffers to send)
+    acc = Accelerator(cpu=devices == {"cpu"}, kwargs_handlers=[DistributedDataParallelKwargs(broadcast_buffers=False)])
     flags = [resume] * len(cfgs) if isinstance(resume, bool) else list(resume)
     runs = [open_run(c, o, acc, r) for c, o, r in zip(cfgs, outs, flags)]
     start = sum(r.step for r in runs)
