@@ -4,7 +4,7 @@ each (startup, the frozen backbone's feature computation and the checkpoints inc
 (`TrainConfig.small(backbone="train", feature_cache=False)`: the ResNet trained, every image through it). Each run in
 a fresh process (no cache carried over), ours and the reference interleaved; the ratio is the median of the pairs'
 (reference time / ours), with its spread; target >= 3. Default: 4 demonstrations of 9 s at 48 x 64 (the demo's
-sessions), N=100, 3 pairs; --quick: N=10, 1 pair (a smoke run, not a verdict).
+sessions), N=100, 3 pairs; --quick: one 4 s session, N=5, 1 pair (a smoke run, not a verdict).
 Run: .venv/bin/python benchmarks/bench_train_recipe.py [--quick] [--steps N] [--pairs P] [--json OUT]
 """
 
@@ -39,12 +39,12 @@ def main(argv=None):
     ap.add_argument("--pairs", type=int, default=3)
     ap.add_argument("--json")
     a = ap.parse_args(argv)
-    n, pairs = (10, 1) if a.quick else (a.steps, a.pairs)
+    n, pairs = (5, 1) if a.quick else (a.steps, a.pairs)
     from gift.testing import tiny_dataset
     from gift.bench import interleaved, interleaved_row, verdict
 
     d = Path(tempfile.mkdtemp(prefix="gift-bench-recipe-"))
-    root = tiny_dataset(d, sessions=2 if a.quick else 4, seconds=9.0)
+    root = tiny_dataset(d, sessions=1, seconds=4.0) if a.quick else tiny_dataset(d, sessions=4, seconds=9.0)
     k = iter(range(10**6))
     res = interleaved(lambda: train_seconds(root, d / f"ours{next(k)}", n),
                       lambda: train_seconds(root, d / f"ref{next(k)}", n, backbone="train", feature_cache=False),
