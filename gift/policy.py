@@ -96,12 +96,12 @@ class TrainConfig:
 
     @classmethod
     def small(cls, **kw) -> "TrainConfig":
-        ("The CPU configuration (tests, the demo): a small transformer, short chunks, few steps, the backbone frozen "
-         "and its features cached.")
+        ("The CPU recipe (tests, the demo): a small transformer, short chunks, few steps, the backbone frozen and its "
+         "features cached, relative actions.")
         d = dict(steps=200, batch_size=8, chunk_size=20, n_action_steps=20, lr=1e-4, lr_backbone=1e-5, dim_model=64,
                  n_heads=4, dim_feedforward=128,
                  n_encoder_layers=1, n_decoder_layers=1, n_vae_encoder_layers=1, latent_dim=8, save_every=100,
-                 backbone="frozen", feature_cache=True)
+                 backbone="frozen", feature_cache=True, relative_actions=True)
         return cls(**(d | kw))
 
 # %% ../nbs/04_train_act.ipynb #13475409
