@@ -239,9 +239,10 @@ def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
     size = {} if camera_size is None else dict(camera_size=camera_size)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=3.0, calibration_path=cal, **size)], d / "ds",
                   progress=False)
-    base = TrainConfig.small(
-        dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10
-    )
+    # absolute targets: two steps of training teach a relative policy only a bias, which it would add up step after
+    # step into a squeeze that trips the force limit (the rollout rehearsals here are about the plumbing)
+    base = TrainConfig.small(dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10,
+                             n_action_steps=10, relative_actions=False)
     trained = train_together([base.with_variant(v) for v in VARIANTS], [d / v for v in VARIANTS], progress=False)
     ck = {v: r["checkpoint"] for v, r in zip(VARIANTS, trained)}
     rt = save_retarget(Retargeter(default_anchors()), d / "retarget.json")
