@@ -564,6 +564,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                              'gift.policy.TrainingSet._dataset_key': ('train_act.html#trainingset._dataset_key', 'gift/policy.py'),
                              'gift.policy.TrainingSet.batch': ('train_act.html#trainingset.batch', 'gift/policy.py'),
                              'gift.policy.TrainingSet.raw_item': ('train_act.html#trainingset.raw_item', 'gift/policy.py'),
+                             'gift.policy._feature_map': ('train_act.html#_feature_map', 'gift/policy.py'),
                              'gift.policy._lerobot': ('train_act.html#_lerobot', 'gift/policy.py'),
                              'gift.policy._load_optimizer_state': ('train_act.html#_load_optimizer_state', 'gift/policy.py'),
                              'gift.policy._optimizer_state': ('train_act.html#_optimizer_state', 'gift/policy.py'),

@@ -4,13 +4,13 @@
 
 # %% ../nbs/04_train_act.ipynb #69a73b11
 from __future__ import annotations
-import contextlib, dataclasses, hashlib, io, json, math, os, time
+import contextlib, dataclasses, functools, hashlib, json, os, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
 from .dataset import quiet_datasets
-from .files import FileProblem, atomic_write, read_json, read_json_object, sha256_file
+from .files import FileProblem, atomic_write, sha256_file
 from .panel import Panel, Ticker, progress as progress_bar, show_figure
 from fastcore.basics import patch
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
@@ -519,15 +519,20 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     return run
 
 # %% ../nbs/04_train_act.ipynb #04510eb1
-@contextlib.contextmanager
-def features_as_images(policy):
-    "Inside the block, `policy`'s backbone passes its input on: the batch's images are its features already."
+@functools.cache
+def _feature_map():
+    "A module that returns its input as a backbone's `feature_map` (one, made on first use: torch is imported late)."
     import torch
     class FeatureMap(torch.nn.Module):
         def forward(self, x): return {"feature_map": x}
+    return FeatureMap()
+
+@contextlib.contextmanager
+def features_as_images(policy):
+    "Inside the block, `policy`'s backbone passes its input on: the batch's images are its features already."
     model = policy.model
     real = model.backbone
-    model.backbone = FeatureMap()
+    model.backbone = _feature_map()
     try: yield
     finally: model.backbone = real
 

@@ -78,6 +78,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
     chunk = meta["config"]["chunk_size"]
     if not 0 <= step < chunk:
         raise ValueError(f"step {step} is outside the policy's chunk (0..{chunk - 1}): 0 is the next target")
+    if served is not None and step:
+        raise ValueError("give step (one action) or served (the mean of the first N), not both")
     if served is not None and not 1 <= served <= chunk:
         raise ValueError(f"served {served} is outside 1..{chunk}: the actions served from one chunk")
     fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)

@@ -43,8 +43,8 @@ def test_two_processes_train_as_one_with_the_same_global_batch(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     one, two = weights(tmp_path / "one"), weights(tmp_path / "two")
     assert one.keys() == two.keys()
-    moved = {k: v for k, v in one.items() if v.dtype.is_floating_point}
-    worst = max(float((one[k] - two[k]).abs().max()) for k in moved)
+    floats = [k for k, v in one.items() if v.dtype.is_floating_point]
+    worst = max(float((one[k] - two[k]).abs().max()) for k in floats)
     l1 = json.loads((tmp_path / "one" / "losses-0.json").read_text())
     l2 = [sum(x) / 2 for x in zip(*(json.loads((tmp_path / "two" / f"losses-{k}.json").read_text()) for k in (0, 1)))]
     # the global loss of each step (the two halves' mean) is the one process's, and so are the weights after four steps
@@ -53,4 +53,4 @@ def test_two_processes_train_as_one_with_the_same_global_batch(tmp_path):
     # and the comparison can fail: a run with another global batch ends elsewhere
     subprocess.run([sys.executable, str(script), str(root), str(tmp_path / "other"), "4"], check=True, env=env)
     other = weights(tmp_path / "other")
-    assert max(float((one[k] - other[k]).abs().max()) for k in moved) > 20 * max(worst, 1e-6)
+    assert max(float((one[k] - other[k]).abs().max()) for k in floats) > 20 * max(worst, 1e-6)
