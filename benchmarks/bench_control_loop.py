@@ -26,7 +26,7 @@ def main(argv=None):
     from gift.arm import ArmDriver, TrajectoryPlayer
     from gift.retarget import Retargeter, default_anchors
     from gift.rollout_log import RolloutLogWriter
-    from gift.rollouts import LiftTrigger
+    from gift.rig import LiftTrigger
     from gift.protocol import Protocol
     from gift.runner import realtime_priority
     rt, est, p = Retargeter(default_anchors()), synthetic_estimator(), Protocol()

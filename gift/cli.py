@@ -487,7 +487,8 @@ def _hardware_rig(args, p, stack):
     from gift.hand import HandDriver
     from gift.arm import ArmDriver
     from gift.camera import Camera, FrameGrabber
-    from gift.rollouts import artefact_path, checkpoint_image_shape, realtime_rig
+    from gift.rig import realtime_rig
+    from gift.rollouts import artefact_path, checkpoint_image_shape
     if not args.hand or not args.arm: raise ValueError("give --hand PORT and --arm PORT (or --emulated)")
     size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
     cam = Camera(int(args.camera) if args.camera.isdigit() else args.camera, size=size)

@@ -14,12 +14,16 @@ from .spec import FINGERS
 from .protocol import PROBE_FILE
 
 # %% auto #0
-__all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'stage_retarget',
-           'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'stage_analysis', 'force_channel_summary',
-           'force_channel_figures', 'findings', 'positive_control_verdict', 'force_channel_markdown',
-           'write_markdown_report', 'default_out', 'run_demo']
+__all__ = ['POSITIVE_CONTROL_CUPS', 'STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture',
+           'stage_dataset', 'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts',
+           'stage_analysis', 'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings',
+           'positive_control_verdict', 'force_channel_markdown', 'write_markdown_report', 'default_out', 'run_demo']
 
 # %% ../nbs/07_demo.ipynb #22daaa19
+# the positive control's dose-response design: three cups of declared wall stiffness (relative to the nominal), as a
+# lab would use cups of three wall thicknesses; the default world declares none (its cups are all one)
+POSITIVE_CONTROL_CUPS = dict(soft=0.5, nominal=1.0, stiff=2.0)
+
 @dataclass
 class DemoConfig:
     seed: int = 0
@@ -71,7 +75,8 @@ class DemoConfig:
         return dict(rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
                     control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
                     force_normalisation=self.force_normalisation, n_action_steps=self.deploy_action_steps,
-                    primary_metric="target_deviation" if self.world == "positive-control" else "grip_force")
+                    primary_metric="target_deviation" if self.world == "positive-control" else "grip_force",
+                    object_conditions=POSITIVE_CONTROL_CUPS if self.world == "positive-control" else {})
 
     @classmethod
     def quick(cls, **kw) -> "DemoConfig":
@@ -318,6 +323,20 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
 # %% ../nbs/07_demo.ipynb #5a278757
 def _n(x, spec=".2f"): return "n/a" if x is None else format(x, spec)
 
+def _slope(f: dict) -> str:
+    if f.get("slope") is None: return f"no slope ({f.get('reason', 'no rollouts')})"
+    return f"{f['slope']:+.2f} N (95 % CI {f['ci'][0]:+.2f} to {f['ci'][1]:+.2f}, n = {f['n']})"
+
+def dose_line(dr: dict) -> str:
+    "The dose-response finding: each compared arm's slope of grip force against ln stiffness, and the test."
+    pol = dr["policies"]
+    none = dict(reason="no rollouts")
+    conds = ", ".join(f"{k} x{v:g}" for k, v in dr["conditions"].items())
+    return (f"Dose-response over the cups {conds}: grip force per unit ln(stiffness) {dr['a']} "
+            f"{_slope(pol.get(dr['a'], none))} against {dr['b']} {_slope(pol.get(dr['b'], none))}; one-sided p = "
+            f"{_n(dr['p'], '.3g')} that {dr['a']}'s is smaller, ratio {_n(dr['ratio'])} "
+            f"({'flat: below half' if dr['flat'] else 'not below half'}).")
+
 def findings(report: dict, alpha: float = 0.05) -> list[str]:
     pol, fc, sc = report["policies"], report["force_comparison"], report["success_comparison"]
     ab = report.get("ablation")
@@ -366,23 +385,30 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
                    f"{b} {_n(tc['median_deviation_b_n'])} N (one-sided Mann-Whitney U = {_n(tc['u'], '.1f')}, p = "
                    f"{_n(tc['p'], '.3g')})"
                    + (" (the declared primary metric)." if report.get("primary_metric") == "target_deviation" else "."))
+    dr = report.get("dose_response")
+    if dr: out.append(dose_line(dr))
     if report["excluded"]:
         out.append(f"{len(report['excluded'])} rollout(s) excluded by the declared rules (listed below).")
     return out
 
 def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, str]:
-    ("The positive control passes when the with-force policy's reliance is clearly negative and its hold is "
-     "significantly closer to the target.")
-    fr, tc = report.get("force_reliance"), report.get("target_comparison")
+    ("The positive control passes when the with-force policy's reliance is clearly negative, its hold is "
+     "significantly closer to the target, and (where the protocol declares cups) its dose-response slope is less "
+     "than half the without-force one.")
+    fr, tc, dr = report.get("force_reliance"), report.get("target_comparison"), report.get("dose_response")
     a = report["force_comparison"]["a"]
     rel = fr["policies"][a]["reliance_flex_per_n"] if fr and a in fr["policies"] else None
     negative = rel is not None and rel[2] < 0
     closer = tc is not None and tc.get("p") is not None and tc["p"] < alpha
+    flat = dr is None or bool(dr.get("flat"))
     why = (f"reliance {'clearly negative' if negative else 'not clearly negative'}"
            + (f" ({rel[0]:+.4f} flex/N, CI upper {rel[2]:+.4f})" if rel else " (no probe)")
            + f"; hold {'significantly' if closer else 'not significantly'} closer to the target"
-           + (f" (p = {tc['p']:.3g})" if tc and tc.get("p") is not None else ""))
-    return negative and closer, why
+           + (f" (p = {tc['p']:.3g})" if tc and tc.get("p") is not None else "")
+           + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))} "
+              f"({'below' if flat else 'not below'} half)"))
+    return negative and closer and flat, why
+
 
 # %% ../nbs/07_demo.ipynb #e6dd6e23
 def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[str]:

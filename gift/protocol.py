@@ -59,12 +59,16 @@ class Protocol:
     primary_metric: str = "grip_force"
     force_target_n: float | None = None
     n_action_steps: int | None = None
+    # condition name -> the object's wall stiffness relative to the nominal cup (a dose-response design); {}: none
+    object_conditions: dict = field(default_factory=dict)
     frozen_at: str | None = None
 
     def __post_init__(self):                                            # 30 and 30.0 are one protocol (and one hash)
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             if f.type == "float" and isinstance(v, int) and not isinstance(v, bool): setattr(self, f.name, float(v))
+        self.object_conditions = {k: float(v) if isinstance(v, int) and not isinstance(v, bool) else v
+                                  for k, v in self.object_conditions.items()}
 
 # %% ../nbs/05a_protocol.ipynb #7c33c8bc
 def protocol_dict(p: Protocol) -> dict:
@@ -73,7 +77,8 @@ def protocol_dict(p: Protocol) -> dict:
     return d
 
 # added after version 1's first files
-LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None)
+LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None,
+                    object_conditions={})
 
 def protocol_hash(p: Protocol) -> str:
     ("SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so "
@@ -187,10 +192,17 @@ class Slot:
     session: str       # "S1": the compared pair; "S2": the vision-only ablation with its controls
     policy: str
     role: str          # "compared", "vision_only" or "control"
+    condition: str | None = None    # the object condition (`Protocol.object_conditions`) this rollout is run with
+
+def _condition(p: Protocol, k: int) -> str | None:
+    "The `k`-th condition of the cycle through the declared object conditions (None when none is declared)."
+    names = list(p.object_conditions)
+    return names[k % len(names)] if names else None
 
 def schedule(p: Protocol) -> list[Slot]:
-    "Every rollout the protocol calls for, in order."
-    out = [Slot(k + 1, "S1", (p.policy_a, p.policy_b)[k % 2], "compared") for k in range(2 * p.rollouts_per_policy)]
+    "Every rollout the protocol calls for, in order (each a/b pair shares its object condition)."
+    out = [Slot(k + 1, "S1", (p.policy_a, p.policy_b)[k % 2], "compared", _condition(p, k // 2))
+           for k in range(2 * p.rollouts_per_policy)]
     v = p.vision_only_rollouts
     n_ablation = v + v // (p.control_every - 1) if v else 0
     controls = 0
@@ -199,5 +211,6 @@ def schedule(p: Protocol) -> list[Slot]:
             pol, role = (p.policy_a, p.policy_b)[controls % 2], "control"
             controls += 1
         else: pol, role = p.vision_only, "vision_only"
-        out.append(Slot(len(out) + 1, "S2", pol, role))
+        out.append(Slot(len(out) + 1, "S2", pol, role, _condition(p, j - 1)))
     return out
+

@@ -15,12 +15,11 @@ from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_pr
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
 from .panel import Panel, Ticker, progress, show_figure
+from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, run_probe, run_rollout
 
 # %% auto #0
 __all__ = ['artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight', 'preflight_warnings',
-           'Rig', 'realtime_rig', 'LiftTrigger', 'EStop', 'RolloutVideo', 'RolloutResult', 'run_rollout', 'release',
-           'image_shift', 'ProbeResult', 'run_probe', 'SessionError', 'RolloutSession', 'run_protocol',
-           'checkpoint_image_shape', 'RolloutPanel']
+           'SessionError', 'RolloutSession', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -110,276 +109,6 @@ def preflight_warnings(results: dict, policy_a: str) -> list[str]:
     if lo > 0: return [f"the {policy_a} policy closes more when it feels more (reliance CI {lo:+.4f} to {hi:+.4f}): it "
                        "does not regulate its grip"]
     return []
-
-# %% ../nbs/05_rollouts.ipynb #d7198998
-@dataclass
-class Rig:
-    hand: object                      # gift.hand.HandDriver
-    arm: object                       # gift.arm.ArmDriver
-    frames: object                    # () -> (Frame | None, age in seconds)
-    clock: object                     # () -> seconds
-    wait: object                      # (seconds) -> None: one control period passes
-    reset_scene: object = None        # () -> None: the cup back at its mark (the operator, or the emulated world)
-    rate_hz: float = 30.0
-    lockstep: bool = False            # simulated time: policies compute their chunks synchronously
-    # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
-    on_step: object = None
-    # the control loop under SCHED_FIFO where permitted (gift.runner.realtime_priority)
-    realtime: bool = False
-
-def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0, realtime: bool = False) -> Rig:
-    "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber; `realtime`: ask for SCHED_FIFO."
-    nxt = [None]
-    def wait(dt):
-        now = time.monotonic()
-        # after a pause, restart the grid rather than sprint
-        if nxt[0] is None or now - nxt[0] > 0.5: nxt[0] = now
-        nxt[0] += dt
-        time.sleep(max(0.0, nxt[0] - time.monotonic()))
-    return Rig(hand, arm, grabber.latest, time.monotonic, wait, None, rate_hz, False, realtime=realtime)
-
-# %% ../nbs/05_rollouts.ipynb #76a0afcc
-class LiftTrigger:
-    "The pre-registered lift rule: a sustained grip, or the timeout."
-    def __init__(self, p: Protocol, rate_hz: float = 30.0):
-        self.cols, self.dt = [FINGERS.index(f) for f in p.grip_fingers], 1.0 / rate_hz
-        self.force_n, self.hold_s, self.timeout_s = p.lift_force_n, p.lift_hold_s, p.lift_timeout_s
-        self.above_s = self.grasp_s = 0.0
-        self.fired, self.fired_at_s = None, None
-
-    def update(self, phase: str, force) -> bool:
-        "One step: has the lift fired (it stays fired)?"
-        if self.fired: return True
-        if phase != "grasp": return False
-        self.grasp_s += self.dt
-        g = sum(float(force[c]) for c in self.cols) / len(self.cols)
-        self.above_s = self.above_s + self.dt if g > self.force_n else 0.0
-        if self.above_s >= self.hold_s - 1e-9: self.fired = "force"
-        elif self.grasp_s >= self.timeout_s - 1e-9: self.fired = "timeout"
-        if self.fired: self.fired_at_s = self.grasp_s
-        return self.fired is not None
-
-# %% ../nbs/05_rollouts.ipynb #027f1c40
-class EStop:
-    "A latched software emergency stop."
-    def __init__(self): self._e, self.reason = threading.Event(), ""
-    def press(self, reason: str = "e-stop pressed"):
-        if not self._e.is_set(): self.reason = reason
-        self._e.set()
-    def clear(self):
-        self._e.clear()
-        self.reason = ""
-    @property
-    def pressed(self) -> bool: return self._e.is_set()
-
-# %% ../nbs/05_rollouts.ipynb #a257fda4
-import queue
-
-class RolloutVideo:
-    "Encode one rollout's camera frames in the background (each frame once, by its index)."
-    def __init__(self, folder, fps: float = 30.0):
-        from gift.capture import VideoSegments
-        self.folder, self.segments, self.q, self.last, self.frames, self.error = (
-            Path(folder),
-            VideoSegments(folder, fps),
-            queue.Queue(),
-            None,
-            0,
-            None,
-        )
-        self._thread = threading.Thread(target=self._run, daemon=True, name="rollout-video")
-        self._thread.start()
-
-    def add(self, frame):
-        if frame is not None and frame.index != self.last:
-            self.q.put(np.array(frame.image, copy=True))
-            self.last = frame.index
-
-    def _run(self):
-        while (img := self.q.get()) is not None:
-            try:
-                self.segments.write(img)
-                self.frames += 1
-            # the video is a record, never a reason to stop the hand
-            except Exception as e: self.error = f"{type(e).__name__}: {e}"
-        try: self.segments.close()
-        except Exception as e: self.error = self.error or f"{type(e).__name__}: {e}"
-
-    def close(self) -> int:
-        "Finish encoding; the number of frames kept."
-        self.q.put(None)
-        self._thread.join(timeout=30)
-        return self.frames
-
-# %% ../nbs/05_rollouts.ipynb #d9f926d3
-@dataclass
-class RolloutResult:
-    rollout: int
-    slot: int
-    policy: str
-    status: str
-    note: str
-    steps: int
-    lift: str | None
-    lift_at_s: float | None
-    missed: int
-    work_ms_p99: float | None
-    path: Path | None = None
-    outcome: str | None = None
-    unsafe: list = field(default_factory=list)   # what failed while making the rig safe (the hand may still be closed)
-
-def _open(hand, reason: str | None = None) -> str | None:
-    "Open the hand (tripped, if `reason`), retried by the driver: None once it opened, else what failed."
-    try: return hand.trip(reason) if reason else hand.open_safely()
-    except Exception as e: return f"THE HAND MAY STILL BE CLOSED: opening it failed ({type(e).__name__}: {e})"
-
-def _hold_still(rig: Rig, reason: str) -> list[str]:
-    "Open the hand (latched) and hold the arm where it is, whatever still answers; what failed (empty: safe)."
-    failed = [why for why in [_open(rig.hand, reason)] if why]
-    try: rig.arm.move(rig.arm.pose())
-    except Exception as e: failed.append(f"the arm did not hold still ({type(e).__name__}: {e})")
-    return failed
-
-def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol, writer: RolloutLogWriter,
-                estop: EStop,
-                video: RolloutVideo | None = None) -> RolloutResult:
-    "Run one rollout on `rig`, logging every step to `writer` (ended here; labelled by the caller)."
-    from gift.arm import TrajectoryPlayer
-    player, lift, dt = TrajectoryPlayer(trajectory), LiftTrigger(p, rig.rate_hz), 1.0 / rig.rate_hz
-    hand, arm = rig.hand, rig.arm
-    estimator.reset()
-    runner.reset()
-    status, note, steps, work, t0 = "completed", "", 0, [], rig.clock()
-    # on a simulated clock time stands still while the host computes
-    if not rig.lockstep: hand.arm_watchdog()
-    from gift.runner import realtime_priority
-    with realtime_priority(rig.realtime) as realtime:
-        try:
-            while not player.done:
-                if estop.pressed:
-                    status, note = "estop", estop.reason
-                    break
-                if hand.tripped:
-                    status, note = ("watchdog" if hand.tripped.startswith("watchdog") else "limit"), hand.tripped
-                    break
-                w0 = time.perf_counter()
-                r = hand.read()
-                # the policy's input, by the declared normalisation
-                force, _ = estimator.update(r.position_deg, r.current_ma)
-                # the estimate itself: what the limits and the lift rule judge
-                newtons = estimator.newtons_n
-                if hand.check(r, newtons):
-                    status, note = "limit", hand.tripped
-                    break
-                frame, age = rig.frames()
-                if frame is None:
-                    raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
-                if video is not None: video.add(frame)
-                action = runner.step(frame.image, force)
-                cmd = retargeter.decode(action.tolist())
-                hand.command(cmd)
-                goal, phase = player.tick(lift.update(player.phase, newtons))
-                arm.move(goal)
-                writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force,
-                            frame_t=frame.t - t0, frame_age=age, force_est=newtons)
-                if rig.on_step is not None: rig.on_step(force, newtons.copy())
-                steps += 1
-                work.append(time.perf_counter() - w0)
-                if work[-1] > hand.limits.watchdog_s and not rig.lockstep:
-                    status, note = "watchdog", f"watchdog: one control step took {work[-1]:.2f} s"
-                    break
-                rig.wait(dt)
-        except KeyboardInterrupt: status, note = "estop", "interrupted from the keyboard"
-        except Exception as e: status, note = "crashed", f"{type(e).__name__}: {e}"
-        finally: hand.disarm_watchdog()
-    unsafe = _hold_still(rig, note) if status != "completed" else []
-    p99 = float(np.percentile(np.array(work) * 1000, 99)) if work else None
-    vid = dict(video_frames=video.close(), video_error=video.error) if video is not None else {}
-    writer.end(
-        status,
-        note,
-        lift=lift.fired,
-        lift_at_s=lift.fired_at_s,
-        missed=runner.missed,
-        work_ms_p99=p99,
-        realtime=realtime,
-        unsafe=unsafe,
-        **vid,
-    )
-    return RolloutResult(writer.header["rollout"], writer.header.get("slot", 0), writer.header["policy"], status, note,
-                         steps,
-                         lift.fired, lift.fired_at_s, runner.missed, p99, writer.part, unsafe=unsafe)
-
-# %% ../nbs/05_rollouts.ipynb #1f69a489
-def release(rig: Rig, trajectory, seconds: float = 2.0) -> str | None:
-    "Open the hand and return the arm to the start pose; what failed if the hand did not open (the arm then stays)."
-    failed = _open(rig.hand)
-    if failed: return failed
-    q0 = np.asarray(rig.arm.pose(), float)
-    n = max(1, int(seconds * rig.rate_hz))
-    for k in range(1, n + 1):
-        rig.arm.move(q0 + (trajectory.start - q0) * k / n)
-        rig.wait(1.0 / rig.rate_hz)
-
-# %% ../nbs/05_rollouts.ipynb #e689ff08
-def image_shift(ref: np.ndarray, img: np.ndarray, roi=(0.0, 0.25, 0.0, 1.0)) -> tuple[int, int]:
-    ("(rows, cols) by which `img` is shifted against `ref`, inside the region `roi` (fractions top, "
-     "bottom, left, right).")
-    h, w = ref.shape[:2]
-    sl = (
-        slice(int(roi[0] * h), max(int(roi[0] * h) + 2, int(roi[1] * h))),
-        slice(int(roi[2] * w), max(int(roi[2] * w) + 2, int(roi[3] * w))),
-    )
-    def grad(a):
-        a = np.asarray(a, float)
-        a = a.mean(2) if a.ndim == 3 else a
-        gy, gx = np.gradient(a[sl])
-        return np.hypot(gy, gx)
-    a, b = grad(ref), grad(img)
-    win = np.outer(np.hanning(a.shape[0]), np.hanning(a.shape[1]))
-    R = np.fft.fft2(b * win) * np.conj(np.fft.fft2(a * win))
-    R /= np.abs(R) + 1e-12
-    r = np.fft.ifft2(R).real
-    i, j = np.unravel_index(int(np.argmax(r)), r.shape)
-    return (int(i if i <= r.shape[0] // 2 else i - r.shape[0]), int(j if j <= r.shape[1] // 2 else j - r.shape[1]))
-
-# %% ../nbs/05_rollouts.ipynb #8b204cae
-@dataclass
-class ProbeResult:
-    before_rollout: int
-    at: str
-    pose_error_deg: float
-    shift_px: tuple
-    passed: bool
-    reasons: list
-    reference: bool = False
-
-def run_probe(rig: Rig, trajectory, p: Protocol, before_rollout: int, reference: np.ndarray | None,
-              settle_s: float = 2.5) -> tuple[ProbeResult, np.ndarray]:
-    "Bring the rig to its probe pose, measure it against the reference; (result, the probe image)."
-    import datetime as dt
-    failed = _open(rig.hand)
-    if failed: return ProbeResult(before_rollout, dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"), None,
-                                  (0, 0),
-                                  False, [failed], reference is None), None
-    q0 = np.asarray(rig.arm.pose(), float)
-    n = max(1, int(settle_s * rig.rate_hz))
-    for k in range(1, n + 1):
-        rig.arm.move(q0 + (trajectory.start - q0) * min(1.0, 1.25 * k / n))
-        rig.wait(1.0 / rig.rate_hz)
-    err = float(np.abs(np.asarray(rig.arm.pose(), float) - trajectory.start).max())
-    frame, _ = rig.frames()
-    if frame is None: raise RuntimeError("no camera frame for the probe: check the head camera")
-    shift = (0, 0) if reference is None else image_shift(reference, frame.image, p.probe_roi)
-    reasons = []
-    if err > p.probe_max_pose_error_deg: reasons.append(f"arm pose {err:.1f}° from the reference start pose (limit "
-                                                        f"{p.probe_max_pose_error_deg}°): re-home or "
-                                                        "recalibrate the arm")
-    if math.hypot(*shift) > p.probe_max_shift_px: reasons.append(f"camera image shifted by {shift} px against the "
-                                                                 f"reference frame (limit {p.probe_max_shift_px} px): "
-                                                                 "put the camera back on its mount marks")
-    at = dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
-    return ProbeResult(before_rollout, at, err, shift, not reasons, reasons, reference is None), frame.image
 
 # %% ../nbs/05_rollouts.ipynb #e52e2cd7
 class SessionError(RuntimeError): "The session cannot go on as asked; the message says why and what to do."
@@ -564,7 +293,8 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
     if self.probe_due():
         res = self.probe()
         if not res.passed: return res
-    if self.rig.reset_scene: self.rig.reset_scene()
+    stiffness = self.p.object_conditions.get(slot.condition) if slot.condition else None
+    if self.rig.reset_scene: self.rig.reset_scene(stiffness=stiffness)
     runner = self.runner(slot.policy)
     _check_image(runner, self.rig.frames()[0], slot.policy)
     ck = self.p.checkpoints[slot.policy]
@@ -574,7 +304,8 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
                          n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw),
                          operator=self.operator,
                          lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
-                         force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n)
+                         force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n,
+                         condition=slot.condition, stiffness_relative=stiffness)
     video = RolloutVideo(self.folder / "video" / f"rollout-{self.next_rollout:04d}", self.rig.rate_hz)
     self.next_rollout += 1
     res = run_rollout(self.rig, runner, self.estimator, self.retargeter, self.trajectory, self.p, w, self.estop, video)
@@ -761,7 +492,8 @@ def refresh(self: RolloutPanel):
     s, t = self.s, self.s.tallies()
     if s.pending: nxt = f"rollout {t['awaiting_label']} awaits its label: choose an outcome and save it"
     elif s.next_slot: nxt = (f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, "
-                             f"{s.next_slot.session}, <b>{s.next_slot.policy}</b>")
+                             f"{s.next_slot.session}, <b>{s.next_slot.policy}</b>"
+                             + (f", cup <b>{s.next_slot.condition}</b>" if s.next_slot.condition else ""))
     else: nxt = "the protocol is complete"
     flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
     self.info.value = f"<b>{s.p.name}</b> (sha256 {s.hash[:12]}, frozen {s.p.frozen_at}) · next: {nxt}{flags}"

@@ -190,6 +190,7 @@ class ProtocolFields(Closed):
     primary_metric: Literal["grip_force", "target_deviation"] = "grip_force"
     force_target_n: Range(0, 100) | None = None
     n_action_steps: Count(1) | None = None
+    object_conditions: dict[Name, Range(0.01, 100)] = {}
     frozen_at: str | None = None
 
 class ProtocolFile(ProtocolFields):

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
+from .dose import dose_response
 from .files import FileProblem, atomic_write
 from .schemas import SummaryRowFile, validate
 from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
@@ -134,6 +135,7 @@ def summarise_log(log: RolloutLog, p: Protocol, ceiling: dict | None = None, cou
                 hold_median_n=hold_median(log, p), peak_n=peak, peak_censored=censored, status=log.status,
                 excluded=exclusion_reason(log, p, count_unverified), source=str(log.path),
                 protocol_sha256=log.header.get("protocol_sha256"), slot=log.header.get("slot"),
+                condition=log.header.get("condition"),
                 verified=log.unverified is None, **(ceiling if ceiling is not None else ceiling_fractions(log, p)))
 
 # %% ../nbs/06_stats.ipynb #f47f7084
@@ -214,6 +216,16 @@ def _csv_excluded(v: str, path, line) -> str | None:
                           f"leave it empty, or start it with one of {list(EXCLUSION_RULES)}", "excluded")
     return v
 
+def _csv_condition(r: dict, p: Protocol | None, path, line) -> str | None:
+    "The optional `condition` cell: empty, or one of the protocol's object conditions."
+    v = (r.get("condition") or "").strip()
+    if not v: return None
+    if p is not None and v not in p.object_conditions:
+        raise FileProblem(path, f"line {line}: condition {v!r} is not one of the protocol's object conditions "
+                          f"{sorted(p.object_conditions)}", "name the cup each rollout used as the protocol does",
+                          "condition")
+    return v
+
 def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
     "Validated per-rollout rows from a summary CSV (its policies must be the protocol's, if one is given)."
     path = Path(path)
@@ -265,7 +277,7 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
         rows.append(dict(rollout=k, session=r["session"], policy=r["policy"], outcome=r["outcome"], hold_median_n=med,
                          peak_n=peak,
                          peak_censored=cens, status="completed", excluded=_csv_excluded(r.get("excluded"), path, i),
-                         source=f"{path}:{i}", protocol_sha256=None))
+                         source=f"{path}:{i}", protocol_sha256=None, condition=_csv_condition(r, p, path, i)))
     out = pd.DataFrame(rows)
     dup = out.rollout[out.rollout.duplicated()].tolist()
     if dup: raise FileProblem(path, f"rollout number(s) {dup} appear more than once",
@@ -446,7 +458,7 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
 
 # a column rows may leave out, and what its absence means
 OPTIONAL_ROW_DEFAULTS = dict(peak_n=None, peak_censored=False, status="completed", excluded=None, source="",
-                             protocol_sha256=None)
+                             protocol_sha256=None, condition=None)
 
 def _complete_rows(rows: pd.DataFrame) -> pd.DataFrame:
     "The rows with every optional column (its default where absent); a missing required column is refused."
@@ -477,6 +489,7 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
         schedule_deviations=schedule_deviations(rows, p), force_source=force_source,
         policies=policies, force_comparison=force, success_comparison=success, ablation=_ablation(inc, p),
         primary_metric=p.primary_metric, target_comparison=target, ceiling=_ceiling_summary(inc),
+        dose_response=dose_response(inc[inc.session == fs], p),
         drift=dict(session=fs, n=int(len(cmp_rows)),
                    corr=drift_corr(cmp_rows.rollout.astype(float), cmp_rows.hold_median_n.astype(float))),
         headline=decide_headline(success["fisher_p"], success["difference_pp"] or 0.0, primary_p, p),

@@ -7,7 +7,8 @@ from __future__ import annotations
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['tiny_dataset', 'tiny_config', 'tiny_runs', 'force_only_dataset']
+__all__ = ['tiny_dataset', 'tiny_config', 'tiny_runs', 'force_only_dataset', 'FakeHand', 'FakeArm', 'fake_scene', 'fake_rig',
+           'ConstantPolicy', 'ScriptedForce']
 
 # %% ../nbs/20_testing.ipynb #091e9704
 def tiny_dataset(folder, sessions: int = 2, seconds: float = 3.0, camera_size: tuple = (48, 64)) -> Path:
@@ -60,3 +61,77 @@ def force_only_dataset(root, gain: float = -0.1, episodes: int = 4, frames: int 
         ds.save_episode()
     ds.finalize()
     return Path(root)
+
+# %% ../nbs/20_testing.ipynb #8587e6a5
+import numpy as np
+
+class FakeHand:
+    "HandDriver's interface on no hardware: positions follow the command; `fail_read_at`, `open_fails` inject faults."
+    def __init__(self, fail_read_at=None, open_fails=False):
+        from gift.hand import SafetyLimits
+        self.limits, self.tripped, self.cmd, self.opened, self.reads = SafetyLimits(), None, np.zeros(7), 0, 0
+        self.fail_read_at, self.open_fails, self.current = fail_read_at, open_fails, np.zeros(7)
+    def read(self):
+        from gift.hand import HandReading
+        self.reads += 1
+        if self.reads == self.fail_read_at: raise RuntimeError('USB cable pulled')
+        return HandReading(0.0, self.cmd.copy(), self.current.copy(), np.zeros(7), np.full(7, 30.0))
+    def check(self, r, force_n=None):
+        from gift.hand import limit_violations
+        v = limit_violations(self.limits, r.current_ma, r.temp_c, force_n)
+        if v: self.trip('; '.join(v))
+        return v
+    def command(self, a): self.cmd = np.asarray(a, float)
+    def open_safely(self):
+        if self.open_fails: raise OSError(5, 'Input/output error')
+        self.opened += 1
+    def trip(self, reason):
+        self.tripped = self.tripped or reason
+        return self.open_safely()
+    def reset_trip(self): self.tripped = None
+    def arm_watchdog(self): pass
+    def disarm_watchdog(self): pass
+
+class FakeArm:
+    "ArmDriver's interface: it goes where it is told (`stuck`: it stays)."
+    def __init__(self, q=np.zeros(5), stuck=False): self.q, self.stuck, self.moves = np.array(q, float), stuck, 0
+    def pose(self): return self.q.copy()
+    def move(self, goal):
+        self.moves += 1
+        if not self.stuck: self.q = np.array(goal, float)
+
+def fake_scene() -> np.ndarray:
+    "The rendered head-camera image of an open hand over the cup (seeded: the same every call)."
+    from gift.sim.camera import Scene, render_scene
+    return render_scene(Scene(np.zeros(5), 1.0), rng=np.random.default_rng(0))
+
+def fake_rig(hand=None, arm=None, image=None):
+    "A lockstep Rig of fakes: simulated time passes only in `wait`; the camera shows `image` (swap it in `rig.shown`)."
+    from gift.camera import Frame
+    from gift.rig import Rig
+    now, shown = [0.0], [fake_scene() if image is None else image]
+    def wait(dt): now[0] += dt
+    frames = lambda: (Frame(shown[0], now[0], int(round(now[0] * 30))), 0.0)
+    rig = Rig(hand or FakeHand(), arm or FakeArm(), frames, lambda: now[0], wait, rate_hz=30.0, lockstep=True)
+    rig.shown = shown
+    return rig
+
+# %% ../nbs/20_testing.ipynb #841db702
+class ConstantPolicy:
+    "PolicyRunner's interface: the same glove-space action every step; it keeps the force inputs it was given."
+    def __init__(self, flex=0.5, image_shape=(3, 96, 128)):
+        self.a, self.image_shape, self.n, self.missed = np.full(5, flex), image_shape, 10, 0
+    def reset(self): self.forces = []
+    def step(self, image, force):
+        self.forces.append(np.array(force))
+        return self.a.copy()
+    def close(self): pass
+
+class ScriptedForce:
+    "ForceEstimator's interface: the grip pair feels `grip_n` newtons from step `from_step` on."
+    def __init__(self, grip_n=0.8, from_step=0): self.grip_n, self.from_step, self.ceiling_n = grip_n, from_step, None
+    def reset(self): self.k = 0
+    def update(self, pos, current):
+        self.k += 1
+        self.newtons_n = np.array([self.grip_n] * 2 + [0.0] * 3) if self.k > self.from_step else np.zeros(5)
+        return self.newtons_n.copy(), np.zeros(5, bool)

@@ -107,9 +107,9 @@ def robot_scene(self: Lab) -> Scene:
 
 # %% ../../nbs/18_lab.ipynb #126e872c
 def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0, truth=None):
-    ("A gift.rollouts.Rig on the emulated lab in lockstep, through the real hand and arm drivers (`truth`: "
+    ("A gift.rig.Rig on the emulated lab in lockstep, through the real hand and arm drivers (`truth`: "
      "a TruthLog to fill).")
-    from gift.rollouts import Rig
+    from gift.rig import Rig
     last = [None]
     def frames():
         fs = lab.camera.frames_until(lab.world.t)

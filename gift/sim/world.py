@@ -338,10 +338,12 @@ class World:
         self.lighting = 1.0
         self.trial = 0
 
-    def new_trial(self) -> Cup:
-        "A fresh cup at the mark (the operator's reset between rollouts)."
+    def new_trial(self, stiffness: float | None = None) -> Cup:
+        ("A fresh cup at the mark (the operator's reset between rollouts); `stiffness`: the protocol's object "
+         "condition, the cup's wall stiffness relative to the nominal, instead of the world's own.")
         self.trial += 1
         self.cup = new_cup(self.p, self.rng)
+        if stiffness is not None: self.cup.stiffness = self.p.cup_stiffness_n_per_u * float(stiffness)
         self.hand.cup = None
         self.lighting = float(np.clip(self.rng.normal(1.0, 0.08), 0.75, 1.25))
         return self.cup
