@@ -321,7 +321,9 @@ def cmd_stats(args) -> int:
     report = analyse_input(inp, proto, count_unverified=args.count_unverified)
     json_out = args.json_out or (Path(out) / "report.json" if out else None)
     written = []
-    if json_out: written.append(write_report(report, json_out))
+    if json_out:
+        keys = [Path(proto).with_suffix(".key")] if proto else []
+        written.append(write_report(report, json_out, inputs=[inp, proto, *keys]))
     if out:
         p = load_protocol(proto) if proto else Protocol()
         from gift.stats import reporting_calibration

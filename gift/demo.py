@@ -14,16 +14,12 @@ from .spec import FINGERS
 from .protocol import PROBE_FILE
 
 # %% auto #0
-__all__ = ['POSITIVE_CONTROL_CUPS', 'STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture',
-           'stage_dataset', 'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts',
-           'stage_analysis', 'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings',
-           'positive_control_verdict', 'force_channel_markdown', 'write_markdown_report', 'default_out', 'run_demo']
+__all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'stage_retarget',
+           'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'truth_dose_response', 'stage_analysis',
+           'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings', 'positive_control_verdict',
+           'force_channel_markdown', 'write_markdown_report', 'default_out', 'run_demo']
 
 # %% ../nbs/07_demo.ipynb #22daaa19
-# the positive control's dose-response design: three cups of declared wall stiffness (relative to the nominal), as a
-# lab would use cups of three wall thicknesses; the default world declares none (its cups are all one)
-POSITIVE_CONTROL_CUPS = dict(soft=0.5, nominal=1.0, stiff=2.0)
-
 @dataclass
 class DemoConfig:
     seed: int = 0
@@ -75,8 +71,7 @@ class DemoConfig:
         return dict(rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
                     control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
                     force_normalisation=self.force_normalisation, n_action_steps=self.deploy_action_steps,
-                    primary_metric="target_deviation" if self.world == "positive-control" else "grip_force",
-                    object_conditions=POSITIVE_CONTROL_CUPS if self.world == "positive-control" else {})
+                    primary_metric="target_deviation" if self.world == "positive-control" else "grip_force")
 
     @classmethod
     def quick(cls, **kw) -> "DemoConfig":
@@ -248,14 +243,29 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None 
         finally: ses.close()
 
 # %% ../nbs/07_demo.ipynb #161e8616
+def truth_dose_response(ev: Path, report: dict, p) -> dict | None:
+    ("The dose-response of the compared session against each trial's cup stiffness, which the emulated lab knows "
+     "(`evaluation/truth`); the positive control's cups vary per trial, so no condition need be declared.")
+    import pandas as pd
+    from gift.dose import dose_response
+    fs = report["force_comparison"]["session"]
+    rows = pd.DataFrame([r for r in report["rollouts"] if r["excluded"] is None and r["session"] == fs])
+    stiffness = {}
+    for r in rows.itertuples():
+        q = ev / "truth" / f"rollout-{r.rollout:04d}.npz"
+        z = np.load(q) if q.exists() else {}
+        if "stiffness" in z: stiffness[int(r.rollout)] = float(z["stiffness"])
+    return dose_response(rows, p, stiffness=stiffness) if len(rows) else None
+
 def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     from gift.protocol import load_protocol
     from gift.stats import analyse_input, reporting_calibration, write_report
     from gift.figures import write_figures
     ev = out / "evaluation"
     report = analyse_input(ev / "logs", ev / "protocol.json")
-    write_report(report, out / "report.json")
     p = load_protocol(ev / "protocol.json")
+    if cfg.world == "positive-control": report["dose_response"] = truth_dose_response(ev, report, p)
+    write_report(report, out / "report.json")
     figs = write_figures(
         report, out / "figures", p, logs_folder=ev / "logs", reporting=reporting_calibration(p, ev / "protocol.json")
     )
@@ -331,8 +341,9 @@ def dose_line(dr: dict) -> str:
     "The dose-response finding: each compared arm's slope of grip force against ln stiffness, and the test."
     pol = dr["policies"]
     none = dict(reason="no rollouts")
-    conds = ", ".join(f"{k} x{v:g}" for k, v in dr["conditions"].items())
-    return (f"Dose-response over the cups {conds}: grip force per unit ln(stiffness) {dr['a']} "
+    over = (("the cups " + ", ".join(f"{k} x{v:g}" for k, v in dr["conditions"].items())) if dr.get("conditions")
+            else "each rollout's cup stiffness (known per trial)")
+    return (f"Dose-response over {over}: grip force per unit ln(stiffness) {dr['a']} "
             f"{_slope(pol.get(dr['a'], none))} against {dr['b']} {_slope(pol.get(dr['b'], none))}; one-sided p = "
             f"{_n(dr['p'], '.3g')} that {dr['a']}'s is smaller, ratio {_n(dr['ratio'])} "
             f"({'flat: below half' if dr['flat'] else 'not below half'}).")

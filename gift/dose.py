@@ -48,13 +48,17 @@ def _slope_difference(fa: dict, fb: dict) -> dict:
     ratio = fa["slope"] / fb["slope"] if fb["slope"] > 0 else None
     return dict(difference=float(d), se=float(se), p=p, ratio=ratio, flat=bool(ratio is not None and ratio < 0.5))
 
-def dose_response(rows: pd.DataFrame, p) -> dict | None:
+def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict | None:
     ("Per policy, the grip force's slope against ln stiffness, and the test that `p.policy_a`'s is below "
-     "`p.policy_b`'s (None: the protocol declares fewer than two object conditions).")
-    if len(set(p.object_conditions.values())) < 2: return None
-    rows = rows.assign(stiffness=row_stiffness(rows, p.object_conditions))
+     "`p.policy_b`'s. The stiffness of each rollout: `stiffness` ({rollout: relative stiffness}, where it is known "
+     "per rollout, as in the emulated lab), else the protocol's object conditions (None: fewer than two declared).")
+    if stiffness is not None:
+        rows, source = rows.assign(stiffness=rows.rollout.map(lambda k: stiffness.get(int(k), math.nan))), "per rollout"
+    elif len(set(p.object_conditions.values())) < 2: return None
+    else: rows, source = rows.assign(stiffness=row_stiffness(rows, p.object_conditions)), "object conditions"
     fits = {name: slope_fit(*_arm_points(df)) for name, df in rows.groupby("policy", sort=False)}
     none = slope_fit([], [])
     test = _slope_difference(fits.get(p.policy_a, none), fits.get(p.policy_b, none))
-    return dict(conditions=dict(p.object_conditions), unit="N per unit ln(stiffness)", policies=fits,
-                a=p.policy_a, b=p.policy_b, alternative="less", **test)
+    return dict(source=source, conditions=dict(p.object_conditions) if source == "object conditions" else None,
+                unit="N per unit ln(stiffness)", policies=fits, a=p.policy_a, b=p.policy_b, alternative="less", **test)
+

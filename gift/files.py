@@ -8,16 +8,27 @@ import hashlib, json, math, os, tempfile
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['FileProblem', 'fsync_dir', 'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'read_json_object',
-           'read_json', 'require_number', 'dataset_columns']
+__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'printable', 'FileProblem', 'fsync_dir', 'atomic_write', 'sha256_bytes',
+           'sha256_file', 'canonical_json', 'loads_strict', 'regular_file', 'read_json_object', 'read_json',
+           'require_number', 'safe_output', 'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
+import re
+
+# an error message quotes what it found: no terminal escapes, and never a whole oversized field
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+
+def printable(text, limit: int = 300) -> str:
+    "`text` with control characters shown as '?' and cut to `limit` characters (a message never echoes a whole field)."
+    s = _CONTROL.sub("?", str(text))
+    return s if len(s) <= limit else s[:limit] + f"... ({len(s) - limit} more characters)"
+
 class FileProblem(ValueError):
     "A file the kit reads is missing or malformed; the message names the file, the field, the problem and the fix."
     def __init__(self, path, problem: str, fix: str, field: str | None = None):
-        self.path, self.problem, self.fix, self.field = Path(path), problem, fix, field
-        where = f"{self.path}" + (f", field '{field}'" if field else "")
-        super().__init__(f"{where}: {problem}. Fix: {fix}")
+        self.path, self.problem, self.fix, self.field = Path(path), printable(problem), fix, field
+        where = printable(self.path, 500) + (f", field '{printable(field, 100)}'" if field else "")
+        super().__init__(f"{where}: {self.problem}. Fix: {fix}")
 
     def __reduce__(self):
         # raised in a helper process (the dataset build's prefetch), it crosses back whole
@@ -67,14 +78,54 @@ def canonical_json(obj) -> str:
 # %% ../nbs/000_files.ipynb #72d53886
 def _reject_constant(name): raise ValueError(f"{name} is not allowed in a GIFT file")
 
-def read_json_object(path, fix: str = "regenerate the file with this version of the kit") -> dict:
-    "Load a file that must hold one JSON object (no NaN or Infinity)."
+def _no_duplicate_keys(pairs) -> dict:
+    "A JSON object whose keys are all different (a hash covers one reading; a duplicate lets a reader see another)."
+    keys = [k for k, _ in pairs]
+    dup = next((k for k in keys if keys.count(k) > 1), None)
+    if dup is not None: raise ValueError(f"the key {printable(dup, 60)!r} appears twice in one object")
+    return dict(pairs)
+
+MAX_JSON_DEPTH = 64                          # nesting no GIFT file needs; deeper is refused, never a RecursionError
+MAX_JSON_BYTES = 64 * 2 ** 20
+
+def _depth(v) -> int:
+    "The nesting depth of a parsed JSON value, without recursion."
+    deepest, todo = 0, [(v, 1)]
+    while todo:
+        x, d = todo.pop()
+        if isinstance(x, (dict, list)):
+            deepest = max(deepest, d)
+            if d > MAX_JSON_DEPTH: break
+            todo += [(y, d + 1) for y in (x.values() if isinstance(x, dict) else x)]
+    return deepest
+
+def loads_strict(text, path, fix: str, line: int | None = None):
+    ("JSON from `text`: no NaN or Infinity, no duplicate keys, at most MAX_JSON_DEPTH deep; else a FileProblem "
+     "naming `path` (and the line).")
+    at = f"line {line}: " if line else ""
+    try: v = json.loads(text, parse_constant=_reject_constant, object_pairs_hook=_no_duplicate_keys)
+    except RecursionError: raise FileProblem(path, f"{at}JSON nested too deep", fix) from None
+    except UnicodeDecodeError: raise FileProblem(path, f"{at}not UTF-8 text", fix) from None
+    except ValueError as e: raise FileProblem(path, f"{at}not valid JSON ({e})", fix) from None
+    if _depth(v) > MAX_JSON_DEPTH: raise FileProblem(path, f"{at}JSON nested over {MAX_JSON_DEPTH} deep", fix)
+    return v
+
+def regular_file(path, fix: str = "check the path, or create it with the step that writes it",
+                 max_bytes: int | None = None) -> Path:
+    "`path` if it is a regular file (not a FIFO, device or folder, which a read could block on), within `max_bytes`."
     path = Path(path)
-    if not path.exists():
-        raise FileProblem(path, "file not found", "check the path, or create it with the step that writes it")
-    try: d = json.loads(path.read_text(), parse_constant=_reject_constant)
+    if not path.exists(): raise FileProblem(path, "file not found", fix)
+    if not path.is_file(): raise FileProblem(path, "not a regular file (a folder, FIFO or device)", fix)
+    if max_bytes is not None and path.stat().st_size > max_bytes:
+        raise FileProblem(path, f"{path.stat().st_size} bytes: larger than any such file ({max_bytes})", fix)
+    return path
+
+def read_json_object(path, fix: str = "regenerate the file with this version of the kit") -> dict:
+    "Load a file that must hold one JSON object (no NaN or Infinity, no duplicate keys, bounded depth and size)."
+    path = regular_file(path, "check the path, or create it with the step that writes it", MAX_JSON_BYTES)
+    try: text = path.read_text()
     except UnicodeDecodeError: raise FileProblem(path, "not a text file", fix) from None
-    except ValueError as e: raise FileProblem(path, f"not valid JSON ({e})", fix) from None
+    d = loads_strict(text, path, fix)
     if not isinstance(d, dict): raise FileProblem(path, "top level is not a JSON object", fix)
     return d
 
@@ -99,6 +150,28 @@ def require_number(d: dict, field: str, path, lo=-math.inf, hi=math.inf, fix="co
     if not math.isfinite(v) or not lo <= v <= hi:
         raise FileProblem(path, f"value {v!r} is outside [{lo}, {hi}]", fix, field)
     return float(v)
+
+# %% ../nbs/000_files.ipynb #5882cc12
+def _same(a: Path, b: Path) -> bool:
+    try: return a.exists() and b.exists() and os.path.samefile(a, b)
+    except OSError: return False
+
+def safe_output(path, inputs=(), schema: str | None = None) -> Path:
+    ("`path` if a command may write it: not a symbolic link, none of the command's `inputs`, and, where it exists, "
+     "a regular JSON file of `schema` (the kind the command writes); else a FileProblem, before anything is written.")
+    path = Path(path)
+    fix = "choose a new output path"
+    if path.is_symlink(): raise FileProblem(path, "is a symbolic link: the kit never writes through one", fix)
+    for q in inputs:
+        if q is not None and _same(path, Path(q)): raise FileProblem(path, "is one of this command's inputs", fix)
+    if not path.exists(): return path
+    if not path.is_file(): raise FileProblem(path, "exists and is not a regular file", fix)
+    if schema is None: raise FileProblem(path, "exists: the kit never replaces a file it did not write", fix)
+    try: kind = read_json_object(path).get("schema")
+    except FileProblem: kind = None
+    if kind != schema:
+        raise FileProblem(path, f"exists and is not a {schema} file (the kit replaces only its own)", fix)
+    return path
 
 # %% ../nbs/000_files.ipynb #b79cbf4b
 def dataset_columns(root, columns) -> dict:

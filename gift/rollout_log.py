@@ -8,7 +8,7 @@ import datetime as dt, hashlib, hmac, json, math, os, re, time
 from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, fsync_dir
+from .files import FileProblem, fsync_dir, loads_strict, regular_file
 from typing import get_args
 from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, Outcome, Status, validate
 from .spec import ACTUATORS, FINGERS
@@ -196,7 +196,7 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
         raise FileProblem(
             path, "not a rollout log name (rollout-NNNN.jsonl)", "point at a folder of rollout logs written by gift"
         )
-    data = path.read_bytes()
+    data = regular_file(path, "point at a folder of rollout logs written by gift").read_bytes()
     header = dict(rollout=int(m.group(1)), session="", policy="")
     log = RolloutLog(path, header, _empty_steps(), truncated=bool(m.group(2)))
     if m.group(2): log.problems.append("not finalised (.part): the recording stopped before the label was written")
@@ -205,8 +205,13 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
         log.truncated = True
         log.problems.append("last line cut off mid-write")
     for i, raw in enumerate(lines[:-1]):
-        try: r = json.loads(raw)
-        except ValueError: r = None
+        try: r = loads_strict(raw, path, "", i + 1)
+        except FileProblem: r = None
+        if log.label is not None or (log.end is not None and not (isinstance(r, dict) and r.get("kind") == "label")):
+            # a sealed log ends at its end record (and its label): anything after is an edit, never damage
+            log.tampered = True
+            log.problems.append(f"line {i+1}: a record after the sealed end: the log was edited after it was recorded")
+            break
         if not isinstance(r, dict):
             log.truncated = True
             log.problems.append(f"line {i+1} is not a JSON object: the file is damaged from there on")
@@ -254,6 +259,9 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
             log.problems.append(f"line {i+1}: unexpected {kind!r} record")
             break
         h.update(raw + b"\n")
+    if log.end is not None and lines and lines[-1] != b"" and not log.tampered:
+        log.tampered = True
+        log.problems.append("bytes after the sealed end: the log was edited after it was recorded")
     if log.end is None and not log.truncated:
         log.truncated = True
         log.problems.append("no end record: the rollout did not finish")

@@ -10,7 +10,7 @@ import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .dose import dose_response
-from .files import FileProblem, atomic_write
+from .files import FileProblem, atomic_write, safe_output
 from .schemas import SummaryRowFile, validate
 from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
 from .spec import FINGERS
@@ -608,5 +608,7 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
                                   force_range_n=v["force_range_n"])
                           for k, v in d["probes"].items()})
 
-def write_report(report: dict, path) -> Path:
+def write_report(report: dict, path, inputs=()) -> Path:
+    "Write the report as JSON at `path`: a new file, or a report written before; never one of `inputs` or a link."
+    path = safe_output(path, inputs, "gift.stats_report")
     return atomic_write(path, json.dumps(report, indent=2, allow_nan=False) + "\n")

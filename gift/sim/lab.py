@@ -130,12 +130,16 @@ class TruthLog:
 
     def save(self, rollout: int) -> Path:
         ("Write the steps since the last save as `rollout-NNNN.npz` (t, input, estimate, true: per "
-         "step, 5 fingers each).")
+         "step, 5 fingers each; stiffness: the trial's cup, relative to the nominal).")
         self.folder.mkdir(parents=True, exist_ok=True)
         a = np.array(self.rows).reshape(-1, 16)
         self.rows = []
         q = self.folder / f"rollout-{rollout:04d}.npz"
-        np.savez_compressed(q, t=a[:, 0], input=a[:, 1:6], estimate=a[:, 6:11], true=a[:, 11:16])
+        cup = self.world.cup
+        # the trial's cup wall stiffness relative to the nominal (what a dose-response is fitted against)
+        stiffness = cup.stiffness / self.world.p.cup_stiffness_n_per_u if cup is not None else np.nan
+        np.savez_compressed(q, t=a[:, 0], input=a[:, 1:6], estimate=a[:, 6:11], true=a[:, 11:16],
+                            stiffness=np.float64(stiffness))
         return q
 
 def physics_outcome(world, contact_n: float = 0.3) -> tuple[str, str]:
