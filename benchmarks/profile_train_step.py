@@ -17,7 +17,8 @@ def profile(cfg, out: Path, steps: int, warmup: int = 3) -> dict:
     "Mean milliseconds per step of each part, over `steps` steps after `warmup`."
     import torch
     from accelerate import Accelerator
-    from gift.policy import features_as_images, next_batches, open_run
+    from gift.features import features_as_images
+    from gift.policy import next_batches, open_run
     acc = Accelerator(cpu=True)
     run = open_run(cfg, out, acc)
     pol, t = run.policy, dict.fromkeys(PARTS, 0.0)

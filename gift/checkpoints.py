@@ -8,7 +8,7 @@ import contextlib, io
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, read_json, read_json_object
-from .policy import _lerobot
+from .policy import VARIANTS, _lerobot
 from .spec import FLEX_DIMS, STATE_NAMES
 
 # %% auto #0
@@ -29,9 +29,12 @@ def pretrained_dir(ckpt) -> Path:
 def read_train_meta(ckpt) -> dict:
     ("The kit's record of a checkpoint's training (gift_train.json): config, dataset identity, code, "
      "masked and constant dims.")
-    return read_json(
-        pretrained_dir(ckpt) / "gift_train.json", "gift.train", (1,), fix="train the policy with gift (04_train_act)"
-    )
+    q, fix = pretrained_dir(ckpt) / "gift_train.json", "train the policy with gift (04_train_act)"
+    d = read_json(q, "gift.train", (1,), fix=fix)
+    if not isinstance(d.get("config"), dict) or d["config"].get("variant") not in VARIANTS:
+        raise FileProblem(q, f"no training config naming one of the variants {list(VARIANTS)}", fix, "config")
+    if not isinstance(d.get("step"), int): raise FileProblem(q, "no whole-number training step", fix, "step")
+    return d
 
 # the steps an ACT checkpoint of this kit has, and their config keys
 PROCESSOR_STEPS = {
@@ -94,11 +97,17 @@ def load_policy(ckpt, device: str = "cpu"):
     torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
     pm = vet_checkpoint(ckpt)
     meta = read_train_meta(pm)
-    # its "Loading weights" print
-    with contextlib.redirect_stdout(io.StringIO()): policy = ACTPolicy.from_pretrained(str(pm))
-    policy.config.device = device
-    policy.to(device).eval()
-    pre, post = make_pp(policy.config, pretrained_path=str(pm))
+    try:
+        # its "Loading weights" print
+        with contextlib.redirect_stdout(io.StringIO()): policy = ACTPolicy.from_pretrained(str(pm))
+        policy.config.device = device
+        policy.to(device).eval()
+        pre, post = make_pp(policy.config, pretrained_path=str(pm))
+    # a truncated or foreign safetensors file (safetensors' own error type too), bad offsets, wrong shapes, a
+    # config LeRobot does not take: whatever the loader raises, the file is what is wrong
+    except Exception as e:
+        raise FileProblem(pm, f"LeRobot cannot load this checkpoint ({type(e).__name__}: {e})",
+                          "use a checkpoint written by gift's training, whole (copy it again, or retrain)") from None
     return policy, pre, post, meta
 
 def compare_checkpoints(a, b) -> dict:

@@ -49,6 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     st.add_argument("--protocol", help="the frozen protocol JSON (default: the paper's protocol)")
     st.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
     st.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
+    st.add_argument("--allow-other-protocol", action="store_true",
+                    help="report logs recorded under another protocol (listed as protocol_mismatch), not refuse them")
     st.add_argument("--count-unverified", action="store_true",
                     help="count logs whose seal cannot be checked with the protocol's session key "
                          "(reported as unverified)")
@@ -318,7 +320,8 @@ def cmd_stats(args) -> int:
         proto = proto or example_dir() / "protocol.json"
         out = out or "runs/example"
     if inp is None: raise SystemExit("gift stats: give INPUT (a folder of rollout logs or a summary CSV), or --example")
-    report = analyse_input(inp, proto, count_unverified=args.count_unverified)
+    report = analyse_input(inp, proto, count_unverified=args.count_unverified,
+                          allow_other_protocol=args.allow_other_protocol)
     json_out = args.json_out or (Path(out) / "report.json" if out else None)
     written = []
     if json_out:

@@ -4,24 +4,24 @@
 
 # %% ../nbs/04_train_act.ipynb #69a73b11
 from __future__ import annotations
-import contextlib, dataclasses, functools, hashlib, json, os, time
+import dataclasses, hashlib, json, os, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
 from .dataset import quiet_datasets
+from .features import feature_cache, features_as_images
 from .files import FileProblem, atomic_write, sha256_file
-from .panel import Panel, Ticker, progress as progress_bar, show_figure
+from .panel import progress as progress_bar
 from fastcore.basics import patch
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['VARIANTS', 'BACKBONES', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
            'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config',
-           'relative_action_stats', 'TrainingSet', 'FeatureCache', 'backbone_digest', 'feature_cache',
-           'dataset_identity', 'code_version', 'TrainRun', 'random_state', 'set_random_state', 'same_random_state',
-           'open_run', 'features_as_images', 'save_checkpoint', 'next_batches', 'train_together', 'train',
-           'loss_figure', 'StopTraining', 'TrainPanel']
+           'relative_action_stats', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
+           'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
+           'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 VARIANTS = ("with_force", "without_force", "vision_only")
@@ -332,65 +332,6 @@ class TrainingSet:
         out["image_features"] = {cam: self.features.get(cam, idx, views, self.raw_item) for cam in self.features.cams}
         return out
 
-# %% ../nbs/04_train_act.ipynb #ac516e59
-# per (dataset, frozen backbone, views, seed): the features kept, shared by the variants trained in one process
-_FEATURE_CACHES: dict = {}
-
-class FeatureCache:
-    "A frozen backbone's feature map of each (camera, view, frame), computed a block of frames at a time and kept."
-    def __init__(self, backbone, normalise, cams, n_frames: int, transforms=None, views: int = 1, seed: int = 0,
-                 block: int = 32, limit_bytes: int = 2 << 30):
-        self.backbone, self.normalise, self.cams, self.n_frames = backbone, normalise, list(cams), n_frames
-        self.transforms, self.views, self.seed, self.block = transforms, views, seed, block
-        self.limit_bytes = limit_bytes
-        # (camera, view, block) -> the block's features, (frames, C, h, w)
-        self.kept = {}
-
-    def _compute(self, cam: str, v: int, b: int, item_of):
-        import torch
-        frames = range(b * self.block, min(self.n_frames, (b + 1) * self.block))
-        imgs = [item_of(i)[cam] for i in frames]
-        if self.transforms is not None:
-            # LeRobot's augmentation from the (camera, view, block)'s own seed: the same views whenever asked for
-            with torch.random.fork_rng():
-                torch.manual_seed(((self.seed * 1_000_003 + b) * 64 + v) * 8 + self.cams.index(cam))
-                imgs = [self.transforms(im) for im in imgs]
-        with torch.no_grad(): f = self.backbone(self.normalise({cam: torch.stack(imgs)})[cam])["feature_map"]
-        need = f[0].numel() * f.element_size() * self.n_frames * self.views * len(self.cams)
-        if need > self.limit_bytes:
-            raise MemoryError(f"the feature cache would hold {need / 2**30:.1f} GB "
-                              f"(limit {self.limit_bytes / 2**30:.1f}): "
-                              "train with feature_cache=False (the backbone frozen, uncached) or fewer cached_views")
-        return f
-
-    def get(self, cam: str, idx: list, views: list, item_of):
-        "Features of frames `idx` (view `views[k]` of the k-th); `item_of(i)` is frame i's item, read for a new block."
-        import torch
-        out = []
-        for i, v in zip(idx, views):
-            key = (cam, v, i // self.block)
-            if key not in self.kept: self.kept[key] = self._compute(cam, v, i // self.block, item_of)
-            out.append(self.kept[key][i % self.block])
-        return torch.stack(out)
-
-def backbone_digest(policy) -> str:
-    "sha256 of an ACT policy's backbone weights: runs whose digests match compute the same features."
-    h = hashlib.sha256()
-    for k, t in policy.model.backbone.state_dict().items():
-        h.update(k.encode())
-        h.update(t.detach().cpu().contiguous().numpy().tobytes())
-    return h.hexdigest()
-
-def feature_cache(tset: TrainingSet, policy, pre) -> FeatureCache:
-    "The `FeatureCache` of a run, shared with every run of this process whose dataset, backbone and views match."
-    cfg, aug = tset.cfg, tset.transforms is not None
-    views = cfg.cached_views if aug else 1
-    key = (*tset._dataset_key(), backbone_digest(policy), aug, views, cfg.seed)
-    if key not in _FEATURE_CACHES:
-        _FEATURE_CACHES[key] = FeatureCache(policy.model.backbone, pre, tset.meta.camera_keys, len(tset),
-                                            tset.transforms, views, cfg.seed)
-    return _FEATURE_CACHES[key]
-
 # %% ../nbs/04_train_act.ipynb #ee8419f7
 def dataset_identity(root) -> dict:
     "What identifies a dataset: its info and stats files' hashes and its data files' hashes."
@@ -517,24 +458,6 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     run.policy.train()
     run.rng = random_state()
     return run
-
-# %% ../nbs/04_train_act.ipynb #04510eb1
-@functools.cache
-def _feature_map():
-    "A module that returns its input as a backbone's `feature_map` (one, made on first use: torch is imported late)."
-    import torch
-    class FeatureMap(torch.nn.Module):
-        def forward(self, x): return {"feature_map": x}
-    return FeatureMap()
-
-@contextlib.contextmanager
-def features_as_images(policy):
-    "Inside the block, `policy`'s backbone passes its input on: the batch's images are its features already."
-    model = policy.model
-    real = model.backbone
-    model.backbone = _feature_map()
-    try: yield
-    finally: model.backbone = real
 
 # %% ../nbs/04_train_act.ipynb #9e9833e9
 @patch
@@ -686,65 +609,3 @@ def loss_figure(runs: dict, path=None):
     if path: fig.savefig(path, dpi=120)
     return fig
 
-
-# %% ../nbs/04_train_act.ipynb #223ed039
-class StopTraining(Exception): "Raised from `on_step` to end a training run at the step just done."
-
-class TrainPanel(Panel):
-    "ipywidgets procedure for training the variants of one config into `out_dir/<variant>`, with progress and the loss."
-    def __init__(self, cfg: TrainConfig, out_dir):
-        import ipywidgets as W
-        super().__init__()
-        self.cfg, self.out, self.thread, self.losses = cfg, Path(out_dir), None, {}
-        self.stop_asked, self.t0 = False, 0.0
-        self.variant = W.ToggleButtons(options=list(VARIANTS), value=cfg.variant, description="variant")
-        self.steps = W.BoundedIntText(value=cfg.steps, min=1, max=10_000_000, description="steps")
-        self.train_btn = self.button("train", lambda: self.start(), button_style="primary")   # start is patched below
-        self.stop_btn = W.Button(description="stop", button_style="danger")
-        self.stop_btn.on_click(lambda _: setattr(self, "stop_asked", True))
-        self.bar = W.IntProgress(value=0, min=0, max=cfg.steps, layout=W.Layout(width="420px"))
-        self.progress_text, self.plot = W.HTML(), W.Output()
-        self.plotter = Ticker(lambda: self.draw(), 1.0)
-        self.box = W.VBox([W.HBox([self.variant, self.steps]), W.HBox([self.train_btn, self.stop_btn]),
-                           W.HBox([self.bar, self.progress_text]), self.plot, self.status])
-
-# %% ../nbs/04_train_act.ipynb #91bcd602
-@patch
-def start(self: TrainPanel):
-    "Train the chosen variant on a background thread (resuming its last checkpoint if there is one)."
-    if self.thread is not None and self.thread.is_alive():
-        raise RuntimeError("a training run is going: wait, or press stop")      # before any state changes
-    v, n = self.variant.value, int(self.steps.value)
-    cfg, folder = dataclasses.replace(self.cfg.with_variant(v), steps=n), self.out / v
-    resume = (folder / "checkpoints" / "last").exists()
-    self.stop_asked, self.t0, self.bar.max, self.losses[v] = False, time.monotonic(), n, []
-    self.say(f"training {v} for {n} steps" + (" (resuming its last checkpoint)" if resume else "") + " ...")
-    self.in_background(lambda: self._work(cfg, folder, resume), "train", self.plotter, self.draw)
-
-@patch
-def _work(self: TrainPanel, cfg, folder, resume):
-    try:
-        r = train(cfg, folder, resume=resume, progress=False, on_step=lambda k, loss: self._step(cfg.variant, k, loss))
-        self.losses[cfg.variant] = [x["loss"] for x in r["losses"]]
-        self.say(f"{cfg.variant}: {cfg.steps} steps done, checkpoint {r['checkpoint']}")
-    except StopTraining:
-        self.say(f"{cfg.variant}: stopped at step {self.bar.value}; " + _resume_hint(folder, cfg.save_every), ok=False)
-    except Exception as e: self.say(f"{cfg.variant}: {e}", ok=False)
-
-def _resume_hint(folder: Path, save_every: int) -> str:
-    last = folder / "checkpoints" / "last"
-    if not last.exists(): return f"no checkpoint yet (one every {save_every} steps): train again starts over"
-    return f"train again to resume from its step-{read_train_meta(last)['step']} checkpoint"
-
-@patch
-def _step(self: TrainPanel, variant: str, k: int, loss: float):
-    self.losses[variant].append(loss)
-    self.bar.value = k
-    left = (time.monotonic() - self.t0) / len(self.losses[variant]) * (self.bar.max - k)
-    self.progress_text.value = f"step {k}/{self.bar.max} · loss {loss:.3f} · {left:.0f} s left"
-    if self.stop_asked: raise StopTraining()
-
-@patch
-def draw(self: TrainPanel):
-    runs = {v: [dict(step=i + 1, loss=x) for i, x in enumerate(l)] for v, l in self.losses.items() if l}
-    if runs: show_figure(self.plot, loss_figure(runs))

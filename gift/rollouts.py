@@ -18,8 +18,9 @@ from .panel import Panel, Ticker, progress, show_figure
 from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, run_probe, run_rollout
 
 # %% auto #0
-__all__ = ['artefact_sha256', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight', 'preflight_warnings',
-           'SessionError', 'RolloutSession', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+__all__ = ['artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight',
+           'preflight_warnings', 'SessionError', 'RolloutSession', 'run_protocol', 'checkpoint_image_shape',
+           'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -29,11 +30,25 @@ def artefact_sha256(path) -> str:
     if not path.is_dir():
         raise FileProblem(path, "not found", "point at the file or checkpoint folder the protocol names")
     h = hashlib.sha256()
-    for f in sorted(q for q in path.rglob("*") if q.is_file()):
+    # the real files, through any symbolic link inside (a linked folder's weights cannot be swapped unseen)
+    files = [Path(d) / n for d, _, names in os.walk(path, followlinks=True) for n in names]
+    for f in sorted(q for q in files if q.is_file()):
         h.update(str(f.relative_to(path)).encode() + b"\0" + sha256_file(f).encode() + b"\n")
     return h.hexdigest()
 
 def _rel(path, base: Path) -> str: return os.path.relpath(Path(path).resolve(), base.resolve())
+
+def check_arm(name: str, ckpt) -> dict:
+    ("Load the checkpoint an arm runs (a crafted, truncated or wrong-shape one is refused now) and check that it "
+     "is the arm's variant where the arm is named for one; its training metadata.")
+    from gift.checkpoints import load_policy
+    from gift.policy import VARIANTS
+    meta = load_policy(ckpt)[3]
+    variant = meta["config"]["variant"]
+    if name in VARIANTS and variant != name:
+        raise FileProblem(ckpt, f"is a {variant} policy, but the protocol runs it as {name}",
+                          f"give the {name} arm the checkpoint trained as {name}")
+    return meta
 
 def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration,
                       reporting_calibration=None,
@@ -47,9 +62,11 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
     missing = [k for k in needed if k not in checkpoints]
     if missing: raise ValueError(f"no checkpoint for {missing}: the protocol runs {needed}")
-    from gift.checkpoints import vet_checkpoint
-    # a crafted or random folder is refused here, not at rollout 1
-    for k in needed: vet_checkpoint(checkpoints[k])
+    if key_path(path).exists():
+        raise FileProblem(key_path(path), "a session key is already here (another protocol's, or a stale one)",
+                          "register at a new path (each protocol has its own key); never share a key")
+    # every checkpoint loaded whole, here, not at rollout 1
+    for k in needed: check_arm(k, checkpoints[k])
     ck = {k: _rel(v, base) for k, v in checkpoints.items() if k in needed}
     named = dict(retarget=_rel(retarget, base), deployment_calibration=_rel(deployment_calibration, base),
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)

@@ -11,7 +11,7 @@ from .spec import ACTUATORS, FINGERS
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
-           'Range', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile',
+           'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile',
            'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile',
            'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'ProtocolFields',
            'ProtocolFile', 'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile',
@@ -153,6 +153,9 @@ class ForceCalibrationFile(Schema):
 Count = lambda lo: Annotated[int, Field(ge=lo, le=10_000)]
 Range = lambda lo, hi: Annotated[float, Field(ge=lo, le=hi, allow_inf_nan=False)]
 
+# the arm trajectory's phases (05b_rollout_log.PHASES)
+Phase = Literal["approach", "grasp", "lift", "settle"]
+
 class ProtocolFields(Closed):
     name: Name
     policy_a: Name
@@ -165,7 +168,7 @@ class ProtocolFields(Closed):
     min_difference_pp: Range(0, 100) = 25.0
     contact_threshold_n: Range(0, 100) = 0.3
     grip_fingers: Annotated[list[Literal[FINGERS]], Field(min_length=1)] = ["thumb", "index"]
-    hold_phases: Annotated[list[Name], Field(min_length=1)] = ["lift", "settle"]
+    hold_phases: Annotated[list[Phase], Field(min_length=1)] = ["lift", "settle"]
     estimator_ceiling_n: Range(0, 1000) = 5.0
     censor_fraction: Range(0, 1) = 0.95
     stale_frame_age_s: Range(0, 60) = 0.1

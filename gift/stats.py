@@ -10,7 +10,7 @@ import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .dose import dose_response
-from .files import FileProblem, atomic_write, safe_output
+from .files import FileProblem, atomic_write, printable, safe_output
 from .schemas import SummaryRowFile, validate
 from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
 from .spec import FINGERS
@@ -567,8 +567,10 @@ def reporting_calibration(p: Protocol, protocol_path) -> Path | None:
         )
     return q
 
-def analyse_input(path, protocol_path=None, count_unverified: bool = False) -> dict:
-    "Load `path` (logs folder or summary CSV) under the protocol file, if given; its session key verifies the logs."
+def analyse_input(path, protocol_path=None, count_unverified: bool = False,
+                  allow_other_protocol: bool = False) -> dict:
+    ("Load `path` (logs folder or summary CSV) under the protocol file, if given; its session key verifies the logs. "
+     "Logs recorded under another protocol are refused unless `allow_other_protocol` (then listed in the report).")
     p = load_protocol(protocol_path) if protocol_path else Protocol()
     key = read_session_key(protocol_path) if protocol_path else None
     rep = reporting_calibration(p, protocol_path) if protocol_path else None
@@ -579,6 +581,12 @@ def analyse_input(path, protocol_path=None, count_unverified: bool = False) -> d
     report = analyse(
         rows, p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src
     )
+    other = [m["rollout"] for m in report["protocol_mismatch"]]
+    if other and not allow_other_protocol:
+        raise FileProblem(path, f"{len(other)} log(s) (rollouts {printable(other, 80)}) were recorded under another "
+                          f"protocol than {protocol_path or 'the default protocol'}",
+                          "analyse them with the protocol they were recorded under, or pass --allow-other-protocol to "
+                          "report them anyway (listed as protocol_mismatch)")
     report["force_reliance"] = force_reliance(p, protocol_path) if protocol_path else None
     report["verification"] = verification(rows, key, count_unverified)
     return report

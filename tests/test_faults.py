@@ -291,7 +291,8 @@ def test_tampered_forged_copied_and_out_of_order_logs(tmp_path):
     assert "unverified" in rep5["excluded"][0]["reason"] and rep5["verification"]["unverified"] == [1]
     assert analyse_input(tmp_path / "logs4", tmp_path / "p.json", count_unverified=True)["excluded"] == []
     other = Protocol(rollouts_per_policy=3, vision_only_rollouts=0); freeze_protocol(other, tmp_path / "p2.json")
-    rep4 = analyse_input(logs, tmp_path / "p2.json"); n += 3
+    with pytest.raises(FileProblem, match="recorded under another protocol"): analyse_input(logs, tmp_path / "p2.json")
+    rep4 = analyse_input(logs, tmp_path / "p2.json", allow_other_protocol=True); n += 3
     assert len(rep4["protocol_mismatch"]) == 3
     raw = json.loads((tmp_path / "p.json").read_text()); raw.pop("sha256"); (tmp_path / "nohash.json").write_text(json.dumps(raw))
     r = run_gift("stats", logs, "--protocol", tmp_path / "nohash.json", check=False); n += 1

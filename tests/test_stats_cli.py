@@ -30,7 +30,9 @@ def test_stats_on_logs_with_a_crash(tmp_path, gift):
 
 def test_logs_under_another_protocol_are_flagged(tmp_path, gift):
     logs = tmp_path / "logs"; make_session(logs, "0" * 64, n=6)
-    r = gift("stats", logs, "--json", tmp_path / "r.json")
+    r = gift("stats", logs, "--json", tmp_path / "r.json", check=False)
+    assert r.returncode == 2 and "recorded under another protocol" in r.stderr and not (tmp_path / "r.json").exists()
+    r = gift("stats", logs, "--json", tmp_path / "r.json", "--allow-other-protocol")
     rep = json.loads((tmp_path / "r.json").read_text())
     assert len(rep["protocol_mismatch"]) == 6 and "another protocol" in r.stdout
 

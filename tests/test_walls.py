@@ -8,7 +8,7 @@ GIFT = ROOT / "gift"
 HEAVY = ("torch", "lerobot", "serial", "scservo_sdk", "aero_open_sdk", "cv2", "torchvision")
 SIM_FACES = ("gift.sim", "gift.demo", "gift.cli", "gift.testing")  # the only modules that may import gift.sim
 DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.checkpoints",
-              "gift.probe", "gift.runner", "gift.rig", "gift.rollouts", "gift.dose",
+              "gift.probe", "gift.features", "gift.train_panel", "gift.runner", "gift.rig", "gift.rollouts", "gift.dose",
               "gift.stats", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
 
 def modules_after(stmt) -> set:
@@ -123,7 +123,7 @@ LAYERS = (
     ("drivers", "gift.glove_protocol gift.glove gift.hand gift.arm gift.camera",
      "one class per device, over the real transport"),
     ("stages", "gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
-     "gift.probe gift.runner "
+     "gift.features gift.probe gift.runner gift.train_panel "
      "gift.protocol gift.rollout_log gift.rig gift.rollouts gift.dose gift.stats gift.figures",
      "a lab's deployment path and its analysis: no simulation in it"),
     ("lerobot", "gift.lerobot gift.lerobot.config_gift_aero_so101 gift.lerobot.config_gift_glove "
