@@ -187,6 +187,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                            'gift.demo.write_markdown_report': ('demo.html#write_markdown_report', 'gift/demo.py')},
             'gift.dose': { 'gift.dose._arm_points': ('dose_response.html#_arm_points', 'gift/dose.py'),
                            'gift.dose._slope_difference': ('dose_response.html#_slope_difference', 'gift/dose.py'),
+                           'gift.dose.dose_figure': ('dose_response.html#dose_figure', 'gift/dose.py'),
                            'gift.dose.dose_response': ('dose_response.html#dose_response', 'gift/dose.py'),
                            'gift.dose.row_stiffness': ('dose_response.html#row_stiffness', 'gift/dose.py'),
                            'gift.dose.slope_fit': ('dose_response.html#slope_fit', 'gift/dose.py')},

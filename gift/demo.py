@@ -271,6 +271,10 @@ def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     )
     channel = force_channel_summary(ev, report, p)
     figs |= force_channel_figures(out, ev, report, p, channel)
+    if report.get("dose_response"):
+        from gift.dose import dose_figure
+        figs["dose_response"] = out / "figures" / "dose_response.png"
+        dose_figure(report["dose_response"], p.force_target_n, figs["dose_response"])
     return dict(report=report, figures={k: str(v) for k, v in figs.items()}, channel=channel)
 
 def force_channel_summary(ev: Path, report: dict, p) -> dict:

@@ -11,7 +11,7 @@ import scipy.stats as sps
 from .rollout_log import is_success
 
 # %% auto #0
-__all__ = ['slope_fit', 'row_stiffness', 'dose_response']
+__all__ = ['slope_fit', 'row_stiffness', 'dose_response', 'dose_figure']
 
 # %% ../nbs/06b_dose_response.ipynb #6d29b907
 def slope_fit(log_stiffness, grip_n) -> dict:
@@ -56,9 +56,39 @@ def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict 
         rows, source = rows.assign(stiffness=rows.rollout.map(lambda k: stiffness.get(int(k), math.nan))), "per rollout"
     elif len(set(p.object_conditions.values())) < 2: return None
     else: rows, source = rows.assign(stiffness=row_stiffness(rows, p.object_conditions)), "object conditions"
-    fits = {name: slope_fit(*_arm_points(df)) for name, df in rows.groupby("policy", sort=False)}
+    pts = {name: _arm_points(df) for name, df in rows.groupby("policy", sort=False)}
+    fits = {name: slope_fit(*xy) | dict(points=[[float(math.exp(x)), float(y)] for x, y in zip(*xy)])
+            for name, xy in pts.items()}
     none = slope_fit([], [])
     test = _slope_difference(fits.get(p.policy_a, none), fits.get(p.policy_b, none))
     return dict(source=source, conditions=dict(p.object_conditions) if source == "object conditions" else None,
                 unit="N per unit ln(stiffness)", policies=fits, a=p.policy_a, b=p.policy_b, alternative="less", **test)
 
+
+# %% ../nbs/06b_dose_response.ipynb #c50c9659
+def dose_figure(dr: dict, target_n: float | None = None, path=None):
+    "Hold-phase grip force against cup stiffness (log axis) per compared arm, with each arm's fitted line."
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(5.5, 3.6), layout="constrained")
+    ax = fig.subplots()
+    for name in (dr["a"], dr["b"]):
+        f = dr["policies"].get(name)
+        if not f or not f["points"]: continue
+        k, g = np.array(f["points"]).T
+        dots = ax.scatter(k, g, s=14, label=name)
+        if f["slope"] is not None:
+            xs = np.linspace(np.log(k.min()), np.log(k.max()), 20)
+            ax.plot(np.exp(xs), f["intercept"] + f["slope"] * xs, color=dots.get_facecolor()[0], lw=1.2,
+                    label=f"{name}: {f['slope']:+.2f} N per ln(stiffness)")
+    if target_n is not None: ax.axhline(target_n, color="k", ls=":", lw=0.8, label=f"target {target_n:g} N")
+    ax.set_xscale("log")
+    ax.minorticks_off()
+    lo, hi = ax.get_xlim()
+    ticks = [t for t in (0.25, 0.5, 1, 2, 4) if lo <= t <= hi]
+    ax.set_xticks(ticks, [f"x{t:g}" for t in ticks])
+    ax.set_xlim(lo, hi)
+    ax.set(xlabel="cup wall stiffness (relative to nominal)", ylabel="hold-phase grip force (N)",
+           title="does the grip follow the cup?")
+    ax.legend(fontsize=7)
+    if path is not None: fig.savefig(path, dpi=110)
+    return fig

@@ -61,6 +61,7 @@ def mkdocs_config(out: Path) -> dict:
             }
         ],
         "markdown_extensions": ["tables", "admonition", {"toc": {"permalink": True}}],
+        "extra_css": ["stylesheets/gift.css"],  # long code lines wrap, never cut at the column's edge
         "exclude_docs": ".ipynb_checkpoints/\n*.py\n",
         "nav": nav(),
     }

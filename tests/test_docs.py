@@ -74,3 +74,16 @@ def test_stage_notebooks_show_their_figures():
         assert all(o["output_type"] == "display_data" and set(o["data"]) <= {*docs.KEPT, "text/plain"} for o in kept), (
             name
         )
+
+
+def test_long_code_lines_wrap_in_the_page(site):
+    "A code line wider than the column wraps (gift.css), never cut at the column's edge: no code block hides text."
+    with pw.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=chromium_path(), args=["--no-sandbox", "--disable-dev-shm-usage"])
+        page = b.new_page(viewport={"width": 1300, "height": 900})
+        page.goto((site / "04_train_act.html").as_uri())
+        page.wait_for_load_state("networkidle")
+        cut = page.evaluate("() => [...document.querySelectorAll('pre')].filter(e => e.scrollWidth > e.clientWidth + 2)"
+                            ".length")
+        b.close()
+    assert cut == 0, f"{cut} code blocks are wider than their column"

@@ -8,7 +8,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "nbs").glob("*.ipynb"))
-MODULES = [p for p in NOTEBOOKS if p.name != "index.ipynb"]
+# the prose pages of the docs site (no module): the landing page, the results, the notebooks one by one
+PAGES = ("index.ipynb", "results.ipynb", "notebooks.ipynb")
+MODULES = [p for p in NOTEBOOKS if p.name not in PAGES]
 LONG_LINES_AT_MOST = 0  # 616 when #18 was filed; scripts/wrap_long_lines.py wraps most, AST unchanged
 UNTESTED_EXPORTS_AT_MOST = 0  # of the exported cells (152 at the start of this wave)
 # exported cells whose test is further down (a panel or LeRobot device built once all its methods exist) or elsewhere
