@@ -302,6 +302,44 @@ def test_tampered_forged_copied_and_out_of_order_logs(tmp_path):
            "logs under another protocol; a protocol without its hash", n, n, 0,
            "HMAC seals (session key), one recording counted once, the protocol hash required")
 
+def test_outputs_never_destroy_a_file_and_crafted_json_is_refused(tmp_path):
+    "The output rule (a command writes only what it owns), strict JSON, non-regular files, edits after a sealed end."
+    from gift.protocol import Protocol, create_session_key, freeze_protocol, load_protocol, protocol_hash, read_session_key
+    from gift.stats import write_synthetic_log, analyse_input
+    freeze_protocol(Protocol(rollouts_per_policy=2, vision_only_rollouts=0), tmp_path / "p.json")
+    create_session_key(tmp_path / "p.json")
+    p, key = load_protocol(tmp_path / "p.json"), read_session_key(tmp_path / "p.json")
+    logs = tmp_path / "logs"
+    log = write_synthetic_log(logs, 1, "S1", "with_force", hold_n=1.5, protocol_sha256=protocol_hash(p), key=key)
+    before = {q: q.read_bytes() for q in (tmp_path / "p.json", tmp_path / "p.key", log)}
+    n = 0
+    for target in (tmp_path / "p.json", tmp_path / "p.key", log):                   # a slip of --json for --protocol
+        r = run_gift("stats", logs, "--protocol", tmp_path / "p.json", "--json", target, check=False); n += 1
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    (tmp_path / "elsewhere.json").write_text("{}")
+    (tmp_path / "link.json").symlink_to(tmp_path / "elsewhere.json")
+    r = run_gift("stats", logs, "--protocol", tmp_path / "p.json", "--json", tmp_path / "link.json", check=False); n += 1
+    assert r.returncode == 2 and "symbolic link" in r.stderr and (tmp_path / "elsewhere.json").read_text() == "{}"
+    assert all(q.read_bytes() == b for q, b in before.items())
+    # one `{}` appended after a sealed log's end: tampering, never a "truncated log" that excludes it quietly
+    extra = logs / "rollout-0002.jsonl"
+    extra.write_bytes(write_synthetic_log(tmp_path / "l2", 2, "S1", "without_force", hold_n=1.5, seed=2,
+                                          protocol_sha256=protocol_hash(p), key=key).read_bytes() + b"{}\n"); n += 1
+    reason = analyse_input(logs, tmp_path / "p.json")["excluded"][0]["reason"]
+    assert "after the sealed end" in reason and "edited after recording" in reason, reason
+    raw = (tmp_path / "p.json").read_text()
+    crafted = {"dup.json": raw.replace('"alpha": 0.05', '"alpha": 0.05, "alpha": 0.5'),
+               "deep.json": "[" * 1500 + "]" * 1500, "huge-field.json": '{"schema": "' + "x" * 100_000 + '"}'}
+    for name, text in crafted.items():
+        (tmp_path / name).write_text(text)
+        r = run_gift("stats", logs, "--protocol", tmp_path / name, check=False); n += 1
+        assert r.returncode == 2 and len(r.stderr) < 2000 and "Traceback" not in r.stderr, (name, r.stderr[-500:])
+    os.mkfifo(tmp_path / "fifo.json")
+    r = run_gift("stats", logs, "--protocol", tmp_path / "fifo.json", check=False, timeout=60); n += 1
+    assert r.returncode == 2 and "not a regular file" in r.stderr, r.stderr
+    record("output rule and crafted JSON", "stats --json over its protocol, key, log, through a link; {} after a "
+           "sealed end; duplicate keys, 1,500-deep nesting, a 100 kB field, a FIFO", n, n, 0)
+
 def test_out_of_order_slot_is_a_schedule_deviation():
     import pandas as pd
     from gift.protocol import Protocol
