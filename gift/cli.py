@@ -5,13 +5,16 @@
 # %% ../nbs/09_cli.ipynb #60d5578d
 from __future__ import annotations
 import argparse, json, sys
+from dataclasses import dataclass, field
 from pathlib import Path
 from . import __version__
+from .spec import BACKBONES, NORMALISATIONS, VARIANTS, WORLD_NAMES
+
 
 # %% auto #0
-__all__ = ['main', 'summary_text', 'cmd_stats', 'cmd_capture_recover', 'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run',
-           'cmd_train_compare', 'cmd_train_probe', 'cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status',
-           'train_overrides', 'cmd_demo', 'cmd_bench', 'cmd_emulate', 'cmd_teleop']
+__all__ = ['COMMANDS', 'Command', 'group', 'command', 'main', 'summary_text', 'cmd_stats', 'cmd_capture_recover',
+           'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run', 'cmd_train_compare', 'cmd_train_probe',
+           'train_overrides', 'cmd_demo', 'cmd_bench']
 
 # %% ../nbs/09_cli.ipynb #9822bf34
 class _Parser(argparse.ArgumentParser):
@@ -37,222 +40,46 @@ def _positive_seconds(v: str) -> float:
     return x
 
 # %% ../nbs/09_cli.ipynb #10baef61
+@dataclass
+class Command:
+    "One `gift` command: its help, a function that adds its arguments to its parser, the function it runs."
+    help: str
+    description: str | None = None
+    arguments: object = None                        # (argparse parser) -> None
+    run: object = None                              # (parsed args) -> exit status
+    actions: dict = field(default_factory=dict)     # a group's commands (`gift train run`, ...), name -> Command
+
+# every command, in the order `gift --help` lists them; each registers itself beside its function (below)
+COMMANDS: dict = {}
+
+def group(name: str, help: str, description: str | None = None):
+    "Declare `gift NAME ACTION ...`: a command whose actions register as 'NAME ACTION'."
+    COMMANDS[name] = Command(help, description)
+
+def command(path: str, help: str, description: str | None = None, arguments=None):
+    "Register the decorated function as `gift PATH` ('stats', or 'train run' for an action of a declared group)."
+    def register(fn):
+        *grp, name = path.split()
+        (COMMANDS[grp[0]].actions if grp else COMMANDS)[name] = Command(help, description, arguments, fn)
+        return fn
+    return register
+
+def _add(sub, name: str, c: Command):
+    p = sub.add_parser(name, help=c.help, description=c.description or (c.run.__doc__ if c.run else c.help))
+    if c.actions:
+        acts = p.add_subparsers(dest=f"{name}_command", metavar="ACTION", required=True)
+        for a, ca in c.actions.items(): _add(acts, a, ca)
+        return
+    if c.arguments: c.arguments(p)
+    p.set_defaults(func=c.run)
+
 def _parser() -> argparse.ArgumentParser:
+    "`gift`'s parser: every registered command with the arguments it declares beside its function."
+    from gift import cli_lab, cli_rollout                        # their commands register themselves (09a, 09b)
     ap = _Parser(prog="gift", description="GIFT: Glove-Inferred Force Transfer kit.")
     ap.add_argument("--version", action="version", version=f"gift {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND")
-    st = sub.add_parser("stats", help="analyse a rollout evaluation (06_stats): report JSON, figures, tables",
-                        description="Analyse a folder of rollout logs or a per-rollout summary CSV under a "
-                                    "pre-registered protocol.")
-    st.add_argument("input", nargs="?",
-                    help="folder of rollout logs, or a summary CSV (rollout,session,policy,outcome,hold_median_n)")
-    st.add_argument("--protocol", help="the frozen protocol JSON (default: the paper's protocol)")
-    st.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
-    st.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
-    st.add_argument("--allow-other-protocol", action="store_true",
-                    help="report logs recorded under another protocol (listed as protocol_mismatch), not refuse them")
-    st.add_argument("--count-unverified", action="store_true",
-                    help="count logs whose seal cannot be checked with the protocol's session key "
-                         "(reported as unverified)")
-    st.add_argument(
-        "--example",
-        action="store_true",
-        help="analyse the bundled example evaluation (a reconstruction consistent with the paper)",
-    )
-    st.set_defaults(func="cmd_stats")
-    cp = sub.add_parser(
-        "capture", help="capture sessions (01_capture): qa, recover", description="Work with recorded capture sessions."
-    )
-    csub = cp.add_subparsers(dest="capture_command", metavar="ACTION", required=True)
-    rc = csub.add_parser("recover", help="repair an interrupted session in place")
-    rc.add_argument("session")
-    rc.set_defaults(func="cmd_capture_recover")
-    qa = csub.add_parser("qa", help="the QA table of one or more sessions")
-    qa.add_argument("sessions", nargs="+")
-    qa.add_argument("--calibration", help="glove calibration (default: the one each session names)")
-    qa.set_defaults(func="cmd_capture_qa")
-    dp = sub.add_parser(
-        "dataset",
-        help="LeRobot datasets (01a_dataset): build",
-        description="Build a LeRobot dataset from capture sessions.",
-    )
-    dsub = dp.add_subparsers(dest="dataset_command", metavar="ACTION", required=True)
-    b = dsub.add_parser("build", help="one episode per session")
-    b.add_argument("sessions", nargs="+")
-    b.add_argument("--out", required=True)
-    b.add_argument("--repo-id", default="local/gift_cup")
-    b.add_argument("--calibration")
-    b.add_argument("--include-flagged", action="store_true")
-    b.set_defaults(func="cmd_dataset_build")
-    tp = sub.add_parser(
-        "train", help="ACT policies (04_train_act): run, compare", description="Train and compare the policy variants."
-    )
-    tsub = tp.add_subparsers(dest="train_command", metavar="ACTION", required=True)
-    tr = tsub.add_parser("run", help="train one variant")
-    tr.add_argument("--dataset", required=True)
-    tr.add_argument("--out", required=True)
-    tr.add_argument("--variant", default="with_force", choices=["with_force", "without_force", "vision_only", "all"],
-                    help="one variant, or all three trained together into OUT/<variant>")
-    tr.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)")
-    tr.add_argument("--steps", type=_at_least(1))
-    tr.add_argument("--backbone", choices=["train", "frozen"],
-                    help="train the ResNet (the paper's) or keep its seeded weights, its features cached (default: the "
-                         "configuration's: the paper's trains it, --small freezes it)")
-    tr.add_argument("--no-feature-cache", action="store_true",
-                    help="with a frozen backbone, run each image through it at every step instead of caching features")
-    tr.add_argument("--device", default="cpu")
-    tr.add_argument("--resume", action="store_true")
-    tr.set_defaults(func="cmd_train_run")
-    tc = tsub.add_parser("compare", help="are two checkpoints the same except the variant?")
-    tc.add_argument("a")
-    tc.add_argument("b")
-    tc.set_defaults(func="cmd_train_compare")
-    tpr = tsub.add_parser("probe", help="does a policy use its force input? (the force-reliance probe)")
-    tpr.add_argument("checkpoint")
-    tpr.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
-    tpr.add_argument("--frames", type=_at_least(1), default=48, help="grip frames to probe (default 48)")
-    tpr.add_argument("--step", type=_at_least(0), default=0,
-                     help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 "
-                          "the last one served")
-    tpr.add_argument("--served", type=_at_least(1), default=None, metavar="N",
-                     help="read the mean of the chunk's first N actions (what the robot is commanded between two "
-                          "observations) instead of one action")
-    tpr.add_argument("--json", dest="json_out", help="write the whole result as JSON")
-    tpr.set_defaults(func="cmd_train_probe")
-    ro = sub.add_parser("rollout", help="pre-registered evaluation sessions (05_rollouts): register, run, status",
-                        description="Freeze a protocol over its artefacts, run its rollouts in the pre-registered "
-                                    "order, see where a session stands.")
-    rsub = ro.add_subparsers(dest="rollout_command", metavar="ACTION", required=True)
-    rg = rsub.add_parser("register", help="freeze a protocol that names and hashes every artefact")
-    rg.add_argument("--out", required=True, help="the protocol file to write")
-    rg.add_argument(
-        "--checkpoint", action="append", required=True, metavar="POLICY=PATH", help="one per policy the protocol runs"
-    )
-    rg.add_argument("--retarget", required=True)
-    rg.add_argument("--deployment-calibration", required=True)
-    rg.add_argument("--reporting-calibration",
-                    help="the digital-scale calibration the reported forces are recomputed with")
-    rg.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="FIELD=VALUE",
-        help="a protocol field other than the paper's (a JSON value), e.g. rollouts_per_policy=5",
-    )
-    rg.add_argument(
-        "--probe-dataset",
-        help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)",
-    )
-    rg.add_argument("--no-probe", action="store_true", help="register without the force-reliance pre-flight check")
-    rg.set_defaults(func="cmd_rollout_register")
-    rr = rsub.add_parser("run", help="run the next rollouts of a session (Ctrl-C is the e-stop)")
-    rr.add_argument("--protocol", required=True)
-    rr.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
-    rr.add_argument("--emulated", action="store_true", help="on the emulated lab in lockstep (labels from its physics)")
-    rr.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
-    rr.add_argument("--hand", help="the Aero Hand's serial port")
-    rr.add_argument("--arm", help="the SO-101's serial port")
-    rr.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
-    rr.add_argument("--count", type=_at_least(1),
-                    help="run at most this many rollouts (default: the rest of the schedule)")
-    rr.add_argument("--realtime", action="store_true",
-                    help="run the control loop under SCHED_FIFO where the system permits it (its end record says)")
-    rr.add_argument(
-        "--label",
-        choices=["ask", "physics"],
-        help="who labels: ask the operator (default on hardware) or the emulated physics (default when --emulated)",
-    )
-    rr.add_argument(
-        "--resume-after-interrupt", action="store_true", help="resume automatically after an e-stop, a limit or a crash"
-    )
-    rr.add_argument("--operator", default="")
-    rr.add_argument("--device", default="cpu")
-    rr.set_defaults(func="cmd_rollout_run")
-    rs = rsub.add_parser("status", help="where a session stands: tallies, exclusions, what comes next")
-    rs.add_argument("--protocol", required=True)
-    rs.add_argument("--logs", required=True)
-    rs.set_defaults(func="cmd_rollout_status")
-    dm = sub.add_parser("demo", help="the whole pipeline end to end on the emulated lab (07_demo)",
-                        description="Calibrate, capture, build the dataset, fit the adapters, train the three "
-                                    "policies, run the pre-registered "
-                                    "evaluation and analyse it, all on the emulated lab through the real drivers. "
-                                    "Rerun with the same --out to continue.")
-    dm.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")
-    dm.add_argument(
-        "--paper",
-        action="store_true",
-        help="the paper's sizes: 73 sessions, the paper's ACT for 20k steps, 25 + 25 + 18 rollouts (use a GPU)",
-    )
-    dm.add_argument("--world", default="default", choices=["default", "positive-control"],
-                    help="the simulated world: the documented default, or the positive control where touch is "
-                         "necessary (13_world)")
-    dm.add_argument("--force-normalisation", default="clip", choices=["clip", "none", "affine"],
-                    help="how the force estimate becomes the with-force policy's input (the protocol's "
-                         "force_normalisation; 03)")
-    dm.add_argument("--deploy-action-steps", type=_at_least(1), default=None, metavar="N",
-                    help="actions served from each chunk before the policy reads its observation again "
-                         "(default: as trained)")
-    dm.add_argument("--train", action="append", default=[], metavar="FIELD=VALUE",
-                    help="a TrainConfig field the three variants' training takes instead of the recipe's (repeat "
-                         "for several; e.g. relative_actions=true): a declared recipe change, in the report")
-    dm.add_argument("--out", help="output folder (default: a new folder under runs/)")
-    dm.add_argument("--seed", type=_at_least(0), default=0)
-    dm.add_argument("--device", default="cpu", help="cpu or cuda")
-    dm.set_defaults(func="cmd_demo")
-    bp = sub.add_parser("bench",
-                        help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
-                        description="Run benchmarks/*.py one after another and print one table; --quick is "
-                                    "the smoke size (CI).")
-    bp.add_argument("--quick", action="store_true")
-    bp.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
-    bp.add_argument("--only", nargs="+", metavar="NAME", help="just these benchmarks (e.g. bench_adapters)")
-    bp.set_defaults(func="cmd_bench")
-    em = sub.add_parser("emulate", help="start emulated devices behind serial ports (wall clock) until interrupted",
-                        description="Start an emulated device; prints one `name=port` line per serial device first, "
-                                    "then runs until Ctrl-C.")
-    em.add_argument(
-        "device",
-        choices=["glove", "hand", "arm", "lab"],
-        help="glove, hand (Aero Hand Open), arm (SO-101 bus), or lab (all of them on one world, with the head camera)",
-    )
-    em.add_argument("--cup", action="store_true", help="hand: put a cup between the fingers (default: free space)")
-    em.add_argument("--seed", type=_at_least(0), default=0, help="seed of the emulated glove and hand (default 0)")
-    em.add_argument("--rate", type=_at_least(1), default=500, help="glove sample rate, Hz (default 500)")
-    em.add_argument(
-        "--camera-port", type=int, default=0, help="lab: TCP port of the head camera's stream (default: any free one)"
-    )
-    em.set_defaults(func="cmd_emulate")
-    tl = sub.add_parser("teleop",
-                        help="live teleoperation: the glove drives the hand through the retargeting, force "
-                             "estimate beside the glove's",
-                        description="The glove drives the (emulated or real) hand through the retargeting decoder at "
-                                    "the glove's rate, and prints "
-                                    "per finger the glove's force beside the robot's force estimate: check retargeting "
-                                    "and force calibration by feel.")
-    tl.add_argument("--emulated", action="store_true",
-                    help="on the emulated lab (wall clock), with calibrations made for it (--kit)")
-    tl.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
-    tl.add_argument(
-        "--kit", help="--emulated: folder for its calibrations (reused when there; default: a temporary folder)"
-    )
-    tl.add_argument("--glove", help="the glove's serial port")
-    tl.add_argument("--hand", help="the hand's serial port")
-    tl.add_argument("--arm", help="the arm's serial port")
-    tl.add_argument("--glove-calibration", help="00's glove calibration JSON")
-    tl.add_argument("--retarget", help="02's retargeting fit JSON")
-    tl.add_argument("--force-calibration", help="03's deployment force calibration JSON")
-    tl.add_argument(
-        "--arm-pose",
-        choices=["hold", "start", "grasp"],
-        default="grasp",
-        help="where the arm goes first (default: grasp, the hand at the cup)",
-    )
-    tl.add_argument("--rate", type=_at_least(1), default=50, help="loop and glove stream rate, Hz (default 50)")
-    tl.add_argument("--seconds", type=_positive_seconds, help="stop after this long (default: until Ctrl-C)")
-    tl.add_argument(
-        "--print-every", type=_positive_seconds, default=0.5, help="seconds between printed lines (default 0.5)"
-    )
-    tl.set_defaults(func="cmd_teleop")
+    for name, c in COMMANDS.items(): _add(sub, name, c)
     return ap
 
 # %% ../nbs/09_cli.ipynb #31092f8a
@@ -266,7 +93,7 @@ def main(argv=None) -> int:
     if not getattr(args, "func", None):
         ap.print_help()
         return 0
-    try: return globals()[args.func](args)
+    try: return args.func(args)
     except (FileProblem, ValueError) as e:
         print(f"gift {args.command}: error: {e}", file=sys.stderr)
         return 2
@@ -310,7 +137,30 @@ def summary_text(r: dict) -> str:
         lines.append(f"WARNING: {len(r['protocol_mismatch'])} log(s) were recorded under another protocol")
     return "\n".join(lines)
 
+def _stats_arguments(p):
+    p.add_argument("input", nargs="?",
+                    help="folder of rollout logs, or a summary CSV (rollout,session,policy,outcome,hold_median_n)")
+    p.add_argument("--protocol", help="the frozen protocol JSON (default: the paper's protocol)")
+    p.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
+    p.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
+    p.add_argument("--allow-other-protocol", action="store_true",
+                    help="report logs recorded under another protocol (listed as protocol_mismatch), not refuse them")
+    p.add_argument("--count-unverified", action="store_true",
+                    help="count logs whose seal cannot be checked with the protocol's session key "
+                         "(reported as unverified)")
+    p.add_argument(
+        "--example",
+        action="store_true",
+        help="analyse the bundled example evaluation (a reconstruction consistent with the paper)",
+    )
+
+@command("stats",
+         help="analyse a rollout evaluation (06_stats): report JSON, figures, tables",
+         description="Analyse a folder of rollout logs or a per-rollout summary CSV under a pre-registered "
+                     "protocol.",
+         arguments=_stats_arguments)
 def cmd_stats(args) -> int:
+    "`gift stats`: Analyse a rollout evaluation (06_stats): report JSON, figures, tables."
     from gift.stats import analyse_input, example_dir, write_report
     from gift.protocol import Protocol, load_protocol
     from gift.figures import write_figures
@@ -338,13 +188,32 @@ def cmd_stats(args) -> int:
     return 0
 
 # %% ../nbs/09_cli.ipynb #08319440
+group("capture",
+      help="capture sessions (01_capture): qa, recover",
+      description="Work with recorded capture sessions.")
+
+def _capture_recover_arguments(p):
+    p.add_argument("session")
+
+@command("capture recover",
+         help="repair an interrupted session in place",
+         arguments=_capture_recover_arguments)
 def cmd_capture_recover(args) -> int:
+    "`gift capture recover`: Repair an interrupted session in place."
     from gift.capture import recover_session
     info = recover_session(args.session)
     print(json.dumps(info))
     return 0
 
+def _capture_qa_arguments(p):
+    p.add_argument("sessions", nargs="+")
+    p.add_argument("--calibration", help="glove calibration (default: the one each session names)")
+
+@command("capture qa",
+         help="the QA table of one or more sessions",
+         arguments=_capture_qa_arguments)
 def cmd_capture_qa(args) -> int:
+    "`gift capture qa`: The QA table of one or more sessions."
     from gift.capture import load_session, session_images, session_qa, qa_table
     from gift.dataset import session_calibration
     from gift.glove_calibration import load_glove_calibration
@@ -361,7 +230,22 @@ def cmd_capture_qa(args) -> int:
         print(qa_table(reps).to_string(index=False))
     return 0 if all(r["verdict"] == "ok" for r in reps) else 1
 
+group("dataset",
+      help="LeRobot datasets (01a_dataset): build",
+      description="Build a LeRobot dataset from capture sessions.")
+
+def _dataset_build_arguments(p):
+    p.add_argument("sessions", nargs="+")
+    p.add_argument("--out", required=True)
+    p.add_argument("--repo-id", default="local/gift_cup")
+    p.add_argument("--calibration")
+    p.add_argument("--include-flagged", action="store_true")
+
+@command("dataset build",
+         help="one episode per session",
+         arguments=_dataset_build_arguments)
 def cmd_dataset_build(args) -> int:
+    "`gift dataset build`: One episode per session."
     from gift.dataset import build_dataset
     from gift.glove_calibration import load_glove_calibration
     cal = load_glove_calibration(args.calibration) if args.calibration else None
@@ -373,7 +257,30 @@ def cmd_dataset_build(args) -> int:
     return 0
 
 # %% ../nbs/09_cli.ipynb #5fbf8e7b
+group("train",
+      help="ACT policies (04_train_act): run, compare",
+      description="Train and compare the policy variants.")
+
+def _train_run_arguments(p):
+    p.add_argument("--dataset", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--variant", default="with_force", choices=[*VARIANTS, "all"],
+                    help="one variant, or all three trained together into OUT/<variant>")
+    p.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)")
+    p.add_argument("--steps", type=_at_least(1))
+    p.add_argument("--backbone", choices=BACKBONES,
+                    help="train the ResNet (the paper's) or keep its seeded weights, its features cached (default: the "
+                         "configuration's: the paper's trains it, --small freezes it)")
+    p.add_argument("--no-feature-cache", action="store_true",
+                    help="with a frozen backbone, run each image through it at every step instead of caching features")
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--resume", action="store_true")
+
+@command("train run",
+         help="train one variant",
+         arguments=_train_run_arguments)
 def cmd_train_run(args) -> int:
+    "`gift train run`: Train one variant."
     from gift.policy import VARIANTS, TrainConfig, train, train_together
     kw = dict(dataset_root=args.dataset, device=args.device)
     if args.steps: kw["steps"] = args.steps
@@ -389,7 +296,15 @@ def cmd_train_run(args) -> int:
         print(f"{v}: checkpoint {r['checkpoint']} (final loss {r['losses'][-1]['loss']:.4f})")
     return 0
 
+def _train_compare_arguments(p):
+    p.add_argument("a")
+    p.add_argument("b")
+
+@command("train compare",
+         help="are two checkpoints the same except the variant?",
+         arguments=_train_compare_arguments)
 def cmd_train_compare(args) -> int:
+    "`gift train compare`: Are two checkpoints the same except the variant?"
     from gift.checkpoints import compare_checkpoints
     c = compare_checkpoints(args.a, args.b)
     print(f"variants: {c['variants'][0]} / {c['variants'][1]}")
@@ -400,7 +315,23 @@ def cmd_train_compare(args) -> int:
     for k, (x, y) in c["differences"].items(): print(f"  {k}: {x!r} != {y!r}")
     return 1
 
+def _train_probe_arguments(p):
+    p.add_argument("checkpoint")
+    p.add_argument("--dataset", required=True, help="a LeRobot dataset of grasps (held-out demonstrations)")
+    p.add_argument("--frames", type=_at_least(1), default=48, help="grip frames to probe (default 48)")
+    p.add_argument("--step", type=_at_least(0), default=0,
+                     help="which action of the chunk to probe: 0 the next target (default), n_action_steps-1 "
+                          "the last one served")
+    p.add_argument("--served", type=_at_least(1), default=None, metavar="N",
+                     help="read the mean of the chunk's first N actions (what the robot is commanded between two "
+                          "observations) instead of one action")
+    p.add_argument("--json", dest="json_out", help="write the whole result as JSON")
+
+@command("train probe",
+         help="does a policy use its force input? (the force-reliance probe)",
+         arguments=_train_probe_arguments)
 def cmd_train_probe(args) -> int:
+    "`gift train probe`: Does a policy use its force input? (the force-reliance probe)."
     from gift.probe import force_probe, probe_line
     r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames, step=args.step, served=args.served)
     print(probe_line(r))
@@ -412,146 +343,6 @@ def cmd_train_probe(args) -> int:
         atomic_write(args.json_out, json.dumps(r, indent=1) + "\n")
         print(f"wrote {args.json_out}")
     return 0
-
-# %% ../nbs/09_cli.ipynb #cb5efdd0
-def cmd_rollout_register(args) -> int:
-    from gift.protocol import Protocol
-    from gift.rollouts import register_protocol
-    ck = dict(_pair(kv, "--checkpoint", "POLICY=PATH") for kv in args.checkpoint)
-    proto = Protocol(**_protocol_fields(args.set))
-    probe = None if args.no_probe else (args.probe_dataset or _training_dataset(ck.get(proto.policy_a)))
-    if probe is None and not args.no_probe:
-        print("no dataset to probe the force reliance on: pass --probe-dataset DIR (or --no-probe)")
-    p = register_protocol(
-        proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe
-    )
-    from gift.protocol import protocol_hash
-    print(f"froze {args.out}: sha256 {protocol_hash(p)[:12]} at {p.frozen_at}, {len(p.artefacts)} artefacts hashed")
-    if probe is not None:
-        from gift.probe import probe_line
-        from gift.protocol import PROBE_FILE
-        pre = json.loads((Path(args.out).parent / PROBE_FILE).read_text())
-        for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
-        for w in pre["warnings"]: print("WARNING: " + w)
-    return 0
-
-def _pair(kv: str, flag: str, form: str) -> tuple[str, str]:
-    k, eq, v = kv.partition("=")
-    if not eq or not k: raise ValueError(f"{flag} {kv!r} is not {form}")
-    return k, v
-
-def _protocol_fields(pairs) -> dict:
-    "Protocol fields from `--set FIELD=VALUE` (a JSON value, else a string); an unknown field is refused by name."
-    import dataclasses
-    from gift.protocol import Protocol
-    known, fields = {f.name for f in dataclasses.fields(Protocol)} - {"frozen_at", "checkpoints", "artefacts"}, {}
-    for kv in pairs:
-        k, v = _pair(kv, "--set", "FIELD=VALUE")
-        if k not in known: raise ValueError(f"--set {k}: not a protocol field (known: {', '.join(sorted(known))})")
-        try: fields[k] = json.loads(v)
-        except ValueError: fields[k] = v
-        if k in ("grip_fingers", "hold_phases", "probe_roi"):
-            if not isinstance(fields[k], list): raise ValueError(f"--set {k}: expected a JSON list, e.g. {k}='[...]'")
-            fields[k] = tuple(fields[k])
-    return fields
-
-def _training_dataset(ckpt) -> str | None:
-    "The dataset a checkpoint was trained on, if it is still where training found it."
-    if ckpt is None: return None
-    from gift.checkpoints import read_train_meta
-    root = read_train_meta(ckpt)["config"]["dataset_root"]
-    return root if (Path(root) / "meta" / "info.json").exists() else None
-
-def _ask_label(r):
-    from gift.rollout_log import OUTCOMES
-    from gift.rollouts import SessionError
-    while True:
-        try: o = input(f"rollout {r.rollout} ({r.policy}, {r.status}): outcome {'/'.join(OUTCOMES)}? ").strip()
-        except EOFError:
-            raise SessionError(f"no label for rollout {r.rollout}: its log stays unlabelled (.part) and "
-                               "is excluded as truncated. "
-                               "Fix: label every rollout; run again to continue with the next slot") from None
-        if o in OUTCOMES:
-            try: return o, input("note (optional): ").strip()
-            except EOFError: return o, ""
-        print(f"  {o!r} is not one of {OUTCOMES}")
-
-def _emulated_rig(args, p, stack):
-    from gift.sim.lab import Lab, lab_rig
-    from gift.hand import HandDriver
-    from gift.arm import ArmDriver
-    from gift.rollouts import artefact_path, checkpoint_image_shape
-    size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
-    lab = stack.enter_context(Lab(seed=args.seed, camera_size=size, glove=False))         # deployment: no glove
-    hand, arm = stack.enter_context(HandDriver(lab.ports["hand"])), stack.enter_context(ArmDriver(lab.ports["arm"]))
-    rig = lab_rig(lab, hand, arm)
-    rig.realtime = args.realtime
-    return rig, lab
-
-def _hardware_rig(args, p, stack):
-    from gift.hand import HandDriver
-    from gift.arm import ArmDriver
-    from gift.camera import Camera, FrameGrabber
-    from gift.rig import realtime_rig
-    from gift.rollouts import artefact_path, checkpoint_image_shape
-    if not args.hand or not args.arm: raise ValueError("give --hand PORT and --arm PORT (or --emulated)")
-    size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
-    cam = Camera(int(args.camera) if args.camera.isdigit() else args.camera, size=size)
-    stack.callback(cam.close)
-    grab = FrameGrabber(cam).start()
-    stack.callback(grab.stop)
-    hand, arm = stack.enter_context(HandDriver(args.hand)), stack.enter_context(ArmDriver(args.arm))
-    return realtime_rig(hand, arm, grab, realtime=args.realtime)
-
-def cmd_rollout_run(args) -> int:
-    import contextlib, signal
-    from gift.protocol import load_protocol
-    from gift.rollouts import RolloutSession, run_protocol
-    p = load_protocol(args.protocol)
-    with contextlib.ExitStack() as stack:
-        if args.emulated:
-            rig, lab = _emulated_rig(args, p, stack)
-            from gift.sim.lab import physics_outcome
-            labeller = (lambda r: physics_outcome(lab.world)) if args.label != "ask" else _ask_label
-        else:
-            rig = _hardware_rig(args, p, stack)
-            labeller = _ask_label
-        ses = RolloutSession(args.protocol, args.logs, rig, operator=args.operator, device=args.device)
-        stack.callback(ses.close)
-        print(ses, flush=True)
-        signal.signal(signal.SIGINT, lambda *a: ses.estop.press("Ctrl-C (e-stop) from the terminal"))
-        res = run_protocol(ses, labeller, args.count, on_interrupt=lambda r: args.resume_after_interrupt,
-                           say=lambda m: print(m, flush=True))
-        print(ses, flush=True)
-        return _run_status(res, ses)
-
-def _run_status(results, ses) -> int:
-    "0 when the session stopped cleanly; 1 after a crash, or when the rig may be unsafe (said loudly on stderr)."
-    unsafe = [why for r in results for why in r.unsafe]
-    for why in unsafe: print(f"gift rollout run: WARNING: {why}", file=sys.stderr)
-    crashed = [r.rollout for r in results if r.status == "crashed"]
-    if crashed: print(f"gift rollout run: rollout(s) {crashed} crashed; the session stopped there (see their logs)",
-                      file=sys.stderr)
-    return 1 if unsafe or crashed or (ses.interrupted and "MAY STILL BE CLOSED" in ses.interrupted) else 0
-
-def cmd_rollout_status(args) -> int:
-    from gift.rollouts import RolloutSession
-    from gift.rollouts import verify_artefacts
-    ses = RolloutSession.for_reading(args.protocol, args.logs)
-    t = ses.tallies()
-    bad = verify_artefacts(ses.p, args.protocol)
-    print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout "
-          f"{t['next_rollout']}"
-          + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
-    for k, v in t["policies"].items():
-        print(f"  {k}: run {v['run']}, completed {v['completed']}, held {v['held']}, excluded {v['excluded']}")
-    for x in t["excluded"]: print(f"  excluded rollout {x['rollout']} ({x['policy']}): {x['reason']}")
-    for b in bad:
-        print(
-            f"gift rollout status: error: {b}. Fix: restore the registered file; the session cannot run with it",
-            file=sys.stderr,
-        )
-    return 2 if bad else 0
 
 # %% ../nbs/09_cli.ipynb #41ab5a52
 def train_overrides(pairs: list) -> dict:
@@ -565,7 +356,37 @@ def train_overrides(pairs: list) -> dict:
     return out
 
 # %% ../nbs/09_cli.ipynb #da60e412
+def _demo_arguments(p):
+    p.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")
+    p.add_argument(
+        "--paper",
+        action="store_true",
+        help="the paper's sizes: 73 sessions, the paper's ACT for 20k steps, 25 + 25 + 18 rollouts (use a GPU)",
+    )
+    p.add_argument("--world", default="default", choices=WORLD_NAMES,
+                    help="the simulated world: the documented default, or the positive control where touch is "
+                         "necessary (13_world)")
+    p.add_argument("--force-normalisation", default="clip", choices=NORMALISATIONS,
+                    help="how the force estimate becomes the with-force policy's input (the protocol's "
+                         "force_normalisation; 03)")
+    p.add_argument("--deploy-action-steps", type=_at_least(1), default=None, metavar="N",
+                    help="actions served from each chunk before the policy reads its observation again "
+                         "(default: as trained)")
+    p.add_argument("--train", action="append", default=[], metavar="FIELD=VALUE",
+                    help="a TrainConfig field the three variants' training takes instead of the recipe's (repeat "
+                         "for several; e.g. relative_actions=true): a declared recipe change, in the report")
+    p.add_argument("--out", help="output folder (default: a new folder under runs/)")
+    p.add_argument("--seed", type=_at_least(0), default=0)
+    p.add_argument("--device", default="cpu", help="cpu or cuda")
+
+@command("demo",
+         help="the whole pipeline end to end on the emulated lab (07_demo)",
+         description="Calibrate, capture, build the dataset, fit the adapters, train the three policies, run the "
+                     "pre-registered evaluation and analyse it, all on the emulated lab through the real drivers. "
+                     "Rerun with the same --out to continue.",
+         arguments=_demo_arguments)
 def cmd_demo(args) -> int:
+    "`gift demo`: The whole pipeline end to end on the emulated lab (07_demo)."
     from gift.demo import DemoConfig, run_demo
     if args.quick and args.paper: raise ValueError("choose one of --quick and --paper")
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
@@ -576,119 +397,21 @@ def cmd_demo(args) -> int:
     return 0
 
 # %% ../nbs/09_cli.ipynb #a03b7549
+def _bench_arguments(p):
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--json", dest="json_out", help="write the rows and the machine as JSON")
+    p.add_argument("--only", nargs="+", metavar="NAME", help="just these benchmarks (e.g. bench_adapters)")
+
+@command("bench",
+         help="the benchmark suite (08_bench): one table, ours against the reference in the same run",
+         description="Run benchmarks/*.py one after another and print one table; --quick is the smoke size (CI).",
+         arguments=_bench_arguments)
 def cmd_bench(args) -> int:
+    "`gift bench`: The benchmark suite (08_bench): one table, ours against the reference in the same run."
     from gift.bench import run_suite
     res = run_suite(args.quick, args.only, args.json_out, say=lambda m: print(m, flush=True))
     return 1 if any(r.get("error") for r in res["rows"]) else 0
 
-# %% ../nbs/09_cli.ipynb #2d6fd7f8
-def _start_emulator(args):
-    "The emulator(s) for `gift emulate DEVICE`, started on wall-clock time, and their name=path lines."
-    if args.device == "glove":
-        from gift.sim.glove_emulator import GloveEmulator, GraspCycle
-        e = GloveEmulator(hand=GraspCycle(args.seed), seed=args.seed, rate_hz=args.rate, realtime=True).start()
-        return e, [("glove", e.port)], None
-    from gift.sim.world import World, WorldParams
-    if args.device == "hand":
-        from gift.sim.hand_emulator import HandEmulator
-        w = World(WorldParams(seed=args.seed))
-        if args.cup: w.new_trial()
-        e = HandEmulator(w, realtime=True).start()
-        return e, [("hand", e.port)], None
-    if args.device == "arm":
-        from gift.sim.arm_emulator import ArmEmulator
-        e = ArmEmulator(World(WorldParams(seed=args.seed)), realtime=True).start()
-        return e, [("arm", e.port)], None
-    from gift.sim.lab import Lab
-    from gift.sim.glove_emulator import GraspCycle
-    from gift.sim.camera import FrameServer
-    lab = Lab(seed=args.seed, realtime=True, glove_hand=GraspCycle(args.seed)).start()
-    lab.world.new_trial()
-    lab.frame_server = FrameServer(lambda: lab.camera._render(lab.world.t).image, port=args.camera_port).start()
-    return lab, list(lab.ports.items()) + [("camera", str(lab.dir / "camera.png")),
-                                           ("camera_stream", lab.frame_server.address)], lab
-
-def _camera_snapshots(lab, stop):
-    "For a person: the lab's head camera as a PNG refreshed five times a second."
-    import cv2
-    while not stop.wait(0.2):
-        img = lab.camera._render(lab.world.t).image
-        tmp = lab.dir / ".camera.png"
-        cv2.imwrite(str(tmp), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
-        tmp.replace(lab.dir / "camera.png")
-
-def cmd_emulate(args) -> int:
-    import signal, threading
-    emu, lines, lab = _start_emulator(args)
-    for name, path in lines: print(f"{name}={path}", flush=True)
-    done = threading.Event()
-    for sig in (signal.SIGINT, signal.SIGTERM): signal.signal(sig, lambda *a: done.set())
-    if lab is not None: threading.Thread(target=_camera_snapshots, args=(lab, done), daemon=True).start()
-    try: done.wait()
-    finally:
-        if getattr(emu, "frame_server", None): emu.frame_server.close()
-        emu.close()
-    print("stopped", flush=True)
-    return 0
-
-# %% ../nbs/09_cli.ipynb #22abe501
-def _teleop_devices(args, stack):
-    from gift.lerobot.config_gift_aero_so101 import GiftAeroSO101Config
-    from gift.lerobot.config_gift_glove import GiftGloveConfig
-    from gift.lerobot.gift_aero_so101 import GiftAeroSO101
-    from gift.lerobot.gift_glove import GiftGlove
-    need = {"--glove": args.glove, "--hand": args.hand, "--arm": args.arm,
-            "--glove-calibration": args.glove_calibration,
-            "--retarget": args.retarget, "--force-calibration": args.force_calibration}
-    missing = [k for k, v in need.items() if not v]
-    if missing: raise ValueError(f"give {' '.join(missing)} (or --emulated)")
-    glove = GiftGlove(
-        GiftGloveConfig(id="teleop", port=args.glove, calibration_path=Path(args.glove_calibration), rate_hz=args.rate)
-    )
-    robot = GiftAeroSO101(GiftAeroSO101Config(id="teleop", hand_port=args.hand, arm_port=args.arm,
-                                              retarget_path=Path(args.retarget),
-                                              force_calibration_path=Path(args.force_calibration),
-                                              arm_pose=args.arm_pose, control_hz=float(args.rate)))
-    glove.connect(calibrate=False)
-    stack.callback(glove.disconnect)
-    robot.connect(calibrate=False)
-    stack.callback(robot.disconnect)
-    return robot, glove
-
-def cmd_teleop(args) -> int:
-    import contextlib, tempfile, threading, signal
-    from gift.sim.operator import emulated_kit, emulated_teleop
-    from gift.lerobot.teleop import format_step, summary, teleoperate
-    stop, last = threading.Event(), [0.0]
-    def show(s):
-        if s.t - last[0] >= args.print_every:
-            last[0] = s.t
-            print(format_step(s), flush=True)
-    with contextlib.ExitStack() as stack:
-        if args.emulated:
-            if args.kit: kit_dir = Path(args.kit)
-            else: kit_dir = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="gift-teleop-")))
-            print(f"making the emulated lab's calibrations in {kit_dir} ...", flush=True)
-            lab, robot, glove = emulated_teleop(emulated_kit(kit_dir, seed=args.seed), seed=args.seed,
-                                                rate_hz=args.rate)
-            stack.callback(lab.close)
-            stack.callback(glove.disconnect)
-            stack.callback(robot.disconnect)
-        else:
-            robot, glove = _teleop_devices(args, stack)
-        signal.signal(signal.SIGINT, lambda *a: stop.set())
-        print(f"teleoperating at {args.rate} Hz; Ctrl-C stops", flush=True)
-        steps = teleoperate(robot, glove, seconds=args.seconds, rate_hz=args.rate, on_step=show, stop=stop)
-    sm = summary(steps)
-    print(f"{sm['steps']} steps at {sm.get('rate_hz', 0):.1f} Hz, step time p99 {sm.get('work_ms_p99', 0):.1f} ms")
-    for f, v in sm.get("fingers", {}).items():
-        d = (
-            "no contact"
-            if v["mean_abs_diff_n"] is None
-            else f"mean |glove - estimate| {v['mean_abs_diff_n']:.2f} N over {v['contact_steps']} steps"
-        )
-        print(f"  {f:6s} glove peak {v['glove_peak_n']:.2f} N, estimate peak {v['estimate_peak_n']:.2f} N, {d}")
-    return 0
-
 # %% ../nbs/09_cli.ipynb #e3314931
-if __name__ == "__main__": sys.exit(main())
+# run as `python -m gift.cli`: the package module's main, whose registry the other command modules fill (09a, 09b)
+if __name__ == "__main__": sys.exit(__import__("gift.cli", fromlist=["main"]).main())

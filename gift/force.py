@@ -10,13 +10,13 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .schemas import ForceCalibrationFile, validate
-from .spec import ACTUATORS, FINGERS, FORCE_DIMS, TENDON_OF_FINGER
+from .spec import ACTUATORS, FINGERS, FORCE_DIMS, NORMALISATIONS, TENDON_OF_FINGER
 from .panel import Panel, show_figure
 from fastcore.basics import patch
 
 # %% auto #0
-__all__ = ['CAP_MARGIN', 'NORMALISATIONS', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline',
-           'ResidualFilter', 'contact_log', 'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch',
+__all__ = ['CAP_MARGIN', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline', 'ResidualFilter',
+           'contact_log', 'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch',
            'instrument_figure', 'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset',
            'ForcePanel']
 
@@ -273,8 +273,6 @@ def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> N
     return NewtonCal(a, r0, dead, r2, valid, float(min(ceil)) if ceil else 0.0)
 
 # %% ../nbs/03_free_space_baseline.ipynb #aa5e626b
-NORMALISATIONS = ("clip", "none", "affine")
-
 @dataclass
 class FSRRange:
     max_n: list           # per finger, the training set's largest glove force (N)

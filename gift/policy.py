@@ -14,18 +14,15 @@ from .features import feature_cache, features_as_images
 from .files import FileProblem, atomic_write, sha256_file
 from .panel import progress as progress_bar
 from fastcore.basics import patch
-from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
+from .spec import BACKBONES, VARIANTS, FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['VARIANTS', 'BACKBONES', 'MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
-           'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config',
-           'relative_action_stats', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
-           'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
-           'train', 'loss_figure']
+__all__ = ['MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames', 'preprocess_state',
+           'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config', 'relative_action_stats',
+           'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state', 'set_random_state',
+           'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together', 'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
-VARIANTS = ("with_force", "without_force", "vision_only")
-BACKBONES = ("train", "frozen")
 MASKED_DIMS = {
     "with_force": (),
     "without_force": tuple(range(13))[FORCE_DIMS],

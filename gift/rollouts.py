@@ -167,6 +167,8 @@ class RolloutSession:
                                                 normalisation=self.p.force_normalisation)
         self.trajectory = load_trajectory()
         self._runners, self.pending, self.paused, self.interrupted = dict(runners or {}), None, None, None
+        # the hand could not be opened after a rollout: the rig is not safe until a resume opens it
+        self.hand_may_be_closed = False
         self.results: list[RolloutResult] = []
         self.scan()
 
@@ -342,6 +344,7 @@ def label(self: RolloutSession, outcome: str, note: str = "") -> RolloutResult:
     failed = "; ".join(res.unsafe) if res.unsafe else (release(self.rig,
                                                                self.trajectory) if res.status == "completed" else None)
     if failed: self.interrupted = f"rollout {res.rollout}: {failed}"
+    self.hand_may_be_closed = bool(failed)
     self.scan()
     return res
 
@@ -353,7 +356,7 @@ def resume(self: RolloutSession, note: str = "") -> RolloutSession:
         if failed: raise SessionError(f"{failed}. Open it by hand (power off the servos), then resume")
         self.estop.clear()
         self.rig.hand.reset_trip()
-        self.interrupted = None
+        self.interrupted, self.hand_may_be_closed = None, False
     if self.paused:
         res = self.probe()
         if not res.passed: raise SessionError(f"the probe still fails: {'; '.join(res.reasons)}")

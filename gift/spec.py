@@ -10,7 +10,8 @@ import numpy as np
 __all__ = ['ACTUATORS', 'ACT_LO', 'ACT_HI', 'FINGERS', 'TENDON_OF_FINGER', 'OUTPUTS_OF_FINGER', 'FINGER_OF_ACTUATOR',
            'THUMB_JOINT_HI', 'CURRENT_LSB_MA', 'SPEED_LSB_RPM', 'SERVO_BASELINES', 'TENSION_SIGN', 'ARM_MOTORS',
            'ARM_JOINTS', 'ADC_CHANNELS', 'IMU_AXES', 'ADC_MAX', 'IMU_LSB_DEG', 'STATE_NAMES', 'ACTION_NAMES',
-           'FLEX_DIMS', 'FORCE_DIMS', 'IMU_DIMS', 'FORCE_NAMES', 'IMU_NAMES', 'GRIP_FINGERS']
+           'FLEX_DIMS', 'FORCE_DIMS', 'IMU_DIMS', 'FORCE_NAMES', 'IMU_NAMES', 'GRIP_FINGERS', 'VARIANTS', 'BACKBONES',
+           'NORMALISATIONS', 'WORLD_NAMES']
 
 # %% ../nbs/001_spec.ipynb #85cba90d
 ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon",
@@ -56,3 +57,9 @@ IMU_DIMS = slice(10, 13)
 FORCE_NAMES = STATE_NAMES[FORCE_DIMS]
 IMU_NAMES = STATE_NAMES[IMU_DIMS]
 GRIP_FINGERS = (0, 1)
+
+# %% ../nbs/001_spec.ipynb #048fc137
+VARIANTS = ("with_force", "without_force", "vision_only")
+BACKBONES = ("train", "frozen")
+NORMALISATIONS = ("clip", "none", "affine")
+WORLD_NAMES = ("default", "positive-control")

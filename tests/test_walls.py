@@ -6,7 +6,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 GIFT = ROOT / "gift"
 HEAVY = ("torch", "lerobot", "serial", "scservo_sdk", "aero_open_sdk", "cv2", "torchvision")
-SIM_FACES = ("gift.sim", "gift.demo", "gift.cli", "gift.testing")  # the only modules that may import gift.sim
+SIM_FACES = ("gift.sim", "gift.demo", "gift.cli", "gift.cli_rollout", "gift.cli_lab", "gift.testing")  # the only modules that may import gift.sim
 DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.checkpoints",
               "gift.probe", "gift.features", "gift.train_panel", "gift.runner", "gift.rig", "gift.rollouts", "gift.dose",
               "gift.stats", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
@@ -132,7 +132,7 @@ LAYERS = (
     ("sim", "gift.sim gift.sim.world gift.sim.ptylink gift.sim.glove_emulator gift.sim.hand_emulator "
      "gift.sim.arm_emulator gift.sim.camera gift.sim.lab gift.sim.operator",
      "the simulated lab: physics, wire-level emulators, pty links, the lab, the emulated operator"),
-    ("faces", "gift.demo gift.cli gift.bench gift.testing",
+    ("faces", "gift.demo gift.cli gift.cli_rollout gift.cli_lab gift.bench gift.testing",
      "the command line, the demo, the benchmark suite, the test helpers"),
 )
 LAYER_OF = {m: k for k, (_, mods, _) in enumerate(LAYERS) for m in mods.split()}
