@@ -1,5 +1,5 @@
 """Run All, as Jupyter does it (a real kernel, every cell in order, the rehearsal cells included), on the procedure
-notebooks that the browser test does not open (03, 04), on a machine without hardware: it completes, each `#| hardware`
+notebooks that the browser test does not open (03, 04, 04e), on a machine without hardware: it completes, each `#| hardware`
 cell says in one line that it was skipped, and each rehearsal cell shows its panel."""
 
 import os, shutil
@@ -11,7 +11,8 @@ from browser import ROOT
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-PROCEDURES = ("03_free_space_baseline.ipynb", "04_train_act.ipynb")  # 00, 01, 02, 05: tests/test_browser.py
+PROCEDURES = ("03_free_space_baseline.ipynb", "04e_train_panel.ipynb")  # 00, 01, 02, 05: tests/test_browser.py
+RUN_ALL = PROCEDURES + ("04_train_act.ipynb",)  # the training procedure (its panel is 04e's)
 WIDGET = "application/vnd.jupyter.widget-view+json"
 
 
@@ -19,7 +20,7 @@ def flags(cell) -> set:
     return {l.strip()[3:].strip() for l in cell.source.splitlines()[:3] if l.strip().startswith("#|")}
 
 
-@pytest.mark.parametrize("name", PROCEDURES)
+@pytest.mark.parametrize("name", RUN_ALL)
 def test_run_all_without_hardware(name, tmp_path, monkeypatch):
     monkeypatch.delenv("GIFT_HARDWARE", raising=False)
     monkeypatch.setenv("HF_HUB_OFFLINE", "1")
@@ -37,4 +38,4 @@ def test_run_all_without_hardware(name, tmp_path, monkeypatch):
             assert text.startswith("skipped: this cell needs the lab's hardware"), text
         if "rehearsal" in flags(c):
             assert any(WIDGET in o.get("data", {}) for o in c.outputs), f"{name}: a rehearsal cell showed no panel"
-    assert any("rehearsal" in flags(c) for c in cells), f"{name} has no rehearsal cell"
+    if name in PROCEDURES: assert any("rehearsal" in flags(c) for c in cells), f"{name} has no rehearsal cell"
