@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .files import FileProblem
-from .spec import ACTUATORS, FINGERS
+from .spec import ACTUATORS, FINGERS, NORMALISATIONS, WORLD_NAMES
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
@@ -189,7 +189,7 @@ class ProtocolFields(Closed):
     deployment_calibration: str | None = None
     reporting_calibration: str | None = None
     artefacts: dict[str, Sha256] = {}
-    force_normalisation: Literal["clip", "none", "affine"] = "clip"
+    force_normalisation: Literal[NORMALISATIONS] = "clip"
     primary_metric: Literal["grip_force", "target_deviation"] = "grip_force"
     force_target_n: Range(0, 100) | None = None
     n_action_steps: Count(1) | None = None
@@ -296,9 +296,9 @@ class DemoConfigFile(Closed):
     control_every: Count(2)
     lift_timeout_s: Positive
     device: Name
-    world: Name
+    world: Literal[WORLD_NAMES]
     probe_sessions: Count(0)
-    force_normalisation: Literal["clip", "none", "affine"]
+    force_normalisation: Literal[NORMALISATIONS]
     deploy_action_steps: Count(1) | None = None
     # TrainConfig fields the demo's training overrides (a declared recipe change)
     train: dict[str, bool | int | float | str] = {}

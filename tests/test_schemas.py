@@ -150,3 +150,39 @@ def test_malformed_benchmark_rows_are_refused_or_read(tmp_path, data):
     q = tmp_path / "row.json"
     q.write_text(json.dumps(data.draw(mutated(row, keep=()))))
     refused_or_loaded(lambda p: validate(BenchRowFile, read_json_object(p), p, "fix the script"), q)
+
+
+def _schema_default(f):
+    "A pydantic field's default as the dataclass would hold it (lists as tuples), or MISSING."
+    from pydantic_core import PydanticUndefined
+    d = f.default
+    if d is PydanticUndefined: return dataclasses.MISSING
+    return tuple(d) if isinstance(d, list) else d
+
+
+@pytest.mark.parametrize("pair", ["protocol", "demo"])
+def test_each_config_and_its_file_schema_agree_field_by_field(pair):
+    "A config's dataclass and its file schema name the same fields; where both give a default, the same one."
+    from gift.schemas import DemoConfigFile, ProtocolFields
+    from gift.protocol import Protocol
+    from gift.demo import DemoConfig
+    cls, model = (Protocol, ProtocolFields) if pair == "protocol" else (DemoConfig, DemoConfigFile)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    assert set(fields) == set(model.model_fields), (set(fields) ^ set(model.model_fields))
+    for name, mf in model.model_fields.items():
+        f, d = fields[name], _schema_default(mf)
+        own = f.default if f.default is not dataclasses.MISSING else (
+            f.default_factory() if f.default_factory is not dataclasses.MISSING else dataclasses.MISSING)
+        own = tuple(own) if isinstance(own, list) else own
+        if d is not dataclasses.MISSING and own is not dataclasses.MISSING: assert own == d, (name, own, d)
+    # and the schema accepts the dataclass's own defaults
+    model.model_validate(json.loads(json.dumps(dataclasses.asdict(cls()))))
+
+
+def test_the_schemas_choices_are_the_kits_declarations():
+    import typing
+    from gift.schemas import DemoConfigFile, ProtocolFields
+    from gift.spec import NORMALISATIONS, WORLD_NAMES
+    assert typing.get_args(ProtocolFields.model_fields["force_normalisation"].annotation) == NORMALISATIONS
+    assert typing.get_args(DemoConfigFile.model_fields["force_normalisation"].annotation) == NORMALISATIONS
+    assert typing.get_args(DemoConfigFile.model_fields["world"].annotation) == WORLD_NAMES
