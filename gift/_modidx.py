@@ -604,6 +604,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                              'gift.policy._resume': ('train_act.html#_resume', 'gift/policy.py'),
                              'gift.policy._shares_batches': ('train_act.html#_shares_batches', 'gift/policy.py'),
                              'gift.policy.act_config': ('train_act.html#act_config', 'gift/policy.py'),
+                             'gift.policy.chunk_contact_weights': ('train_act.html#chunk_contact_weights', 'gift/policy.py'),
                              'gift.policy.code_version': ('train_act.html#code_version', 'gift/policy.py'),
                              'gift.policy.constant_dims': ('train_act.html#constant_dims', 'gift/policy.py'),
                              'gift.policy.dataset_identity': ('train_act.html#dataset_identity', 'gift/policy.py'),

@@ -19,8 +19,9 @@ from .spec import BACKBONES, VARIANTS, FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FING
 # %% auto #0
 __all__ = ['MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames', 'preprocess_state',
            'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config', 'relative_action_stats',
-           'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state', 'set_random_state',
-           'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together', 'train', 'loss_figure']
+           'chunk_contact_weights', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
+           'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
+           'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 MASKED_DIMS = {
@@ -76,6 +77,10 @@ class TrainConfig:
     use_vae: bool = True
     # ACT's dropout in the transformer (its default)
     dropout: float = 0.1
+    # training items whose action chunk touches the cup (the grip pair's force above the contact threshold at the item
+    # or within its chunk) are drawn this many times as often as the rest: the squeeze is a small part of each
+    # demonstration; 1: every item alike (LeRobot's uniform draw)
+    grip_oversampling: float = 1.0
     save_every: int = 5_000
     device: str = "cpu"
 
@@ -88,6 +93,8 @@ class TrainConfig:
                              "features")
         if self.cached_views < 1: raise ValueError(f"cached_views is {self.cached_views}: keep at least 1 view a frame")
         if not self.flex_state_noise >= 0: raise ValueError(f"flex_state_noise is {self.flex_state_noise}: a std, >= 0")
+        if not self.grip_oversampling >= 1:
+            raise ValueError(f"grip_oversampling is {self.grip_oversampling}: a weight >= 1 (1: a uniform draw)")
 
     def with_variant(self, v: str) -> "TrainConfig": return dataclasses.replace(self, variant=v)
 
@@ -218,6 +225,20 @@ def relative_action_stats(flex: np.ndarray, actions: np.ndarray, episode: np.nda
     d = np.concatenate(changes).astype(np.float32)
     return dict(mean=d.mean(0), std=d.std(0), min=d.min(0), max=d.max(0), count=np.array([len(d)]))
 
+def chunk_contact_weights(grip: np.ndarray, episode: np.ndarray, chunk: int, weight: float) -> np.ndarray | None:
+    ("Per frame, the weight of drawing it as a training item: `weight` where the grip is in contact at the frame or "
+     "within its next `chunk` frames of the same episode, 1 elsewhere (None for a uniform draw).")
+    if weight == 1: return None
+    touch = np.zeros(len(grip), bool)
+    for e in np.unique(episode):
+        at = np.flatnonzero(episode == e)
+        g = grip[at]
+        # contact within [k, k + chunk): a running window over the episode's frames
+        c = np.concatenate([[0], np.cumsum(g)])
+        hi = np.minimum(np.arange(len(g)) + chunk, len(g))
+        touch[at] = c[hi] - c[np.arange(len(g))] > 0
+    return np.where(touch, weight, 1.0)
+
 # %% ../nbs/04_train_act.ipynb #e8db8f8e
 # per dataset: decoded frames, and LeRobot's items before augmentation, shared by the variants trained in one process
 _FRAME_CACHES: dict = {}
@@ -258,6 +279,7 @@ class TrainingSet:
             self.stats["action"] = relative_action_stats(states[:, FLEX_DIMS], actions, self.episode, cfg.chunk_size)
         grip = grip_frames(pre)
         self.imu_hold = np.median(pre[grip if grip.any() else slice(None)][:, IMU_DIMS], 0).tolist()
+        self.draw_weights = chunk_contact_weights(grip, self.episode, cfg.chunk_size, cfg.grip_oversampling)
 
         self.frame_cache = self._cache_frames()
         # LeRobot's items depend on the dataset and the chunk, not on the preprocessing: item_key's first four
@@ -534,7 +556,9 @@ def next_batches(runs: list) -> list:
     for r in (r for r in runs if not r.done):
         rank, world = r.shard
         # the global batch of `world` processes, of which this process takes its own `batch_size`
-        drawn = torch.randint(len(r.tset), (r.cfg.batch_size * world,), generator=r.gen).tolist()
+        n, w = r.cfg.batch_size * world, r.tset.draw_weights
+        if w is None: drawn = torch.randint(len(r.tset), (n,), generator=r.gen).tolist()
+        else: drawn = torch.multinomial(torch.as_tensor(w), n, replacement=True, generator=r.gen).tolist()
         idx = drawn[rank * r.cfg.batch_size:(rank + 1) * r.cfg.batch_size]
         g = next((g for g in groups if g[1] == idx and _shares_batches(g[0][0], r)), None)
         if g is None: groups.append(([r], idx))
