@@ -175,7 +175,8 @@ def cmd_stats(args) -> int:
     json_out = args.json_out or (Path(out) / "report.json" if out else None)
     written = []
     if json_out:
-        keys = [Path(proto).with_suffix(".key")] if proto else []
+        from gift.protocol import key_path
+        keys = [key_path(proto)] if proto else []
         written.append(write_report(report, json_out, inputs=[inp, proto, *keys]))
     if out:
         p = load_protocol(proto) if proto else Protocol()
@@ -414,4 +415,6 @@ def cmd_bench(args) -> int:
 
 # %% ../nbs/09_cli.ipynb #e3314931
 # run as `python -m gift.cli`: the package module's main, whose registry the other command modules fill (09a, 09b)
-if __name__ == "__main__": sys.exit(__import__("gift.cli", fromlist=["main"]).main())
+if __name__ == "__main__":
+    from gift.cli import main as package_main
+    sys.exit(package_main())

@@ -253,8 +253,9 @@ def truth_dose_response(ev: Path, report: dict, p) -> dict | None:
     stiffness = {}
     for r in rows.itertuples():
         q = ev / "truth" / f"rollout-{r.rollout:04d}.npz"
-        z = np.load(q) if q.exists() else {}
-        if "stiffness" in z: stiffness[int(r.rollout)] = float(z["stiffness"])
+        if not q.exists(): continue
+        with np.load(q) as z:
+            if "stiffness" in z: stiffness[int(r.rollout)] = float(z["stiffness"])
     return dose_response(rows, p, stiffness=stiffness) if len(rows) else None
 
 def stage_analysis(out: Path, cfg: DemoConfig) -> dict:

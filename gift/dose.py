@@ -38,7 +38,7 @@ def row_stiffness(rows: pd.DataFrame, conditions: dict) -> pd.Series:
 # %% ../nbs/06b_dose_response.ipynb #4c74adfd
 def _arm_points(df):
     ok = df[df.outcome.map(is_success).astype(bool) & df.hold_median_n.notna() & df.stiffness.notna()]
-    return np.log(ok.stiffness.astype(float).to_numpy()), ok.hold_median_n.astype(float).to_numpy()
+    return ok.stiffness.astype(float).to_numpy(), ok.hold_median_n.astype(float).to_numpy()
 
 def _slope_difference(fa: dict, fb: dict) -> dict:
     "One-sided t test that slope a < slope b, from the two fits."
@@ -56,9 +56,10 @@ def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict 
         rows, source = rows.assign(stiffness=rows.rollout.map(lambda k: stiffness.get(int(k), math.nan))), "per rollout"
     elif len(set(p.object_conditions.values())) < 2: return None
     else: rows, source = rows.assign(stiffness=row_stiffness(rows, p.object_conditions)), "object conditions"
-    pts = {name: _arm_points(df) for name, df in rows.groupby("policy", sort=False)}
-    fits = {name: slope_fit(*xy) | dict(points=[[float(math.exp(x)), float(y)] for x, y in zip(*xy)])
-            for name, xy in pts.items()}
+    fits = {}
+    for name, df in rows.groupby("policy", sort=False):
+        k, g = _arm_points(df)
+        fits[name] = slope_fit(np.log(k), g) | dict(points=[[float(x), float(y)] for x, y in zip(k, g)])
     none = slope_fit([], [])
     test = _slope_difference(fits.get(p.policy_a, none), fits.get(p.policy_b, none))
     return dict(source=source, conditions=dict(p.object_conditions) if source == "object conditions" else None,

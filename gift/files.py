@@ -80,10 +80,12 @@ def _reject_constant(name): raise ValueError(f"{name} is not allowed in a GIFT f
 
 def _no_duplicate_keys(pairs) -> dict:
     "A JSON object whose keys are all different (a hash covers one reading; a duplicate lets a reader see another)."
-    keys = [k for k, _ in pairs]
-    dup = next((k for k in keys if keys.count(k) > 1), None)
-    if dup is not None: raise ValueError(f"the key {printable(dup, 60)!r} appears twice in one object")
-    return dict(pairs)
+    d = dict(pairs)
+    if len(d) < len(pairs):
+        seen = set()
+        dup = next(k for k, _ in pairs if k in seen or seen.add(k))
+        raise ValueError(f"the key {printable(dup, 60)!r} appears twice in one object")
+    return d
 
 MAX_JSON_DEPTH = 64                          # nesting no GIFT file needs; deeper is refused, never a RecursionError
 MAX_JSON_BYTES = 64 * 2 ** 20
