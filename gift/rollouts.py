@@ -4,12 +4,12 @@
 
 # %% ../nbs/05_rollouts.ipynb #ce8a8f0b
 from __future__ import annotations
-import dataclasses, hashlib, json, math, os, threading, time
-from dataclasses import dataclass, field, asdict
+import dataclasses, hashlib, json, os, time
+from dataclasses import asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, sha256_file
-from .protocol import (PROBE_FILE, Protocol, Slot, create_session_key, freeze_protocol, key_path, refuse_frozen,
+from .protocol import (PROBE_FILE, Protocol, create_session_key, freeze_protocol, key_path, refuse_frozen,
                            load_protocol, protocol_hash,
                            read_session_key, schedule)
 from .spec import FINGERS
