@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses, datetime as dt, json, os, platform, sys, time
 from dataclasses import dataclass, asdict
 from pathlib import Path
+from typing import NamedTuple
 import numpy as np
 from .files import atomic_write, read_json_object
 from .schemas import DemoConfigFile, validate
@@ -14,10 +15,51 @@ from .spec import FINGERS
 from .protocol import PROBE_FILE
 
 # %% auto #0
-__all__ = ['STAGES', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset', 'stage_retarget',
-           'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'truth_dose_response', 'stage_analysis',
-           'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings', 'positive_control_verdict',
-           'force_channel_markdown', 'write_markdown_report', 'default_out', 'run_demo']
+__all__ = ['STAGES', 'SeedPlan', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset',
+           'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'truth_dose_response',
+           'stage_analysis', 'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings',
+           'positive_control_verdict', 'force_channel_markdown', 'write_markdown_report', 'Stages', 'default_out',
+           'run_demo']
+
+# %% ../nbs/07_demo.ipynb #64158dbd
+@dataclass(frozen=True)
+class SeedPlan:
+    "Every stage's seed, derived from the run's one seed."
+    seed: int
+    max_sessions: int = 900             # training sessions a run may have before they would reach its probe seeds
+    max_probe_sessions: int = 100
+
+    @property
+    def glove(self) -> int:
+        "The glove unit stage 1 calibrates, worn in every demonstration session."
+        return self.seed
+
+    def session(self, k: int) -> int:
+        "Training demonstration `k`: its person, cup and noise."
+        if not 0 <= k < self.max_sessions: raise ValueError(f"session {k} is outside 0..{self.max_sessions - 1}")
+        return self.seed * 1000 + k
+
+    def probe_session(self, k: int) -> int:
+        "Held-out demonstration `k` of the force-reliance probe: another person and cup than any training session."
+        if not 0 <= k < self.max_probe_sessions:
+            raise ValueError(f"probe session {k} is outside 0..{self.max_probe_sessions - 1}")
+        return self.seed * 1000 + self.max_sessions + k
+
+    @property
+    def force_calibration(self) -> int:
+        "The emulated hand and cup of the force instrument's sweep and contact log (stage 4)."
+        return self.seed + 1
+
+    @property
+    def rollout_lab(self) -> int:
+        "The deployment lab of the evaluation: its world, cups and noise (stage 7)."
+        return self.seed + 7
+
+    @property
+    def training(self) -> int:
+        "The policies' seed (initial weights, batch order, augmentation): the three variants alike."
+        return 1000 + self.seed
+
 
 # %% ../nbs/07_demo.ipynb #22daaa19
 @dataclass
@@ -60,6 +102,11 @@ class DemoConfig:
         bad = sorted(set(self.train) - known)
         if bad: raise ValueError(f"train overrides {bad} are not TrainConfig fields the demo may set: {sorted(known)}")
 
+    @property
+    def seeds(self) -> SeedPlan:
+        "Every stage's seed, from `seed`."
+        return SeedPlan(self.seed)
+
     def world_params(self, seed: int):
         "The simulated world's parameters for `seed`: the default world, or the declared positive control."
         from gift.sim.world import WORLDS
@@ -87,7 +134,7 @@ class DemoConfig:
     def train_config(self, dataset_root: str):
         from gift.policy import TrainConfig
         kw = dict(dataset_root=dataset_root, steps=self.steps, batch_size=self.batch_size, chunk_size=self.chunk_size,
-                  n_action_steps=self.n_action_steps, seed=1000 + self.seed, device=self.device,
+                  n_action_steps=self.n_action_steps, seed=self.seeds.training, device=self.device,
                   save_every=max(1, self.steps // 4)) | self.train
         return TrainConfig(**kw) if self.size == "paper" else TrainConfig.small(**kw)
 
@@ -120,7 +167,7 @@ class StageLog:
 # %% ../nbs/07_demo.ipynb #f2372982
 def stage_glove_calibration(out: Path, cfg: DemoConfig) -> Path:
     from gift.sim.operator import calibrate_glove_emulated
-    return calibrate_glove_emulated(out / "glove_calibration.json", seed=cfg.seed)
+    return calibrate_glove_emulated(out / "glove_calibration.json", seed=cfg.seeds.glove)
 
 # %% ../nbs/07_demo.ipynb #5f246ccf
 def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
@@ -132,16 +179,16 @@ def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
         capture_emulated(d, seed=seed, seconds=cfg.session_s, calibration_path=cal, target_n=cfg.target_n,
                          camera_size=cfg.camera_size,
                          # every session with the one glove stage 1 calibrated
-                         glove_seed=cfg.seed, params=cfg.world_params(seed))
+                         glove_seed=cfg.seeds.glove, params=cfg.world_params(seed))
     return d
 
 def stage_capture(out: Path, cfg: DemoConfig, cal: Path) -> dict:
     ("The training sessions, and held-out sessions (other people's grasps of other cups: other seeds) for the "
      "force-reliance probe.")
-    train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + k)
+    train = [_capture(out / "sessions" / f"session-{k:03d}", cfg, cal, cfg.seeds.session(k))
              for k in range(cfg.sessions)]
     probe = [
-        _capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seed * 1000 + 900 + k)
+        _capture(out / "probe_sessions" / f"session-{k:03d}", cfg, cal, cfg.seeds.probe_session(k))
         for k in range(cfg.probe_sessions)
     ]
     return dict(train=train, probe=probe)
@@ -168,7 +215,7 @@ def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
     from gift.sim.operator import calibrate_force_emulated
     from gift.force import fsr_range_from_dataset
     return calibrate_force_emulated(
-        out, out / "retarget.json", seed=cfg.seed + 1, fsr_range=fsr_range_from_dataset(out / "dataset")
+        out, out / "retarget.json", seed=cfg.seeds.force_calibration, fsr_range=fsr_range_from_dataset(out / "dataset")
     )
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
@@ -220,7 +267,8 @@ def stage_rollouts(out: Path, cfg: DemoConfig, say=print, progress: bool | None 
     ev = out / "evaluation"
     from gift.sim.lab import TruthLog
     # the deployment lab: the robot side, no glove
-    lab = Lab(seed=cfg.seed + 7, camera_size=cfg.camera_size, params=cfg.world_params(cfg.seed + 7), glove=False)
+    seed = cfg.seeds.rollout_lab
+    lab = Lab(seed=seed, camera_size=cfg.camera_size, params=cfg.world_params(seed), glove=False)
     with lab, HandDriver(lab.ports["hand"]) as hand, ArmDriver(lab.ports["arm"]) as arm:
         truth = TruthLog(lab.world, ev / "truth")
         ses = RolloutSession(ev / "protocol.json", ev / "logs", lab_rig(lab, hand, arm, truth=truth),
@@ -517,17 +565,19 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     return atomic_write(out / "report.md", "\n".join(L))
 
 # %% ../nbs/07_demo.ipynb #ae53ec33
-STAGES = (
-    "glove calibration",
-    "demonstrations",
-    "dataset",
-    "retargeting",
-    "force instrument",
-    "policies",
-    "protocol",
-    "rollouts",
-    "analysis",
-)
+class Stages(NamedTuple):
+    "The demo's stages in order, each by name: what its lines in the log and the report's stage table say."
+    glove_calibration: str = "glove calibration"
+    demonstrations: str = "demonstrations"
+    dataset: str = "dataset"
+    retargeting: str = "retargeting"
+    force_instrument: str = "force instrument"
+    policies: str = "policies"
+    protocol: str = "protocol"
+    rollouts: str = "rollouts"
+    analysis: str = "analysis"
+
+STAGES = Stages()
 
 def default_out(cfg: DemoConfig) -> Path:
     return Path("runs") / f"demo-{cfg.size}-seed{cfg.seed}-{dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
@@ -550,22 +600,22 @@ def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
     log = StageLog(out, len(STAGES), quiet)
     log.say(f"gift demo ({cfg.size}, seed {cfg.seed}, {cfg.world} world) into {out}")
     cal = out / "glove_calibration.json"
-    log.stage(STAGES[0], lambda: stage_glove_calibration(out, cfg), done=cal.exists())
-    sessions = log.stage(STAGES[1], lambda: stage_capture(out, cfg, cal))
+    log.stage(STAGES.glove_calibration, lambda: stage_glove_calibration(out, cfg), done=cal.exists())
+    sessions = log.stage(STAGES.demonstrations, lambda: stage_capture(out, cfg, cal))
     built = [out / "dataset", *([out / "probe_dataset"] if cfg.probe_sessions else [])]
-    log.stage(STAGES[2], lambda: stage_dataset(out, cfg, sessions),
+    log.stage(STAGES.dataset, lambda: stage_dataset(out, cfg, sessions),
               done=all((d / "meta" / "info.json").exists() for d in built) and (out / "dataset_build.json").exists())
-    log.stage(STAGES[3], lambda: stage_retarget(out, cfg), done=(out / "retarget.json").exists())
+    log.stage(STAGES.retargeting, lambda: stage_retarget(out, cfg), done=(out / "retarget.json").exists())
     done_force = (out / "force_deployment.json").exists() and (out / "force_reporting.json").exists()
-    log.stage(STAGES[4], lambda: stage_force(out, cfg), done=done_force)
-    runs = log.stage(STAGES[5], lambda: stage_train(out, cfg, log.say, False if quiet else None))
+    log.stage(STAGES.force_instrument, lambda: stage_force(out, cfg), done=done_force)
+    runs = log.stage(STAGES.policies, lambda: stage_train(out, cfg, log.say, False if quiet else None))
     proto = out / "evaluation" / "protocol.json"
-    log.stage(STAGES[6],
+    log.stage(STAGES.protocol,
               lambda: stage_protocol(out, cfg, runs, out / "force_deployment.json", out / "force_reporting.json",
                                      log.say),
               done=proto.exists())
-    tallies = log.stage(STAGES[7], lambda: stage_rollouts(out, cfg, log.say, False if quiet else None))
-    analysis = log.stage(STAGES[8], lambda: stage_analysis(out, cfg))
+    tallies = log.stage(STAGES.rollouts, lambda: stage_rollouts(out, cfg, log.say, False if quiet else None))
+    analysis = log.stage(STAGES.analysis, lambda: stage_analysis(out, cfg))
     md = write_markdown_report(out, cfg, analysis, log.times, tallies)
     for line in findings(analysis["report"]): log.say(line.replace("**", ""))
     log.say(f"report: {md}")

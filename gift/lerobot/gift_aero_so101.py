@@ -23,7 +23,7 @@ ARM_KEYS = [f"{m}.pos" for m in ARM_MOTORS]
 
 # %% auto #0
 __all__ = ['log', 'POS_KEYS', 'CURRENT_KEYS', 'FORCE_KEYS', 'ARM_KEYS', 'GiftAeroSO101', 'TypedScale',
-           'calibrate_force_at_terminal', 'seal']
+           'calibrate_force_at_terminal']
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #603a9112
 class GiftAeroSO101(Robot):
@@ -59,6 +59,159 @@ class GiftAeroSO101(Robot):
     @property
     def is_connected(self) -> bool:
         return self.hand is not None and self.arm is not None and all(c.is_connected for c in self.cameras.values())
+
+    @property
+    def is_calibrated(self) -> bool:
+        "Both of the kit's artefacts, the retargeting fit and the force calibration, are there."
+        return self.retarget_path.is_file() and self.force_path.is_file()
+
+    def _load_calibration(self, fpath=None):
+        "The body's motor calibration (LeRobot's SO-101 file, gripper ignored: the hand replaces it)."
+        super()._load_calibration(fpath)
+        self.calibration = {m: c for m, c in self.calibration.items() if m in ARM_MOTORS}
+
+    def _load_adapters(self):
+        "The retargeting fit and the force instrument, or what is missing and how to make it."
+        from gift.retarget import load_retarget
+        from gift.force import load_force_calibration
+        missing = [str(p) for p in (self.retarget_path, self.force_path) if not p.is_file()]
+        if missing:
+            raise FileNotFoundError(f"{self}: missing calibration {missing}. Fix: fit the retargeting with the glove "
+                                    f"in 02_retarget_fit (save it as {self.retarget_path.name}), run the force "
+                                    "calibration (lerobot-calibrate --robot.type=gift_aero_so101, or "
+                                    "03_free_space_baseline), or pass "
+                                    "--robot.retarget_path / --robot.force_calibration_path")
+        self.retargeter = load_retarget(self.retarget_path)
+        self.estimator = load_force_calibration(self.force_path, rate_hz=self.config.control_hz)
+
+    def calibrate(self) -> None:
+        ("Run the kit's force calibration at the terminal (the hand must be connected); the retargeting fit comes "
+         "from 02.")
+        if self.hand is None: raise DeviceNotConnectedError(f"{self} is not connected: connect(calibrate=False) first")
+        from gift.retarget import load_retarget
+        if not self.retarget_path.is_file():
+            raise FileNotFoundError(f"{self}: no retargeting fit at {self.retarget_path}. Fix: fit it with the glove "
+                                    "in 02_retarget_fit (its anchors are glove poses, so the robot cannot make it "
+                                    "alone), then "
+                                    "calibrate again")
+        watched = self.hand._watchdog is not None
+        # the prompts pause the commands: no watchdog meanwhile
+        self.hand.disarm_watchdog()
+        self.hand.reset_trip()
+        try: calibrate_force_at_terminal(self.hand, load_retarget(self.retarget_path), self.force_path,
+                                         rate_hz=self.config.control_hz)
+        finally:
+            if watched: self.hand.arm_watchdog()
+        print("Force calibration saved to", self.force_path)
+        self._load_adapters()
+
+    def connect(self, calibrate: bool = True) -> None:
+        "Open the hand and the arm, connect the cameras, calibrate if it must and may, load the adapters, configure."
+        from gift.arm import ArmDriver
+        if self.is_connected: raise DeviceAlreadyConnectedError(f"{self} already connected")
+        try:
+            self.hand = HandDriver(self.config.hand_port, side=self.config.hand_side, limits=self.limits).connect()
+            self.arm = ArmDriver(self.config.arm_port, calibration=self.calibration or None).connect()
+            for cam in self.cameras.values(): cam.connect()
+            if not self.is_calibrated and calibrate: self.calibrate()
+            if self.is_calibrated: self._load_adapters()
+            else: log.warning(f"{self} is connected but not calibrated: {self.retarget_path} or "
+                              f"{self.force_path} is missing")
+            self.configure()
+        except BaseException:
+            self._close_devices()
+            raise
+        log.info(f"{self} connected")
+
+    def configure(self) -> None:
+        "Hold the arm (or take it to the configured pose), reset the force filter, arm the hand's watchdog."
+        from gift.arm import load_trajectory
+        if self.config.arm_pose == "hold": self.arm_goal = self.arm.pose()
+        else:
+            tr = load_trajectory()
+            self.move_arm(tr.start if self.config.arm_pose == "start" else tr.grasp_pose)
+        if self.estimator is not None: self.estimator.reset()
+        self.hand.arm_watchdog()
+
+    def move_arm(self, goal, rate_hz: float = 30.0):
+        "Move the body to `goal` (deg) at `arm_speed_deg_s`, keeping the hand commanded, and hold it there."
+        q0, goal = self.arm.pose(), np.asarray(goal, float)
+        n = max(1, int(np.abs(goal - q0).max() / self.config.arm_speed_deg_s * rate_hz))
+        hold = self.hand.read().position_deg
+        for k in range(1, n + 1):
+            t = time.monotonic()
+            self.arm.move(q0 + (goal - q0) * k / n)
+            self.hand.command(hold)
+            time.sleep(max(0.0, 1 / rate_hz - (time.monotonic() - t)))
+        self.arm_goal = goal
+
+    def _close_devices(self):
+        for c in self.cameras.values():
+            try:
+                if c.is_connected: c.disconnect()
+            except Exception: pass
+        if self.hand is not None:
+            self.hand.disarm_watchdog()
+            try: self.hand.open_hand()
+            except Exception: pass
+            self.hand.close()
+        if self.arm is not None: self.arm.close()
+        self.hand = self.arm = None
+
+    def disconnect(self) -> None:
+        "Open the hand, release the arm's torque, close the cameras."
+        if self.hand is None and self.arm is None: raise DeviceNotConnectedError(f"{self} is not connected")
+        self._close_devices()
+        log.info(f"{self} disconnected")
+
+    def get_observation(self) -> dict:
+        "Read the hand, update the force estimate and check the limits (a broken one opens the hand); read the arm."
+        if not self.is_connected: raise DeviceNotConnectedError(f"{self} is not connected")
+        # says which calibration is missing, and how to make it
+        if self.estimator is None: self._load_adapters()
+        r = self.reading = self.hand.read()
+        force, _ = self.estimator.update(r.position_deg, r.current_ma)
+        self.hand.check(r, force)
+        q = self.arm.pose()
+        obs = dict(zip(POS_KEYS, map(float, r.position_deg))) | dict(zip(CURRENT_KEYS, map(float, r.current_ma)))
+        obs |= dict(zip(FORCE_KEYS, map(float, force))) | dict(zip(ARM_KEYS, map(float, q)))
+        for k, cam in self.cameras.items(): obs[k] = cam.read_latest()
+        return obs
+
+    def _targets(self, action: dict) -> np.ndarray:
+        keys = list(self.action_features)
+        missing = [k for k in keys if k not in action]
+        if missing: raise ValueError(f"{self}: the action lacks {missing} "
+                                     f"(action_space={self.config.action_space!r} expects {keys})")
+        v = np.array([float(action[k]) for k in keys])
+        if not np.isfinite(v).all():
+            raise ValueError(f"{self}: non-finite action {dict(zip(keys, v))}: refusing to command the hand")
+        if self.config.action_space == "glove": return np.array(self.retargeter.decode(np.clip(v, 0.0, 1.0).tolist()))
+        return v
+
+    def send_action(self, action: dict) -> dict:
+        "Decode glove-space targets (or take actuator degrees), cap each step if configured, command the hand."
+        if not self.is_connected: raise DeviceNotConnectedError(f"{self} is not connected")
+        if self.retargeter is None: self._load_adapters()
+        if self.hand.tripped and self.hand.tripped.startswith("watchdog"):
+            log.warning(f"{self}: {self.hand.tripped}; actions are flowing again, re-arming")
+            self.hand.reset_trip()
+        cmd = self._targets(action)
+        if self.config.max_relative_target_deg is not None and self.reading is not None:
+            cap = float(self.config.max_relative_target_deg)
+            cmd = np.clip(cmd, self.reading.position_deg - cap, self.reading.position_deg + cap)
+        self.hand.command(cmd)
+        self.arm.move(self.arm_goal)
+        self.sent = cmd
+        if self.config.action_space == "glove":
+            return {k: float(np.clip(action[k], 0.0, 1.0)) for k in self.action_features}
+        return dict(zip(POS_KEYS, map(float, cmd)))
+
+    def reset(self):
+        "After a limit trip: once the cause is gone, allow commands again."
+        self.hand.reset_trip()
+        self.estimator.reset()
+
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #4493b746
 class TypedScale:
@@ -96,176 +249,3 @@ def calibrate_force_at_terminal(hand, retargeter, path, ask=input, say=print, st
     nc = fit_newtons(rows, bl, cap)
     say("  per finger, N per mA: " + ", ".join(f"{f} {a:.4f}" for f, a in zip(FINGERS, nc.a)))
     return save_force_calibration(path, bl, nc, cap, sweep, rows)
-
-# %% ../../nbs/19a_lerobot_robot.ipynb #ea9e3b0d
-from fastcore.basics import patch
-
-@patch(as_prop=True)
-def is_calibrated(self: GiftAeroSO101) -> bool:
-    return self.retarget_path.is_file() and self.force_path.is_file()
-
-@patch
-def _load_calibration(self: GiftAeroSO101, fpath=None):
-    "The body's motor calibration (LeRobot's SO-101 file, gripper ignored: the hand replaces it)."
-    super(GiftAeroSO101, self)._load_calibration(fpath)
-    self.calibration = {m: c for m, c in self.calibration.items() if m in ARM_MOTORS}
-
-@patch
-def _load_adapters(self: GiftAeroSO101):
-    from gift.retarget import load_retarget
-    from gift.force import load_force_calibration
-    missing = [str(p) for p in (self.retarget_path, self.force_path) if not p.is_file()]
-    if missing:
-        raise FileNotFoundError(f"{self}: missing calibration {missing}. Fix: fit the retargeting with the glove "
-                                "in 02_retarget_fit "
-                                f"(save it as {self.retarget_path.name}), run the force calibration (lerobot-calibrate "
-                                "--robot.type=gift_aero_so101, or 03_free_space_baseline), or pass "
-                                "--robot.retarget_path / --robot.force_calibration_path")
-    self.retargeter = load_retarget(self.retarget_path)
-    self.estimator = load_force_calibration(self.force_path, rate_hz=self.config.control_hz)
-
-@patch
-def calibrate(self: GiftAeroSO101) -> None:
-    "Run the kit's force calibration at the terminal (the hand must be connected); the retargeting fit comes from 02."
-    if self.hand is None: raise DeviceNotConnectedError(f"{self} is not connected: connect(calibrate=False) first")
-    from gift.retarget import load_retarget
-    if not self.retarget_path.is_file():
-        raise FileNotFoundError(f"{self}: no retargeting fit at {self.retarget_path}. Fix: fit it with the glove "
-                                "in 02_retarget_fit "
-                                "(its anchors are glove poses, so the robot cannot make it alone), then "
-                                "calibrate again")
-    watched = self.hand._watchdog is not None
-    # the prompts pause the commands: no watchdog meanwhile
-    self.hand.disarm_watchdog()
-    self.hand.reset_trip()
-    try: calibrate_force_at_terminal(self.hand, load_retarget(self.retarget_path), self.force_path,
-                                     rate_hz=self.config.control_hz)
-    finally:
-        if watched: self.hand.arm_watchdog()
-    print("Force calibration saved to", self.force_path)
-    self._load_adapters()
-
-# %% ../../nbs/19a_lerobot_robot.ipynb #d5d11cac
-@patch
-def connect(self: GiftAeroSO101, calibrate: bool = True) -> None:
-    from gift.arm import ArmDriver
-    if self.is_connected: raise DeviceAlreadyConnectedError(f"{self} already connected")
-    try:
-        self.hand = HandDriver(self.config.hand_port, side=self.config.hand_side, limits=self.limits).connect()
-        self.arm = ArmDriver(self.config.arm_port, calibration=self.calibration or None).connect()
-        for cam in self.cameras.values(): cam.connect()
-        if not self.is_calibrated and calibrate: self.calibrate()
-        if self.is_calibrated: self._load_adapters()
-        else: log.warning(f"{self} is connected but not calibrated: {self.retarget_path} or "
-                          f"{self.force_path} is missing")
-        self.configure()
-    except BaseException:
-        self._close_devices()
-        raise
-    log.info(f"{self} connected")
-
-@patch
-def configure(self: GiftAeroSO101) -> None:
-    "Hold the arm (or take it to the configured pose), reset the force filter, arm the hand's watchdog."
-    from gift.arm import load_trajectory
-    if self.config.arm_pose == "hold": self.arm_goal = self.arm.pose()
-    else:
-        tr = load_trajectory()
-        self.move_arm(tr.start if self.config.arm_pose == "start" else tr.grasp_pose)
-    if self.estimator is not None: self.estimator.reset()
-    self.hand.arm_watchdog()
-
-@patch
-def move_arm(self: GiftAeroSO101, goal, rate_hz: float = 30.0):
-    "Move the body to `goal` (deg) at `arm_speed_deg_s`, keeping the hand commanded, and hold it there."
-    q0, goal = self.arm.pose(), np.asarray(goal, float)
-    n = max(1, int(np.abs(goal - q0).max() / self.config.arm_speed_deg_s * rate_hz))
-    hold = self.hand.read().position_deg
-    for k in range(1, n + 1):
-        t = time.monotonic()
-        self.arm.move(q0 + (goal - q0) * k / n)
-        self.hand.command(hold)
-        time.sleep(max(0.0, 1 / rate_hz - (time.monotonic() - t)))
-    self.arm_goal = goal
-
-@patch
-def _close_devices(self: GiftAeroSO101):
-    for c in self.cameras.values():
-        try:
-            if c.is_connected: c.disconnect()
-        except Exception: pass
-    if self.hand is not None:
-        self.hand.disarm_watchdog()
-        try: self.hand.open_hand()
-        except Exception: pass
-        self.hand.close()
-    if self.arm is not None: self.arm.close()
-    self.hand = self.arm = None
-
-@patch
-def disconnect(self: GiftAeroSO101) -> None:
-    "Open the hand, release the arm's torque, close the cameras."
-    if self.hand is None and self.arm is None: raise DeviceNotConnectedError(f"{self} is not connected")
-    self._close_devices()
-    log.info(f"{self} disconnected")
-
-# %% ../../nbs/19a_lerobot_robot.ipynb #65b26bc0
-@patch
-def get_observation(self: GiftAeroSO101) -> dict:
-    if not self.is_connected: raise DeviceNotConnectedError(f"{self} is not connected")
-    # says which calibration is missing, and how to make it
-    if self.estimator is None: self._load_adapters()
-    r = self.reading = self.hand.read()
-    force, _ = self.estimator.update(r.position_deg, r.current_ma)
-    self.hand.check(r, force)
-    q = self.arm.pose()
-    obs = dict(zip(POS_KEYS, map(float, r.position_deg))) | dict(zip(CURRENT_KEYS, map(float, r.current_ma)))
-    obs |= dict(zip(FORCE_KEYS, map(float, force))) | dict(zip(ARM_KEYS, map(float, q)))
-    for k, cam in self.cameras.items(): obs[k] = cam.read_latest()
-    return obs
-
-@patch
-def _targets(self: GiftAeroSO101, action: dict) -> np.ndarray:
-    keys = list(self.action_features)
-    missing = [k for k in keys if k not in action]
-    if missing: raise ValueError(f"{self}: the action lacks {missing} "
-                                 f"(action_space={self.config.action_space!r} expects {keys})")
-    v = np.array([float(action[k]) for k in keys])
-    if not np.isfinite(v).all():
-        raise ValueError(f"{self}: non-finite action {dict(zip(keys, v))}: refusing to command the hand")
-    if self.config.action_space == "glove": return np.array(self.retargeter.decode(np.clip(v, 0.0, 1.0).tolist()))
-    return v
-
-@patch
-def send_action(self: GiftAeroSO101, action: dict) -> dict:
-    if not self.is_connected: raise DeviceNotConnectedError(f"{self} is not connected")
-    if self.retargeter is None: self._load_adapters()
-    if self.hand.tripped and self.hand.tripped.startswith("watchdog"):
-        log.warning(f"{self}: {self.hand.tripped}; actions are flowing again, re-arming")
-        self.hand.reset_trip()
-    cmd = self._targets(action)
-    if self.config.max_relative_target_deg is not None and self.reading is not None:
-        cap = float(self.config.max_relative_target_deg)
-        cmd = np.clip(cmd, self.reading.position_deg - cap, self.reading.position_deg + cap)
-    self.hand.command(cmd)
-    self.arm.move(self.arm_goal)
-    self.sent = cmd
-    if self.config.action_space == "glove":
-        return {k: float(np.clip(action[k], 0.0, 1.0)) for k in self.action_features}
-    return dict(zip(POS_KEYS, map(float, cmd)))
-
-@patch
-def reset(self: GiftAeroSO101):
-    "After a limit trip: once the cause is gone, allow commands again."
-    self.hand.reset_trip()
-    self.estimator.reset()
-
-# %% ../../nbs/19a_lerobot_robot.ipynb #77b59a08
-def seal(cls, base):
-    ("The class's abstract methods were added with @patch after it was made: check each is there, then let "
-     "it be instantiated.")
-    missing = sorted(n for n in base.__abstractmethods__ if n not in vars(cls))
-    if missing: raise TypeError(f"{cls.__name__} does not implement {missing}")
-    cls.__abstractmethods__ = frozenset()
-
-seal(GiftAeroSO101, Robot)

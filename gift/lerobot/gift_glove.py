@@ -13,7 +13,6 @@ from .config_gift_glove import GiftGloveConfig
 from ..spec import ACTION_NAMES, FINGERS, FORCE_NAMES, IMU_NAMES
 from ..glove import GloveDriver, GloveError
 from ..glove_calibration import GloveCalibration, calibrated_arrays, load_glove_calibration, run_calibration
-from .gift_aero_so101 import seal
 
 log = logging.getLogger(__name__)
 
@@ -72,79 +71,74 @@ class GiftGlove(Teleoperator):
     @property
     def is_calibrated(self) -> bool: return self.calibration_file.is_file()
 
-# %% ../../nbs/19c_lerobot_glove.ipynb #d250b656
-from fastcore.basics import patch
+    def _load_calibration(self, fpath=None):
+        "The kit's glove calibration (not LeRobot's motor format)."
+        self.glove_cal = load_glove_calibration(fpath or self.calibration_file)
 
-@patch
-def _load_calibration(self: GiftGlove, fpath=None):
-    "The kit's glove calibration (not LeRobot's motor format)."
-    self.glove_cal = load_glove_calibration(fpath or self.calibration_file)
+    def _save_calibration(self, fpath=None): self.glove_cal.save(fpath or self.calibration_file)
 
-@patch
-def _save_calibration(self: GiftGlove, fpath=None): self.glove_cal.save(fpath or self.calibration_file)
+    def calibrate(self) -> None:
+        "Run the kit's glove calibration at the terminal (`calibrate_glove_at_terminal`) and save it."
+        if self.driver is None:
+            raise DeviceNotConnectedError(f"{self} is not connected: connect(calibrate=False) first")
+        self.glove_cal = calibrate_glove_at_terminal(self.driver)
+        self._save_calibration()
+        print("Calibration saved to", self.calibration_file)
 
-@patch
-def calibrate(self: GiftGlove) -> None:
-    if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected: connect(calibrate=False) first")
-    self.glove_cal = calibrate_glove_at_terminal(self.driver)
-    self._save_calibration()
-    print("Calibration saved to", self.calibration_file)
+    def configure(self) -> None:
+        "Set the glove's sample rate when the config names one."
+        if self.config.rate_hz: self.driver.set_rate(self.config.rate_hz)
 
-@patch
-def configure(self: GiftGlove) -> None:
-    if self.config.rate_hz: self.driver.set_rate(self.config.rate_hz)
+    def connect(self, calibrate: bool = True) -> None:
+        "Open the glove, calibrate it if it must and may, load its calibration (refused if made for another glove)."
+        if self.is_connected: raise DeviceAlreadyConnectedError(f"{self} already connected")
+        self.driver = GloveDriver(self.config.port).connect()
+        try:
+            if not self.is_calibrated and calibrate: self.calibrate()
+            if self.is_calibrated:
+                glove_id = self.driver.identity["glove_id"]
+                self.glove_cal = load_glove_calibration(self.calibration_file, glove_id=glove_id)
+            else: log.warning(f"{self} is connected but not calibrated: no {self.calibration_file}")
+            self.configure()
+        except BaseException:
+            self.driver.close()
+            self.driver = None
+            raise
+        self.last, self.last_t = None, time.monotonic()
+        log.info(f"{self} connected")
 
-@patch
-def connect(self: GiftGlove, calibrate: bool = True) -> None:
-    if self.is_connected: raise DeviceAlreadyConnectedError(f"{self} already connected")
-    self.driver = GloveDriver(self.config.port).connect()
-    try:
-        if not self.is_calibrated and calibrate: self.calibrate()
-        if self.is_calibrated:
-            self.glove_cal = load_glove_calibration(self.calibration_file, glove_id=self.driver.identity["glove_id"])
-        else: log.warning(f"{self} is connected but not calibrated: no {self.calibration_file}")
-        self.configure()
-    except BaseException:
+    def disconnect(self) -> None:
+        "Close the glove's port (its reader thread stops)."
+        if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
         self.driver.close()
         self.driver = None
-        raise
-    self.last, self.last_t = None, time.monotonic()
-    log.info(f"{self} connected")
 
-@patch
-def disconnect(self: GiftGlove) -> None:
-    if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
-    self.driver.close()
-    self.driver = None
+    def get_action(self) -> dict:
+        "The newest calibrated sample: five finger targets, five forces (N), three IMU angles (deg)."
+        if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
+        if self.glove_cal is None:
+            raise FileNotFoundError(f"{self}: no glove calibration at {self.calibration_file}. Fix: calibrate the "
+                                    "glove (00_glove_calibration, or lerobot-calibrate "
+                                    "--teleop.type=gift_glove), or pass "
+                                    "--teleop.calibration_path")
+        s, deadline = self.driver.read(), time.monotonic() + self.config.stale_s
+        # just connected: wait for the first sample
+        while self.last is None and not len(s) and time.monotonic() < deadline:
+            time.sleep(0.002)
+            s = self.driver.read()
+        now = time.monotonic()
+        if len(s):
+            a = calibrated_arrays(self.glove_cal, s.adc[-1:], s.imu_deg[-1:])
+            v = np.r_[a["flex"][0], a["force"][0], a["imu"][0]]
+            self.last, self.last_t = dict(zip(ACTION_NAMES + FORCE_NAMES + IMU_NAMES, map(float, v))), float(s.t_rx[-1])
+        # when the newest sample arrived, not when it was read
+        if now - self.last_t > self.config.stale_s:
+            raise GloveError(f"{self.config.port}: no glove sample for {now - self.last_t:.2f} s. Fix: check the "
+                             "glove's USB cable and power (the driver reconnects by itself when it comes back)")
+        return dict(self.last)
 
-# %% ../../nbs/19c_lerobot_glove.ipynb #ed97d8d2
-@patch
-def get_action(self: GiftGlove) -> dict:
-    if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
-    if self.glove_cal is None:
-        raise FileNotFoundError(f"{self}: no glove calibration at {self.calibration_file}. Fix: calibrate the glove "
-                                "(00_glove_calibration, or lerobot-calibrate --teleop.type=gift_glove), or pass "
-                                "--teleop.calibration_path")
-    s, deadline = self.driver.read(), time.monotonic() + self.config.stale_s
-    # just connected: wait for the first sample
-    while self.last is None and not len(s) and time.monotonic() < deadline:
-        time.sleep(0.002)
-        s = self.driver.read()
-    now = time.monotonic()
-    if len(s):
-        a = calibrated_arrays(self.glove_cal, s.adc[-1:], s.imu_deg[-1:])
-        v = np.r_[a["flex"][0], a["force"][0], a["imu"][0]]
-        self.last, self.last_t = dict(zip(ACTION_NAMES + FORCE_NAMES + IMU_NAMES, map(float, v))), float(s.t_rx[-1])
-    # when the newest sample arrived, not when it was read
-    if now - self.last_t > self.config.stale_s:
-        raise GloveError(f"{self.config.port}: no glove sample for {now - self.last_t:.2f} s. Fix: check the glove's "
-                         "USB cable and power "
-                         "(the driver reconnects by itself when it comes back)")
-    return dict(self.last)
+    def send_feedback(self, feedback: dict) -> None:
+        "`{\"cue\": 1}` fires the glove's start cue (LED and buzzer)."
+        if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
+        if float(feedback.get("cue", 0)) > 0: self.driver.cue(self.config.cue_ms)
 
-@patch
-def send_feedback(self: GiftGlove, feedback: dict) -> None:
-    if self.driver is None: raise DeviceNotConnectedError(f"{self} is not connected")
-    if float(feedback.get("cue", 0)) > 0: self.driver.cue(self.config.cue_ms)
-
-seal(GiftGlove, Teleoperator)
