@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, read_json
 from .schemas import TrajectoryFile, validate
-from .spec import ARM_MOTORS
+from .spec import ARM_MOTORS, N_ARM_JOINTS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['TRAJ_SCHEMA', 'default_calibration', 'make_bus', 'Segment', 'Trajectory', 'load_trajectory', 'TrajectoryPlayer',
@@ -45,7 +45,7 @@ class Segment:
 class Trajectory:
     start: np.ndarray
     segments: list
-    rate_hz: float = 30.0
+    rate_hz: float = CONTROL_HZ
 
     @property
     def grasp_pose(self) -> np.ndarray:
@@ -59,7 +59,7 @@ def load_trajectory(path=None) -> Trajectory:
     d = read_json(path, TRAJ_SCHEMA, (1,), fix="write the trajectory with the kit's schema (see 16_arm)")
     validate(TrajectoryFile, d, path, "write the trajectory with the kit's schema (see 16_arm)")
     def pose(v, fld):
-        if not isinstance(v, list) or len(v) != 5 or not all(isinstance(x, (int, float)) for x in v):
+        if not isinstance(v, list) or len(v) != N_ARM_JOINTS or not all(isinstance(x, (int, float)) for x in v):
             raise FileProblem(path, f"expected 5 joint angles in degrees, got {v!r}",
                               "list one angle per joint: " + ", ".join(ARM_MOTORS), fld)
         return np.array(v, float)
@@ -83,7 +83,7 @@ def load_trajectory(path=None) -> Trajectory:
     if [s.phase for s in segs] != ["approach", "grasp", "lift", "settle"]:
         raise FileProblem(path, "segments must be approach, grasp, lift, settle in that order", "reorder them",
                           "segments")
-    return Trajectory(pose(d.get("start"), "start"), segs, float(d.get("rate_hz", 30.0)))
+    return Trajectory(pose(d.get("start"), "start"), segs, float(d.get("rate_hz", CONTROL_HZ)))
 
 # %% ../nbs/16_arm.ipynb #7aac0b5f
 class TrajectoryPlayer:

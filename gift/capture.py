@@ -11,7 +11,7 @@ import numpy as np
 from . import __version__
 from .files import FileProblem, atomic_write, read_json, sha256_file
 from .schemas import SessionFile, validate
-from .spec import ADC_CHANNELS
+from .spec import ADC_CHANNELS, CAMERA_FPS
 from .glove_protocol import FLAG_CUE
 from .panel import Panel
 
@@ -32,7 +32,7 @@ EVENT_SCHEMA = {"type": "object", "properties": {"kind": {"type": "string"}, "t"
 
 class VideoSegments:
     "The camera as one-second MPEG-TS (H.264) segments."
-    def __init__(self, folder, fps: float = 30.0, segment_s: float = 1.0):
+    def __init__(self, folder, fps: float = CAMERA_FPS, segment_s: float = 1.0):
         self.folder, self.fps, self.per_seg = Path(folder), fps, max(1, int(round(fps * segment_s)))
         self.folder.mkdir(parents=True, exist_ok=True)
         self.seg, self.k, self.container, self.stream = -1, 0, None, None
@@ -78,7 +78,7 @@ def read_segment(path) -> list:
 # %% ../nbs/01_capture.ipynb #db3b7ca4
 class SessionWriter:
     "Write one capture session's files (metadata, MCAP streams, video segments)."
-    def __init__(self, folder, meta: dict, fps: float = 30.0, sync_every_s: float = 1.0):
+    def __init__(self, folder, meta: dict, fps: float = CAMERA_FPS, sync_every_s: float = 1.0):
         from mcap.writer import Writer
         self.folder = Path(folder)
         if (self.folder / "session.json").exists():
@@ -150,7 +150,7 @@ class CaptureSession:
     "Record the glove and the head camera on one time axis, with start (and end) cues."
     def __init__(self, folder, glove, frames, calibration_path=None, operator: str = "",
                  task: str = "grasp and hold the cup",
-                 fps: float = 30.0, cue_ms: int = 200, clock=time.monotonic, advance=None):
+                 fps: float = CAMERA_FPS, cue_ms: int = 200, clock=time.monotonic, advance=None):
         self.glove, self.frames, self.clock, self.advance, self.cue_ms = glove, frames, clock, advance, cue_ms
         cal = dict(calibration=str(calibration_path) if calibration_path else None,
                    calibration_sha256=sha256_file(calibration_path) if calibration_path else None)
@@ -339,7 +339,7 @@ def video_cue_times(images: np.ndarray, times: np.ndarray, roi=LED_ROI) -> list:
 def session_qa(s: Session, images=None, calibration=None, max_align_error_s: float | None = None) -> dict:
     "Dropped samples and frames, rates and jitter, cue alignment, calibrated force range; `flags` lists what is wrong."
     g, fr = s.glove, s.frames
-    fps = s.meta.get("camera_fps", 30.0)
+    fps = s.meta.get("camera_fps", CAMERA_FPS)
     thr = max_align_error_s if max_align_error_s is not None else 1.0 / fps
     q = dict(
         session=s.folder.name,

@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .schemas import ForceCalibrationFile, validate
-from .spec import ACTUATORS, FINGERS, FORCE_DIMS, NORMALISATIONS, TENDON_OF_FINGER
+from .spec import (ACTUATORS, FINGERS, FORCE_DIMS, NORMALISATIONS, TENDON_OF_FINGER, N_ACTUATORS, N_FINGERS,
+                      CONTROL_HZ)
 from .panel import Panel, show_figure
 from fastcore.basics import patch
 
@@ -21,7 +22,8 @@ __all__ = ['CAP_MARGIN', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Base
            'ForcePanel']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
-def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = 30.0, advance=None,
+def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = CONTROL_HZ,
+                     advance=None,
                      flex_max: float = 1.0) -> dict:
     "Log (t, cmd, pos, current) while the hand sweeps its range slowly, both ways, with nothing in it."
     import time
@@ -31,7 +33,7 @@ def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, r
     log = dict(t=[], cmd=[], pos=[], current=[])
     t0 = time.monotonic()
     for k, x in enumerate(s):
-        cmd = retargeter.decode([x] * 5)
+        cmd = retargeter.decode([x] * N_FINGERS)
         hand.command(cmd)
         if advance: advance(1 / rate_hz)
         else: time.sleep(max(0.0, t0 + (k + 1) / rate_hz - time.monotonic()))
@@ -95,13 +97,13 @@ class Baseline:
             else: out.append(0.5 * (cl[i] + t * (cl[i + 1] - cl[i]) + op[i] + t * (op[i + 1] - op[i])))
         return out
 
-def fit_baseline(sweep: dict, rate_hz: float = 30.0, gate_s: float = 0.3, n_bins: int = 16) -> Baseline:
+def fit_baseline(sweep: dict, rate_hz: float = CONTROL_HZ, gate_s: float = 0.3, n_bins: int = 16) -> Baseline:
     "Fit both baseline models per actuator from a free-space sweep."
     pos, cur = sweep["pos"], sweep["current"]
     d = motion_direction(pos, rate_hz)
     ok = _gate(d, rate_hz, gate_s)
     model, lin, bins, clo, ope, sd = [], [], [], [], [], {}
-    for k in range(7):
+    for k in range(N_ACTUATORS):
         q, i, dk, m = pos[:, k], cur[:, k], d[:, k], ok[:, k]
         # an actuator the sweep hardly moved: constant baseline
         if m.sum() < 10 or np.ptp(q[m]) < 1.0:
@@ -145,7 +147,7 @@ def _free_tables(bl: Baseline) -> list:
 
 class ResidualFilter:
     "Streaming i_contact = i_measured - i_free(q), median-3 then EMA, gated while accelerating."
-    def __init__(self, baseline: Baseline, rate_hz: float = 30.0, ema_alpha: float = 0.5,
+    def __init__(self, baseline: Baseline, rate_hz: float = CONTROL_HZ, ema_alpha: float = 0.5,
                  accel_gate_deg_s: float = 60.0, eps_deg_s: float = 2.0):
         self.bl, self.rate, self.alpha = baseline, rate_hz, ema_alpha
         self.gate, self.eps = accel_gate_deg_s, eps_deg_s
@@ -153,7 +155,7 @@ class ResidualFilter:
         self.reset()
 
     def reset(self):
-        self.prev_pos, self.prev_v, self.hist, self._value = None, [0.0] * 7, [], [0.0] * 7
+        self.prev_pos, self.prev_v, self.hist, self._value = None, [0.0] * N_ACTUATORS, [], [0.0] * N_ACTUATORS
 
     @property
     def value(self) -> np.ndarray: return np.array(self._value)
@@ -169,7 +171,7 @@ class ResidualFilter:
         rate, eps, gate, a, br = self.rate, self.eps, self.gate, self.alpha, bisect.bisect_right
         keep = 1 - a
         h1, h2 = (h[-1], h[-2]) if len(h) == 2 else (None, None)
-        r, v = [0.0] * 7, [0.0] * 7
+        r, v = [0.0] * N_ACTUATORS, [0.0] * N_ACTUATORS
         k = 0
         for linear, la, lb, b, cl, op, b_lo, b_hi, last in self._tables:
             q = pos[k]
@@ -209,14 +211,15 @@ class ResidualFilter:
         return val
 
 # %% ../nbs/03_free_space_baseline.ipynb #a4e1c6b4
-def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8, rate_hz: float = 30.0, advance=None):
+def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8, rate_hz: float = CONTROL_HZ,
+                advance=None):
     ("Per closure step: the hand's mean positions and currents over the settled half of the step, and the "
      "scale's five readings.")
     import time
     flex_steps = np.linspace(0.4, 1.0, 41) if flex_steps is None else flex_steps
     rows = []
     for x in flex_steps:
-        cmd = retargeter.decode([x] * 5)
+        cmd = retargeter.decode([x] * N_FINGERS)
         n = int(settle_s * rate_hz)
         res = []
         for k in range(n):
@@ -245,7 +248,7 @@ class NewtonCal:
 
 def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> NewtonCal:
     "Fit per-finger residual -> newtons from contact-log rows."
-    res = np.array([r["current"] - baseline.free_current(r["pos"], np.zeros(7)) for r in rows])
+    res = np.array([r["current"] - baseline.free_current(r["pos"], np.zeros(N_ACTUATORS)) for r in rows])
     F = np.array([r["scale_n"] for r in rows])
     a, r0, dead, r2, valid, ceil = [], [], [], [], [], []
     for f, k in enumerate(TENDON_OF_FINGER):
@@ -268,7 +271,8 @@ def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> N
         dead.append(float(3 * sd))
         r2.append(float(1 - ((F[m, f] - pred) ** 2).sum() / ss) if ss > 0 else float("nan"))
         valid.append([float(F[m, f].min()), float(F[m, f].max())])
-        free_at_contact = np.median([baseline.free_current(r["pos"], np.zeros(7))[k] for r in np.array(rows)[m]])
+        still = np.zeros(N_ACTUATORS)
+        free_at_contact = np.median([baseline.free_current(r["pos"], still)[k] for r in np.array(rows)[m]])
         ceil.append(slope * (cap_ma[k] - free_at_contact - r0[-1]))
     return NewtonCal(a, r0, dead, r2, valid, float(min(ceil)) if ceil else 0.0)
 
@@ -289,7 +293,7 @@ class FSRRange:
 
 class ForceEstimator:
     "Streaming per-finger force (N) from actuator positions and currents. O(1) per step."
-    def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = 30.0,
+    def __init__(self, baseline: Baseline, newtons: NewtonCal, cap_ma, rate_hz: float = CONTROL_HZ,
                  fsr_range: FSRRange | None = None,
                  normalisation: str = "clip", **filter_kw):
         self.filter = ResidualFilter(baseline, rate_hz, **filter_kw)
@@ -299,7 +303,7 @@ class ForceEstimator:
         cal = zip(TENDON_OF_FINGER, newtons.r0, newtons.a, newtons.deadband_ma)
         self._fingers = [(k, float(r0), float(a), float(d), CAP_MARGIN * float(self.cap[k])) for k, r0, a, d in cal]
         self.set_normalisation(normalisation)
-        self.newtons_n = np.zeros(5)
+        self.newtons_n = np.zeros(N_FINGERS)
 
     def set_normalisation(self, mode: str):
         ("How the newton estimate becomes the policy's input: `clip` to the training range (the paper's), "
@@ -323,7 +327,7 @@ class ForceEstimator:
         "(force N (5), censored (5)) for one step; `newtons_n` keeps the estimate before normalisation."
         current = current.tolist() if hasattr(current, "tolist") else [float(x) for x in current]
         r = self.filter.update(pos, current)
-        raw, f, cens = [0.0] * 5, [0.0] * 5, [False] * 5
+        raw, f, cens = [0.0] * N_FINGERS, [0.0] * N_FINGERS, [False] * N_FINGERS
         top, gain = self._maxl, self._gain
         i = 0
         for k, r0, a, dead, cap in self._fingers:
@@ -347,7 +351,7 @@ def estimate_batch(positions, currents, est: ForceEstimator) -> tuple[np.ndarray
     "The same estimator over a logged run: (N, 7) positions and currents -> (N, 5) forces and censored flags."
     est.reset()
     out = [est.update(p, c) for p, c in zip(np.asarray(positions, float), np.asarray(currents, float))]
-    return np.array([f for f, _ in out]).reshape(-1, 5), np.array([c for _, c in out]).reshape(-1, 5)
+    return np.array([f for f, _ in out]).reshape(-1, N_FINGERS), np.array([c for _, c in out]).reshape(-1, N_FINGERS)
 
 # %% ../nbs/03_free_space_baseline.ipynb #30fbf27b
 def instrument_figure(sweep, baseline: Baseline, contact_rows=None, actuators=(2, 3), path=None):
@@ -358,7 +362,7 @@ def instrument_figure(sweep, baseline: Baseline, contact_rows=None, actuators=(2
         ax.plot(sweep["cmd"][:, k], sweep["current"][:, k], ".", ms=2, color="0.6", label="free space")
         q = np.linspace(sweep["pos"][:, k].min(), sweep["pos"][:, k].max(), 100)
         for dname, dv in (("closing", 1), ("opening", -1)):
-            dd = np.zeros(7)
+            dd = np.zeros(N_ACTUATORS)
             dd[k] = dv
             ax.plot(
                 q,
@@ -401,7 +405,7 @@ def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma,
                        contact=_jsonable(contact_rows) if contact_rows else None))
     return atomic_write(path, json.dumps(_jsonable(d)) + "\n")
 
-def load_force_calibration(path, rate_hz: float = 30.0, normalisation: str = "clip") -> ForceEstimator:
+def load_force_calibration(path, rate_hz: float = CONTROL_HZ, normalisation: str = "clip") -> ForceEstimator:
     "A ForceEstimator from a saved calibration (validated)."
     d = read_json(path, SCHEMA, (1,), fix="record the sweep and contact log again with 03_free_space_baseline")
     c = validate(ForceCalibrationFile, d, path, "record the sweep and contact log again with 03_free_space_baseline")

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from .files import FileProblem, atomic_write, read_json
 from .schemas import GloveCalibrationFile, validate
-from .spec import ADC_MAX, FINGERS, IMU_AXES
+from .spec import ADC_MAX, FINGERS, IMU_AXES, N_FINGERS
 from .panel import Panel, Ticker, show_figure
 
 # %% auto #0
@@ -227,7 +227,7 @@ def calibrate_samples(cal: GloveCalibration, samples):
     "A DataFrame: the samples' raw columns plus flex coordinates, forces (N), out-of-range flags and zeroed IMU."
     df = samples.to_frame()
     a = calibrated_arrays(cal, samples.adc, samples.imu_deg)
-    for i in range(5):
+    for i in range(N_FINGERS):
         df[FLEX_COLUMNS[i]], df[FORCE_COLUMNS[i]], df[f"force_{FINGERS[i]}_out_of_range"] = (
             a["flex"][:, i],
             a["force"][:, i],

@@ -8,7 +8,7 @@ import contextlib, io, threading, time
 from collections import deque
 from dataclasses import dataclass, field
 import numpy as np
-from .spec import ACT_LO, ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN
+from .spec import ACT_LO, ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN, N_ACTUATORS
 
 # %% auto #0
 __all__ = ['SafetyLimits', 'limit_violations', 'HandReading', 'HandError', 'HandDriver', 'TelemetryLoop']
@@ -118,7 +118,7 @@ def _call(self: HandDriver, what: str, fn):
 @patch
 def apply_caps(self: HandDriver):
     "Write the limits' torque and speed caps to every servo (each acknowledged)."
-    for i in range(7):
+    for i in range(N_ACTUATORS):
         self._call(f"set_torque({i})", lambda i=i: self.sdk.set_torque(i, int(self.limits.torque_cap_raw[i])))
         self._call(f"set_speed({i})", lambda i=i: self.sdk.set_speed(i, int(self.limits.speed_raw[i])))
 
@@ -165,7 +165,7 @@ def command(self: HandDriver, actuations_deg):
 @patch
 def _send(self: HandDriver, actuations_deg):
     a = np.asarray(actuations_deg, float)
-    if a.shape != (7,) or not np.isfinite(a).all():
+    if a.shape != (N_ACTUATORS,) or not np.isfinite(a).all():
         raise ValueError(f"expected 7 finite actuator targets in degrees, got {a!r}")
     for attempt in range(3):
         buf = io.StringIO()

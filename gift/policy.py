@@ -14,10 +14,11 @@ from .features import feature_cache, features_as_images
 from .files import FileProblem, atomic_write, sha256_file
 from .panel import progress as progress_bar
 from fastcore.basics import patch
-from .spec import BACKBONES, VARIANTS, FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES
+from .spec import (BACKBONES, VARIANTS, FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES,
+                       N_FINGERS, STATE_DIM, CONTACT_N)
 
 # %% auto #0
-__all__ = ['MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames', 'preprocess_state',
+__all__ = ['MASKED_DIMS', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames', 'preprocess_state',
            'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config', 'relative_action_stats',
            'chunk_contact_weights', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
            'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
@@ -26,7 +27,7 @@ __all__ = ['MASKED_DIMS', 'CONTACT_N', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_ba
 # %% ../nbs/04_train_act.ipynb #71bcda39
 MASKED_DIMS = {
     "with_force": (),
-    "without_force": tuple(range(13))[FORCE_DIMS],
+    "without_force": tuple(range(STATE_DIM))[FORCE_DIMS],
     "vision_only": tuple(range(len(STATE_NAMES))),
 }
 
@@ -116,11 +117,11 @@ def fsr_baselines(state: np.ndarray, episode: np.ndarray, open_below: float = 0.
         s = state[episode == e]
         force = s[:, FORCE_DIMS]
         out[int(e)] = np.array(
-            [np.median(force[s[:, f] < open_below, f]) if (s[:, f] < open_below).any() else 0.0 for f in range(5)]
+            [np.median(force[s[:, f] < open_below, f]) if (s[:, f] < open_below).any() else 0.0
+             for f in range(N_FINGERS)]
         )
     return out
 
-CONTACT_N = 0.3          # the paper's contact threshold on the grip pair (Protocol.contact_threshold_n)
 PINCH_DROPOUT_N = 0.05   # below this a thumb or index reading is taken as dropped out while its partner presses
 
 def grip_frames(state: np.ndarray, threshold_n: float = CONTACT_N) -> np.ndarray:
@@ -132,7 +133,7 @@ def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool
     "Apply the baseline shift and the pinch imputation to (N, 13) or (13,) states."
     s = np.array(state, np.float32, copy=True)
     two = s.ndim == 1
-    s = s.reshape(-1, 13)
+    s = s.reshape(-1, STATE_DIM)
     if shift and baseline is not None: s[:, FORCE_DIMS] = np.maximum(0.0, s[:, FORCE_DIMS] - baseline)
     if impute:
         t, i = FORCE_DIMS.start + GRIP_FINGERS[0], FORCE_DIMS.start + GRIP_FINGERS[1]

@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 from .checkpoints import flex_targets, load_policy
 from .files import FileProblem
-from .policy import CONTACT_N, _lerobot, fsr_baselines, grip_frames, preprocess_state
+from .spec import CONTACT_N
+from .policy import _lerobot, fsr_baselines, grip_frames, preprocess_state
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
 
 # %% auto #0

@@ -4,6 +4,7 @@
 
 # %% ../nbs/05a_protocol.ipynb #72b6ad64
 from __future__ import annotations
+from .spec import CONTACT_N
 import dataclasses, datetime as dt, json, os, re, secrets
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
@@ -32,7 +33,7 @@ class Protocol:
     alpha: float = 0.05
     fisher_alpha: float = 0.05
     min_difference_pp: float = 25.0
-    contact_threshold_n: float = 0.3
+    contact_threshold_n: float = CONTACT_N
     grip_fingers: tuple = ("thumb", "index")
     hold_phases: tuple = ("lift", "settle")
     estimator_ceiling_n: float = 5.0

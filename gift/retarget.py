@@ -11,7 +11,7 @@ import numpy as np
 from .files import FileProblem, atomic_write, dataset_columns, read_json
 from .schemas import RetargetFile, validate
 from .spec import (ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, GRIP_FINGERS, OUTPUTS_OF_FINGER,
-                       THUMB_JOINT_HI)
+                       THUMB_JOINT_HI, N_ACTUATORS, N_FINGERS, CONTACT_N)
 from .panel import Panel, show_figure
 
 # %% auto #0
@@ -41,7 +41,7 @@ class Anchor:
     actuations: list    # 7 actuator positions, deg
 
 def anchor(name, flex, actuations) -> Anchor:
-    f = np.broadcast_to(np.asarray(flex, float), (5,))
+    f = np.broadcast_to(np.asarray(flex, float), (N_FINGERS,))
     return Anchor(name, [float(x) for x in f], [float(x) for x in actuations])
 
 def pin_hold(anchors: list, hold_flex) -> list:
@@ -79,7 +79,7 @@ def validate_anchors(anchors: list, samples: int = 201) -> dict:
         raise RetargetError(f"anchor {anchors[i].name!r}: {ACTUATORS[k]} = {A[i, k]:.1f} deg is outside the SDK's "
                             f"limits [{ACT_LO[k]}, {ACT_HI[k]}]")
     report = {}
-    for f in range(5):
+    for f in range(N_FINGERS):
         x, y, names = _finger_points(anchors, f)
         if (x < 0).any() or (x > 1).any():
             raise RetargetError(f"{FINGERS[f]}: flex values must be in [0, 1], got {x.tolist()}")
@@ -112,7 +112,7 @@ class Retargeter:
         from scipy.interpolate import PchipInterpolator
         self.anchors, self.report = list(anchors), validate_anchors(anchors)
         self._pieces = []                                             # per output: (finger, breaks, coefficient rows)
-        for f in range(5):
+        for f in range(N_FINGERS):
             x, y, _ = _finger_points(anchors, f)
             for j, k in enumerate(OUTPUTS_OF_FINGER[f]):
                 p = PchipInterpolator(x, y[:, j])
@@ -121,7 +121,7 @@ class Retargeter:
 
     def decode(self, flex) -> list:
         "Seven actuator targets (deg) for five glove flex coordinates."
-        out = [0.0] * 7
+        out = [0.0] * N_ACTUATORS
         for k, f, xs, cs, y0, y1 in self._pieces:
             v = flex[f]
             if v <= xs[0]: out[k] = y0
@@ -138,7 +138,7 @@ class Retargeter:
         return np.array([self.decode(row) for row in np.asarray(flex, float)])
 
 # %% ../nbs/02_retarget_fit.ipynb #6bd5e0b9
-def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
+def median_hold_command(dataset_root, contact_threshold_n: float = CONTACT_N) -> list:
     "Per finger, the median action over the dataset's hold-phase frames (grip-pair force above the threshold)."
     c = dataset_columns(dataset_root, ["observation.state", "action"])
     st, ac = c["observation.state"], c["action"]
@@ -150,14 +150,14 @@ def median_hold_command(dataset_root, contact_threshold_n: float = 0.3) -> list:
         )
     return np.median(ac[hold], axis=0).tolist()
 
-def contact_onset_flex(dataset_root, contact_threshold_n: float = 0.3) -> list:
+def contact_onset_flex(dataset_root, contact_threshold_n: float = CONTACT_N) -> list:
     ("Per finger, the median flex at which the demonstrations' fingertips first touch (None: never): where the force "
      "leaves zero, extrapolated back from the first frame above the threshold.")
     c = dataset_columns(dataset_root, ["observation.state", "episode_index"])
     st, ep = c["observation.state"], c["episode_index"]
     force = st[:, FORCE_DIMS]
     out = []
-    for f in range(5):
+    for f in range(N_FINGERS):
         at = []
         for e in np.unique(ep):
             this = ep == e
@@ -263,9 +263,9 @@ def figure(self: RetargetPanel):
     xs = np.linspace(0, 1, 101)
     if self.fit:
         Y = self.fit.decode_array(np.repeat(xs[:, None], 5, 1))
-        for k in range(7): ax.plot(xs, Y[:, k], label=ACTUATORS[k], lw=1)
+        for k in range(N_ACTUATORS): ax.plot(xs, Y[:, k], label=ACTUATORS[k], lw=1)
     for a in self.anchors:
-        for f in range(5):
+        for f in range(N_FINGERS):
             for k in OUTPUTS_OF_FINGER[f]: ax.plot(a.flex[f], a.actuations[k], "k.", ms=5)
     ax.set_xlabel("glove flex coordinate")
     ax.set_ylabel("actuator (deg)")

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .protocol import Protocol
-from .spec import FINGERS
+from .spec import FINGERS, CONTROL_HZ, CAMERA_FPS
 from .rollout_log import RolloutLogWriter
 
 # %% auto #0
@@ -27,14 +27,14 @@ class Rig:
     # (stiffness=None) -> None: the cup back at its mark (the operator, or the emulated world); with the protocol's
     # object condition, the cup of that relative wall stiffness
     reset_scene: object = None
-    rate_hz: float = 30.0
+    rate_hz: float = CONTROL_HZ
     lockstep: bool = False            # simulated time: policies compute their chunks synchronously
     # (force input, force estimate) -> None, once per control step (a simulated lab records its truth)
     on_step: object = None
     # the control loop under SCHED_FIFO where permitted (gift.runner.realtime_priority)
     realtime: bool = False
 
-def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0, realtime: bool = False) -> Rig:
+def realtime_rig(hand, arm, grabber, rate_hz: float = CONTROL_HZ, realtime: bool = False) -> Rig:
     "A rig on wall-clock time: `grabber` is a started gift.camera.FrameGrabber; `realtime`: ask for SCHED_FIFO."
     nxt = [None]
     def wait(dt):
@@ -48,7 +48,7 @@ def realtime_rig(hand, arm, grabber, rate_hz: float = 30.0, realtime: bool = Fal
 # %% ../nbs/05c_rig.ipynb #76a0afcc
 class LiftTrigger:
     "The pre-registered lift rule: a sustained grip, or the timeout."
-    def __init__(self, p: Protocol, rate_hz: float = 30.0):
+    def __init__(self, p: Protocol, rate_hz: float = CONTROL_HZ):
         self.cols, self.dt = [FINGERS.index(f) for f in p.grip_fingers], 1.0 / rate_hz
         self.force_n, self.hold_s, self.timeout_s = p.lift_force_n, p.lift_hold_s, p.lift_timeout_s
         self.above_s = self.grasp_s = 0.0
@@ -84,7 +84,7 @@ import queue
 
 class RolloutVideo:
     "Encode one rollout's camera frames in the background (each frame once, by its index)."
-    def __init__(self, folder, fps: float = 30.0):
+    def __init__(self, folder, fps: float = CAMERA_FPS):
         from gift.capture import VideoSegments
         self.folder, self.segments, self.q, self.last, self.frames, self.error = (
             Path(folder),

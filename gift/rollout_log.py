@@ -11,7 +11,7 @@ import numpy as np
 from .files import FileProblem, fsync_dir, loads_strict, regular_file
 from typing import get_args
 from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, Outcome, Status, validate
-from .spec import ACTUATORS, FINGERS
+from .spec import ACTUATORS, FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'SEAL_PLAIN',
@@ -40,7 +40,7 @@ def _finite(x):
 class RolloutLogWriter:
     "Append one rollout's records to `folder/rollout-NNNN.jsonl.part`; `label()` finalises it atomically."
     def __init__(self, folder, rollout: int, session: str, policy: str, protocol_sha256: str | None = None,
-                 fps: float = 30.0, sync_every_s: float = 1.0, key: bytes | None = None, **meta):
+                 fps: float = CONTROL_HZ, sync_every_s: float = 1.0, key: bytes | None = None, **meta):
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.path = self.folder / log_name(rollout)

@@ -9,7 +9,7 @@ from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 from .checkpoints import flex_targets, load_policy
-from .spec import FLEX_DIMS
+from .spec import FLEX_DIMS, N_FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['PolicyRunner', 'realtime_priority']
@@ -17,7 +17,7 @@ __all__ = ['PolicyRunner', 'realtime_priority']
 # %% ../nbs/04a_policy_runner.ipynb #68c2ebd1
 class PolicyRunner:
     "Serve a trained policy at the control rate: step(image, force_n) -> 5 glove-space finger targets."
-    def __init__(self, ckpt, device: str = "cpu", rate_hz: float = 30.0, refill_margin: int | None = None,
+    def __init__(self, ckpt, device: str = "cpu", rate_hz: float = CONTROL_HZ, refill_margin: int | None = None,
                  synchronous: bool = False,
                  n_action_steps: int | None = None):
         self.policy, self.pre, self.post, self.meta = load_policy(ckpt, device)
@@ -35,14 +35,14 @@ class PolicyRunner:
 
     def reset(self):
         "A new rollout: open-hand feedback, no chunk."
-        self.last_flex, self.chunk, self.k, self.t, self.pending = np.zeros(5, np.float32), None, 0, 0, None
+        self.last_flex, self.chunk, self.k, self.t, self.pending = np.zeros(N_FINGERS, np.float32), None, 0, 0, None
         self.missed, self.waits_ms, self.infer_ms = 0, [], []
 
     def observation(self, image: np.ndarray, force_n=None) -> dict:
         "The deployment observation: camera frame, fed-back flex, force estimate (or zeros), representative IMU."
         import torch
         blind = self.variant != "with_force" or force_n is None
-        force = np.zeros(5, np.float32) if blind else np.asarray(force_n, np.float32)
+        force = np.zeros(N_FINGERS, np.float32) if blind else np.asarray(force_n, np.float32)
         state = np.concatenate([self.last_flex, force, self.imu]).astype(np.float32)
         img = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1).float() / 255.0
         return {"observation.images.head": img, "observation.state": torch.from_numpy(state),

@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .files import FileProblem
-from .spec import ACTUATORS, FINGERS, NORMALISATIONS, WORLD_NAMES
+from .spec import ACTUATORS, FINGERS, NORMALISATIONS, WORLD_NAMES, CONTROL_HZ, CAMERA_FPS, CONTACT_N
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
@@ -105,7 +105,7 @@ class SessionFile(Schema):
     calibration: str | None = None
     calibration_sha256: Sha256 | None = None
     glove_rate_hz: Positive | None = None
-    camera_fps: Positive = 30.0
+    camera_fps: Positive = CAMERA_FPS
     cue_ms: Annotated[int, Field(ge=0)] = 200
     operator: str = ""
     task: str = ""
@@ -166,7 +166,7 @@ class ProtocolFields(Closed):
     alpha: Range(0, 1) = 0.05
     fisher_alpha: Range(0, 1) = 0.05
     min_difference_pp: Range(0, 100) = 25.0
-    contact_threshold_n: Range(0, 100) = 0.3
+    contact_threshold_n: Range(0, 100) = CONTACT_N
     grip_fingers: Annotated[list[Literal[FINGERS]], Field(min_length=1)] = ["thumb", "index"]
     hold_phases: Annotated[list[Phase], Field(min_length=1)] = ["lift", "settle"]
     estimator_ceiling_n: Range(0, 1000) = 5.0
@@ -254,7 +254,7 @@ class SegmentFile(Schema):
 class TrajectoryFile(Schema):
     start: Pose
     segments: Annotated[list[SegmentFile], Field(min_length=4, max_length=4)]
-    rate_hz: Positive = 30.0
+    rate_hz: Positive = CONTROL_HZ
 
 # %% ../nbs/000a_schemas.ipynb #a48f1e03
 Figure = Finite | str | None

@@ -7,10 +7,11 @@ from __future__ import annotations
 import numpy as np
 
 # %% auto #0
-__all__ = ['ACTUATORS', 'ACT_LO', 'ACT_HI', 'FINGERS', 'TENDON_OF_FINGER', 'OUTPUTS_OF_FINGER', 'FINGER_OF_ACTUATOR',
-           'THUMB_JOINT_HI', 'CURRENT_LSB_MA', 'SPEED_LSB_RPM', 'SERVO_BASELINES', 'TENSION_SIGN', 'ARM_MOTORS',
-           'ARM_JOINTS', 'ADC_CHANNELS', 'IMU_AXES', 'ADC_MAX', 'IMU_LSB_DEG', 'STATE_NAMES', 'ACTION_NAMES',
-           'FLEX_DIMS', 'FORCE_DIMS', 'IMU_DIMS', 'FORCE_NAMES', 'IMU_NAMES', 'GRIP_FINGERS', 'VARIANTS', 'BACKBONES',
+__all__ = ['ACTUATORS', 'ACT_LO', 'ACT_HI', 'N_ACTUATORS', 'FINGERS', 'TENDON_OF_FINGER', 'OUTPUTS_OF_FINGER',
+           'FINGER_OF_ACTUATOR', 'THUMB_JOINT_HI', 'N_FINGERS', 'CURRENT_LSB_MA', 'SPEED_LSB_RPM', 'SERVO_BASELINES',
+           'TENSION_SIGN', 'ARM_MOTORS', 'ARM_JOINTS', 'N_ARM_JOINTS', 'ADC_CHANNELS', 'IMU_AXES', 'ADC_MAX',
+           'IMU_LSB_DEG', 'STATE_NAMES', 'ACTION_NAMES', 'FLEX_DIMS', 'FORCE_DIMS', 'IMU_DIMS', 'FORCE_NAMES',
+           'IMU_NAMES', 'GRIP_FINGERS', 'STATE_DIM', 'CONTACT_N', 'CONTROL_HZ', 'CAMERA_FPS', 'VARIANTS', 'BACKBONES',
            'NORMALISATIONS', 'WORLD_NAMES']
 
 # %% ../nbs/001_spec.ipynb #85cba90d
@@ -18,6 +19,8 @@ ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", 
              "pinky_tendon")
 ACT_LO = np.array([0.0, 0.0, -15.2789, 0.0, 0.0, 0.0, 0.0])
 ACT_HI = np.array([100.0, 104.125, 247.15, 288.1603, 288.1603, 288.1603, 288.1603])
+N_ACTUATORS = len(ACTUATORS)
+
 
 # %% ../nbs/001_spec.ipynb #acb21540
 FINGERS = ("thumb", "index", "middle", "ring", "pinky")
@@ -25,6 +28,8 @@ TENDON_OF_FINGER = (2, 3, 4, 5, 6)
 OUTPUTS_OF_FINGER = {0: (0, 1, 2), **{f: (TENDON_OF_FINGER[f],) for f in range(1, len(FINGERS))}}
 FINGER_OF_ACTUATOR = tuple(TENDON_OF_FINGER.index(k) if k in TENDON_OF_FINGER else None for k in range(len(ACTUATORS)))
 THUMB_JOINT_HI = (100.0, 55.0, 90.0)
+N_FINGERS = len(FINGERS)
+
 
 # %% ../nbs/001_spec.ipynb #7527b87e
 CURRENT_LSB_MA = 6.5
@@ -40,6 +45,8 @@ TENSION_SIGN = {side: np.array([1 if e > g else -1 for g, e, _ in b]) for side, 
 # %% ../nbs/001_spec.ipynb #66fd9c3f
 ARM_MOTORS = {"shoulder_pan": 1, "shoulder_lift": 2, "elbow_flex": 3, "wrist_flex": 4, "wrist_roll": 5}
 ARM_JOINTS = tuple(ARM_MOTORS)
+N_ARM_JOINTS = len(ARM_JOINTS)
+
 
 # %% ../nbs/001_spec.ipynb #919fe758
 ADC_CHANNELS = tuple(f"flex_{f}" for f in FINGERS) + tuple(f"fsr_{f}" for f in FINGERS)
@@ -57,9 +64,19 @@ IMU_DIMS = slice(10, 13)
 FORCE_NAMES = STATE_NAMES[FORCE_DIMS]
 IMU_NAMES = STATE_NAMES[IMU_DIMS]
 GRIP_FINGERS = (0, 1)
+STATE_DIM = len(STATE_NAMES)
+# the paper's contact threshold (N) on the grip pair's mean force: contact, the hold, the grip frames of training
+CONTACT_N = 0.3
+
+
+# %% ../nbs/001_spec.ipynb #b6ce8df8
+CONTROL_HZ = 30.0
+CAMERA_FPS = 30.0
+
 
 # %% ../nbs/001_spec.ipynb #048fc137
 VARIANTS = ("with_force", "without_force", "vision_only")
 BACKBONES = ("train", "frozen")
 NORMALISATIONS = ("clip", "none", "affine")
 WORLD_NAMES = ("default", "positive-control")
+

@@ -13,7 +13,7 @@ from .dose import dose_response
 from .files import FileProblem, atomic_write, printable, safe_output
 from .schemas import SummaryRowFile, validate
 from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
-from .spec import FINGERS
+from .spec import FINGERS, N_ACTUATORS, N_FINGERS, CONTROL_HZ
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
 # %% auto #0
@@ -46,7 +46,8 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
             else: g = h
             g = max(0.0, g + rng.normal(0, noise)) if g else 0.0
             f = [g, g, 0.4 * g, 0.2 * g, 0.0]
-            w.step(t, phase, [min(1, g / 3)] * 5, [0] * 7, [0] * 7, [40 * g] * 7, f, frame_t=t - frame_age,
+            w.step(t, phase, [min(1, g / 3)] * N_FINGERS, [0] * N_ACTUATORS, [0] * N_ACTUATORS,
+                   [40 * g] * N_ACTUATORS, f, frame_t=t - frame_age,
                    frame_age=frame_age)
             t += 1 / fps
     if finalise: return w.label(outcome)
@@ -142,8 +143,8 @@ def summarise_log(log: RolloutLog, p: Protocol, ceiling: dict | None = None, cou
 def reporting_forces(log: RolloutLog, calibration_path) -> np.ndarray:
     "Per-step forces (N, 5) recomputed from the log's positions and currents with a saved force calibration."
     from gift.force import estimate_batch, load_force_calibration
-    est = load_force_calibration(calibration_path, rate_hz=float(log.header.get("fps", 30.0)))
-    if not log.n_steps: return np.zeros((0, 5))
+    est = load_force_calibration(calibration_path, rate_hz=float(log.header.get("fps", CONTROL_HZ)))
+    if not log.n_steps: return np.zeros((0, N_FINGERS))
     return estimate_batch(log.steps["pos"], log.steps["current"], est)[0]
 
 # %% ../nbs/06_stats.ipynb #884f26e5

@@ -5,6 +5,8 @@
 # %% ../nbs/20_testing.ipynb #ebd77bb6
 from __future__ import annotations
 from pathlib import Path
+from .spec import N_ACTUATORS, N_ARM_JOINTS, N_FINGERS, CONTROL_HZ
+
 
 # %% auto #0
 __all__ = ['tiny_dataset', 'tiny_config', 'tiny_runs', 'force_only_dataset', 'FakeHand', 'FakeArm', 'fake_scene', 'fake_rig',
@@ -69,13 +71,13 @@ class FakeHand:
     "HandDriver's interface on no hardware: positions follow the command; `fail_read_at`, `open_fails` inject faults."
     def __init__(self, fail_read_at=None, open_fails=False):
         from gift.hand import SafetyLimits
-        self.limits, self.tripped, self.cmd, self.opened, self.reads = SafetyLimits(), None, np.zeros(7), 0, 0
-        self.fail_read_at, self.open_fails, self.current = fail_read_at, open_fails, np.zeros(7)
+        self.limits, self.tripped, self.cmd, self.opened, self.reads = SafetyLimits(), None, np.zeros(N_ACTUATORS), 0, 0
+        self.fail_read_at, self.open_fails, self.current = fail_read_at, open_fails, np.zeros(N_ACTUATORS)
     def read(self):
         from gift.hand import HandReading
         self.reads += 1
         if self.reads == self.fail_read_at: raise RuntimeError('USB cable pulled')
-        return HandReading(0.0, self.cmd.copy(), self.current.copy(), np.zeros(7), np.full(7, 30.0))
+        return HandReading(0.0, self.cmd.copy(), self.current.copy(), np.zeros(N_ACTUATORS), np.full(N_ACTUATORS, 30.0))
     def check(self, r, force_n=None):
         from gift.hand import limit_violations
         v = limit_violations(self.limits, r.current_ma, r.temp_c, force_n)
@@ -94,7 +96,8 @@ class FakeHand:
 
 class FakeArm:
     "ArmDriver's interface: it goes where it is told (`stuck`: it stays)."
-    def __init__(self, q=np.zeros(5), stuck=False): self.q, self.stuck, self.moves = np.array(q, float), stuck, 0
+    def __init__(self, q=np.zeros(N_ARM_JOINTS), stuck=False):
+        self.q, self.stuck, self.moves = np.array(q, float), stuck, 0
     def pose(self): return self.q.copy()
     def move(self, goal):
         self.moves += 1
@@ -103,7 +106,7 @@ class FakeArm:
 def fake_scene() -> np.ndarray:
     "The rendered head-camera image of an open hand over the cup (seeded: the same every call)."
     from gift.sim.camera import Scene, render_scene
-    return render_scene(Scene(np.zeros(5), 1.0), rng=np.random.default_rng(0))
+    return render_scene(Scene(np.zeros(N_FINGERS), 1.0), rng=np.random.default_rng(0))
 
 def fake_rig(hand=None, arm=None, image=None):
     "A lockstep Rig of fakes: simulated time passes only in `wait`; the camera shows `image` (swap it in `rig.shown`)."
@@ -112,7 +115,7 @@ def fake_rig(hand=None, arm=None, image=None):
     now, shown = [0.0], [fake_scene() if image is None else image]
     def wait(dt): now[0] += dt
     frames = lambda: (Frame(shown[0], now[0], int(round(now[0] * 30))), 0.0)
-    rig = Rig(hand or FakeHand(), arm or FakeArm(), frames, lambda: now[0], wait, rate_hz=30.0, lockstep=True)
+    rig = Rig(hand or FakeHand(), arm or FakeArm(), frames, lambda: now[0], wait, rate_hz=CONTROL_HZ, lockstep=True)
     rig.shown = shown
     return rig
 
@@ -120,7 +123,7 @@ def fake_rig(hand=None, arm=None, image=None):
 class ConstantPolicy:
     "PolicyRunner's interface: the same glove-space action every step; it keeps the force inputs it was given."
     def __init__(self, flex=0.5, image_shape=(3, 96, 128)):
-        self.a, self.image_shape, self.n, self.missed = np.full(5, flex), image_shape, 10, 0
+        self.a, self.image_shape, self.n, self.missed = np.full(N_FINGERS, flex), image_shape, 10, 0
     def reset(self): self.forces = []
     def step(self, image, force):
         self.forces.append(np.array(force))
@@ -133,5 +136,5 @@ class ScriptedForce:
     def reset(self): self.k = 0
     def update(self, pos, current):
         self.k += 1
-        self.newtons_n = np.array([self.grip_n] * 2 + [0.0] * 3) if self.k > self.from_step else np.zeros(5)
-        return self.newtons_n.copy(), np.zeros(5, bool)
+        self.newtons_n = np.array([self.grip_n] * 2 + [0.0] * 3) if self.k > self.from_step else np.zeros(N_FINGERS)
+        return self.newtons_n.copy(), np.zeros(N_FINGERS, bool)

@@ -79,6 +79,17 @@ class JupyterLab:
         ws = Path(path).stem.replace("_", "-")
         return f"http://127.0.0.1:{self.port}/lab/workspaces/{ws}/tree/{path}?reset&token={self.token}"
 
+    def shutdown_kernels(self):
+        "Shut down every kernel this server runs: a notebook's panels keep their live threads (and a core) otherwise."
+        import json
+        base = f"http://127.0.0.1:{self.port}/api/kernels"
+        with urllib.request.urlopen(f"{base}?token={self.token}", timeout=10) as r:
+            kernels = json.loads(r.read())
+        for k in kernels:
+            req = urllib.request.Request(f"{base}/{k['id']}?token={self.token}", method="DELETE")
+            urllib.request.urlopen(req, timeout=30).close()
+        return len(kernels)
+
     def close(self):
         self.proc.terminate()
         try:

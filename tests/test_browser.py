@@ -24,6 +24,13 @@ def lab(tmp_path_factory):
     server.close()
 
 
+@pytest.fixture(autouse=True)
+def kernels_shut_down(lab):
+    "Each test's notebook kernel is shut down after it, as a person closes a notebook they are done with."
+    yield
+    lab.shutdown_kernels()
+
+
 @pytest.fixture(scope="module")
 def browser():
     exe = chromium_path()

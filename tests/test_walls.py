@@ -86,6 +86,39 @@ def test_hardware_facts_are_defined_once():
         if "288.1603" in text or "-15.2789" in text: again.append(f"{py.relative_to(ROOT)}: the actuator limits as literals")
     assert not again, "import these from gift.spec instead:\n" + "\n".join(again)
 
+COUNTS = (5, 7, 13)            # fingers (and arm joints), actuators, state dims: gift.spec's N_FINGERS, N_ACTUATORS, STATE_DIM
+SHAPERS = {"range", "reshape", "zeros", "ones", "full", "empty", "broadcast_to", "eye", "resize"}
+
+def _is_count(node) -> bool: return isinstance(node, ast.Constant) and type(node.value) is int and node.value in COUNTS
+
+def bare_counts(source: str):
+    "Line numbers where a bare 5, 7 or 13 sizes something: range(), an array's shape, `[x] * n`, `len(v) == n`."
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Call):
+            f = node.func
+            name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else None
+            if name in SHAPERS:
+                yield from (c.lineno for a in node.args for c in ast.walk(a) if _is_count(c))
+        elif isinstance(node, ast.Compare):
+            sides = [node.left, *node.comparators]
+            for side in sides:
+                if isinstance(side, ast.Tuple): yield from (c.lineno for c in side.elts if _is_count(c))
+                sized = any(isinstance(o, ast.Call) and getattr(o.func, "id", None) == "len"
+                            or isinstance(o, ast.Attribute) and o.attr in ("size", "ndim") for o in sides if o is not side)
+                if _is_count(side) and sized: yield side.lineno
+        elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult):
+            if isinstance(node.left, ast.List) and _is_count(node.right): yield node.lineno
+
+def test_counts_are_named_not_bare():
+    "A count of fingers, actuators, arm joints or state dims is gift.spec's name (N_FINGERS ...), never a bare 5/7/13."
+    bare = [f"{py.relative_to(ROOT)}:{ln}" for py in sorted(GIFT.rglob("*.py")) if py.name not in ("spec.py", "_modidx.py")
+            for ln in sorted(set(bare_counts(py.read_text())))]
+    assert not bare, "use gift.spec's N_FINGERS, N_ACTUATORS, N_ARM_JOINTS or STATE_DIM at:\n" + "\n".join(bare)
+
+def test_the_count_check_sees_a_bare_count():
+    src = "for f in range(5): pass\nx = np.zeros(7)\ny = [0.0] * 5\nok = a.shape == (13,)\nz = len(v) != 5\nfine = range(3)\n"
+    assert sorted(set(bare_counts(src))) == [1, 2, 3, 4, 5]
+
 def test_import_gift_is_cheap():
     mods = imported_after("import gift")
     assert not mods & set(HEAVY + ("numpy", "pandas", "scipy", "matplotlib")), mods

@@ -4,6 +4,7 @@
 
 # %% ../../nbs/19_lerobot_robot_config.ipynb #1b705fbb
 from __future__ import annotations
+from ..spec import CONTROL_HZ
 from dataclasses import dataclass, field
 from pathlib import Path
 from lerobot.cameras import CameraConfig
@@ -38,7 +39,7 @@ class GiftAeroSO101Config(RobotConfig):
     force_calibration_path: Path | None = None
     arm_pose: str = "hold"
     arm_speed_deg_s: float = 20.0
-    control_hz: float = 30.0                      # the loop's rate (LeRobot's --fps): the force filter is tuned to it
+    control_hz: float = CONTROL_HZ                # the loop's rate (LeRobot's --fps): the force filter is tuned to it
     max_relative_target_deg: float | None = None  # cap on how far any actuator target moves in one step
     hand_side: str = "right"
 

@@ -11,7 +11,7 @@ from lerobot.robots.robot import Robot
 from lerobot.cameras.utils import make_cameras_from_configs
 from lerobot.utils.errors import DeviceAlreadyConnectedError, DeviceNotConnectedError
 from .config_gift_aero_so101 import GiftAeroSO101Config
-from ..spec import ACTUATORS, ARM_MOTORS, ACTION_NAMES, FINGERS
+from ..spec import ACTUATORS, ARM_MOTORS, ACTION_NAMES, FINGERS, N_FINGERS, CONTROL_HZ
 from ..hand import HandDriver, SafetyLimits
 
 log = logging.getLogger(__name__)
@@ -133,7 +133,7 @@ class GiftAeroSO101(Robot):
         if self.estimator is not None: self.estimator.reset()
         self.hand.arm_watchdog()
 
-    def move_arm(self, goal, rate_hz: float = 30.0):
+    def move_arm(self, goal, rate_hz: float = CONTROL_HZ):
         "Move the body to `goal` (deg) at `arm_speed_deg_s`, keeping the hand commanded, and hold it there."
         q0, goal = self.arm.pose(), np.asarray(goal, float)
         n = max(1, int(np.abs(goal - q0).max() / self.config.arm_speed_deg_s * rate_hz))
@@ -222,13 +222,13 @@ class TypedScale:
             text = self.ask("scale readings in N, thumb index middle ring pinky (blank = all 0): ")
             text = text.replace(",", " ").split()
             try:
-                v = [float(x) for x in text] if text else [0.0] * 5
-                if len(v) == 5 and all(np.isfinite(v)) and min(v) >= 0: return v
+                v = [float(x) for x in text] if text else [0.0] * N_FINGERS
+                if len(v) == N_FINGERS and all(np.isfinite(v)) and min(v) >= 0: return v
             except ValueError: pass
             self.say(f"  expected five numbers >= 0 (or nothing), got {' '.join(text)!r}; type them again")
 
 def calibrate_force_at_terminal(hand, retargeter, path, ask=input, say=print, start: float = 0.3, step: float = 0.015,
-                                after_contact: int = 12, period_s: float = 6.0, rate_hz: float = 30.0,
+                                after_contact: int = 12, period_s: float = 6.0, rate_hz: float = CONTROL_HZ,
                                 advance=None) -> Path:
     ("03's force calibration with a person at the keyboard: free-space sweep, contact log with typed scale "
      "readings, fit, save.")

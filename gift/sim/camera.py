@@ -4,6 +4,7 @@
 
 # %% ../../nbs/17a_sim_camera.ipynb #4b7ecfec
 from __future__ import annotations
+from ..spec import CAMERA_FPS
 import math, threading, time
 from dataclasses import dataclass
 import numpy as np
@@ -80,7 +81,7 @@ def render_scene(s: Scene, size=(96, 128), rng=None) -> np.ndarray:
 # %% ../../nbs/17a_sim_camera.ipynb #5c224e28
 class SimCamera:
     "A simulated head camera: scene_fn() -> Scene, rendered at `fps` on simulated or wall-clock time."
-    def __init__(self, scene_fn, fps: float = 30.0, size=(96, 128), seed: int = 0, clock=None):
+    def __init__(self, scene_fn, fps: float = CAMERA_FPS, size=(96, 128), seed: int = 0, clock=None):
         self.scene_fn, self.fps, self.size, self.rng = scene_fn, fps, size, np.random.default_rng(seed)
         self.clock = clock or time.monotonic
         self.index, self.t0 = 0, None
@@ -111,7 +112,7 @@ class SimCamera:
 # %% ../../nbs/17a_sim_camera.ipynb #e7b25641
 class FrameServer:
     "Publish a camera's frames on a ZMQ PUB socket in LeRobot's image-server format (wall-clock time)."
-    def __init__(self, read_frame, name: str = "head", port: int = 0, fps: float = 30.0, quality: int = 90):
+    def __init__(self, read_frame, name: str = "head", port: int = 0, fps: float = CAMERA_FPS, quality: int = 90):
         import zmq
         self.read_frame, self.name, self.fps, self.quality = read_frame, name, fps, quality
         self.ctx = zmq.Context()

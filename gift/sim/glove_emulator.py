@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .ptylink import PtyEmulator, close_pty_link
-from ..spec import ADC_MAX
+from ..spec import ADC_MAX, N_FINGERS
 from ..glove_protocol import (C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE,
                                  FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample,
                                  imu_to_raw)
@@ -22,13 +22,13 @@ __all__ = ['PosedHand', 'GraspCycle', 'FSRModel', 'GloveSensors', 'GloveFaults',
 # %% ../../nbs/11_glove_emulator.ipynb #3c9a92cc
 class PosedHand:
     "A hand held in a pose you set: `pose(closure)`, `press(finger, newtons)`, `wrist(roll, pitch, yaw)`."
-    def __init__(self): self.state = HandState(np.zeros(5), np.zeros(5), np.zeros(3))
+    def __init__(self): self.state = HandState(np.zeros(N_FINGERS), np.zeros(N_FINGERS), np.zeros(3))
     def __call__(self, t): return self.state
-    def pose(self, closure): self.state.closure = np.broadcast_to(np.asarray(closure, float), (5,)).copy()
+    def pose(self, closure): self.state.closure = np.broadcast_to(np.asarray(closure, float), (N_FINGERS,)).copy()
     def press(self, finger: int, newtons: float):
         self.state.force_n = self.state.force_n.copy()
         self.state.force_n[finger] = newtons
-    def release(self): self.state.force_n = np.zeros(5)
+    def release(self): self.state.force_n = np.zeros(N_FINGERS)
     def wrist(self, roll=0.0, pitch=0.0, yaw=0.0): self.state.wrist_deg = np.array([roll, pitch, yaw], float)
 
 # %% ../../nbs/11_glove_emulator.ipynb #2ce26921
@@ -102,7 +102,7 @@ class GloveSensors:
         self.flex_open = r.uniform(1100, 1400, 5)
         self.flex_fist = r.uniform(2700, 3100, 5)
         self.flex_gamma = r.uniform(0.85, 1.0, 5)
-        self.fsr = [FSRModel(g_per_n=1e-4 * r.uniform(0.8, 1.25), beta=r.uniform(1.05, 1.15)) for _ in range(5)]
+        self.fsr = [FSRModel(g_per_n=1e-4 * r.uniform(0.8, 1.25), beta=r.uniform(1.05, 1.15)) for _ in range(N_FINGERS)]
         self.adc_noise, self.rng = adc_noise, np.random.default_rng(seed + 1 if noise_seed is None else noise_seed)
 
     def read(self, hand: HandState, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -214,8 +214,8 @@ def truth(self: GloveEmulator):
     import pandas as pd
     cols = (
         ["seq", "t_sim"]
-        + [f"closure_{i}" for i in range(5)]
-        + [f"force_{i}" for i in range(5)]
+        + [f"closure_{i}" for i in range(N_FINGERS)]
+        + [f"force_{i}" for i in range(N_FINGERS)]
         + ["roll", "pitch", "yaw", "flags"]
     )
     with self._lock: return pd.DataFrame(self._truth, columns=cols)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import os, select, struct, sys, tempfile, threading, time
 from pathlib import Path
 import numpy as np
-from ..spec import ACT_HI, ACT_LO
+from ..spec import ACT_HI, ACT_LO, N_ACTUATORS
 from .world import World
 from .ptylink import PtyEmulator, close_pty_link, read_available, write_some
 
@@ -22,7 +22,7 @@ from ..spec import CURRENT_LSB_MA as LSB_MA, SERVO_BASELINES, SPEED_LSB_RPM as R
 RIGHT_HAND_SERVOS = SERVO_BASELINES["right"]              # (grasp, extend, dir), firmware Homing.cpp
 CURRENT_SIGN = TENSION_SIGN["right"]                      # raw register sign of tendon tension, right hand
 BOOT_TEXT = ("[BOOT] Hand Type: RIGHT_HAND\r\n[Init] Pinging servos...\r\n"
-             + "".join(f"  ID {i}: OK\r\n" for i in range(7))
+             + "".join(f"  ID {i}: OK\r\n" for i in range(N_ACTUATORS))
              + "".join(f"Servo {i} dir={d}\r\n" for i, (_, _, d) in enumerate(RIGHT_HAND_SERVOS)))
 
 def frame(op: int, words=()) -> bytes:
@@ -53,7 +53,7 @@ class HandEmulator(PtyEmulator):
         self.world.lock = self.lock
         self.realtime, self.homing_s, self.dt = realtime, homing_s, dt
         self._init_link(link_dir)
-        self.speed_raw, self.torque_raw = [32766] * 7, [1023] * 7
+        self.speed_raw, self.torque_raw = [32766] * N_ACTUATORS, [1023] * N_ACTUATORS
         self.extend = [e for _, e, _ in RIGHT_HAND_SERVOS]
         self.cache, self._t_cache, self.frozen = telemetry_words(self.world, _rpm), -1.0, set()
         self.rx, self.out, self.frames, self.unanswered = bytearray(), bytearray(), [], 0
@@ -109,7 +109,7 @@ def _handle(self: HandEmulator, msg: bytes):
 def _home(self: HandEmulator):
     h = self.world.hand
     h.torque_mode = False
-    h.u_cmd = np.zeros(7)
+    h.u_cmd = np.zeros(N_ACTUATORS)
     self._homing_until = (time.monotonic() if self.realtime else self.world.t) + self.homing_s
 
 @patch

@@ -7,7 +7,7 @@ from __future__ import annotations
 import shutil, tempfile, threading, time
 from pathlib import Path
 import numpy as np
-from ..spec import ACT_HI, ACT_LO
+from ..spec import ACT_HI, ACT_LO, CONTROL_HZ
 from .world import World, WorldParams
 from .glove_emulator import GloveEmulator, PosedHand
 from .hand_emulator import HandEmulator
@@ -106,7 +106,7 @@ def robot_scene(self: Lab) -> Scene:
     return Scene(np.array([u[2], u[3], u[4], u[5], u[6]]), height, shift, 1.0, lifted, state, w.lighting, False)
 
 # %% ../../nbs/18_lab.ipynb #126e872c
-def lab_rig(lab: Lab, hand, arm, rate_hz: float = 30.0, truth=None):
+def lab_rig(lab: Lab, hand, arm, rate_hz: float = CONTROL_HZ, truth=None):
     ("A gift.rig.Rig on the emulated lab in lockstep, through the real hand and arm drivers (`truth`: "
      "a TruthLog to fill).")
     from gift.rig import Rig

@@ -7,7 +7,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, asdict
 import numpy as np
-from ..spec import ACT_HI, ACT_LO, ACTUATORS, ARM_JOINTS, CURRENT_LSB_MA, FINGER_OF_ACTUATOR
+from ..spec import (ACT_HI, ACT_LO, ACTUATORS, ARM_JOINTS, CURRENT_LSB_MA, FINGER_OF_ACTUATOR, N_ACTUATORS,
+                       N_ARM_JOINTS, N_FINGERS)
 from collections import deque
 
 # %% auto #0
@@ -126,20 +127,20 @@ class RobotHand:
     "Quasi-static tendon-servo model of the Aero Hand Open, 7 actuators."
     def __init__(self, p: WorldParams, rng):
         self.p, self.rng = p, rng
-        self.u = np.zeros(7)
-        self.u_cmd = np.zeros(7)
-        self.v = np.zeros(7)
+        self.u = np.zeros(N_ACTUATORS)
+        self.u_cmd = np.zeros(N_ACTUATORS)
+        self.v = np.zeros(N_ACTUATORS)
         self.cap = np.array(p.torque_cap_ma, float)
-        self.torque_mode, self.torque_target_ma = False, np.zeros(7)
+        self.torque_mode, self.torque_target_ma = False, np.zeros(N_ACTUATORS)
         self.drift = rng.normal(0, p.session_drift_ma, 7)
-        self.temp_c = np.full(7, p.ambient_c)
+        self.temp_c = np.full(N_ACTUATORS, p.ambient_c)
         # the parameters' per-actuator arrays, made once: a hand reads its WorldParams when it is built
         self._spring = tuple(np.asarray(x) for x in (p.spring_a_ma, p.spring_b_ma, p.spring_c_ma))
         self._newton_to_ma, self._friction_ma = np.asarray(p.newton_to_ma), np.asarray(p.friction_ma)
         self._speed_u = np.asarray(p.max_speed_dps) / (ACT_HI - ACT_LO)  # u per second
         self._equilibria = {}
         self.current_ma = self.free_current(self.u)
-        self.force_n = np.zeros(5)
+        self.force_n = np.zeros(N_FINGERS)
         self.cup: Cup | None = None
 
     def free_current(self, u) -> np.ndarray:
@@ -149,7 +150,7 @@ class RobotHand:
 
     def contact_force(self, u) -> np.ndarray:
         "Per-actuator fingertip force (N) at closure u, 0 without a cup in the hand."
-        if self.cup is None or self.cup.dropped: return np.zeros(7)
+        if self.cup is None or self.cup.dropped: return np.zeros(N_ACTUATORS)
         # np.clip(x, 0, None) is np.maximum(x, 0): called directly
         pen = np.maximum(u - self.cup.contact_u, 0)
         f = self.cup.stiffness * pen
@@ -165,12 +166,12 @@ from fastcore.basics import patch
 @patch
 def _bisect(self: RobotHand, limit) -> np.ndarray:
     "Per actuator, the closure at which the load reaches `limit` (24 bisection steps; 1 where it never does)."
-    lo, hi = np.zeros(7), np.ones(7)
+    lo, hi = np.zeros(N_ACTUATORS), np.ones(N_ACTUATORS)
     for _ in range(24):
         mid = (lo + hi) / 2
         over = self.load(mid) > limit
         hi, lo = np.where(over, mid, hi), np.where(over, lo, mid)
-    return np.where(self.load(np.ones(7)) <= limit, 1.0, lo)
+    return np.where(self.load(np.ones(N_ACTUATORS)) <= limit, 1.0, lo)
 
 @patch
 def _cup_key(self: RobotHand):
@@ -241,14 +242,14 @@ def update_cup(cup: Cup, hand: RobotHand, p: WorldParams, dt: float, lifting: bo
 class Arm:
     "Five position servos (deg) tracking their goals at a speed limit."
     def __init__(self, max_speed_dps=90.0):
-        self.q = np.zeros(5)
-        self.goal = np.zeros(5)
+        self.q = np.zeros(N_ARM_JOINTS)
+        self.goal = np.zeros(N_ARM_JOINTS)
         self.max_speed = max_speed_dps
         # the wrist lifts
-        self.grasp_pose = np.zeros(5)
+        self.grasp_pose = np.zeros(N_ARM_JOINTS)
         self.tolerance_deg = 3.0
         self.lift_dir = np.array([0, 0, 0, 1.0, 0])
-        self.torque = np.ones(5, bool)
+        self.torque = np.ones(N_ARM_JOINTS, bool)
     def step(self, dt):
         go = np.where(self.torque, self.goal, self.q)
         self.q = self.q + np.clip(go - self.q, -self.max_speed * dt, self.max_speed * dt)
@@ -273,7 +274,7 @@ class HumanDemonstrator:
         self.contact = np.clip(p.human_contact_closure + shift + np.array(p.human_contact_offset), 0, 2)
         self.target = max(0.4, rng.normal(target_n, target_sd_n))
         self.stiffness = p.human_stiffness_n_per_closure * stiffness_factor(p, rng)
-        self.reach_s, self.release_at, self.c, self.t_last = reach_s, release_at_s, np.zeros(5), 0.0
+        self.reach_s, self.release_at, self.c, self.t_last = reach_s, release_at_s, np.zeros(N_FINGERS), 0.0
         # lifts once the grip has felt secure for a while
         self.lift_s, self.secure_s, self.lift_t = lift_s, 0.0, None
         # (t, grip) since the moment the person feels now
@@ -369,7 +370,7 @@ class FingertipScale:
         return np.round(np.maximum(f, 0) / 0.01) * 0.01
 
 def fingertip_scale(world: World, contact_flex_u: float = 0.5, stiffness_n_per_u: float = 40.0) -> FingertipScale:
-    cu = np.full(7, np.inf)
+    cu = np.full(N_ACTUATORS, np.inf)
     cu[2:] = contact_flex_u
     world.cup = Cup(cu, stiffness_n_per_u, crushable=False)
     world.arm.q = world.arm.grasp_pose.copy()
