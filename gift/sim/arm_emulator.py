@@ -166,6 +166,9 @@ def _parse(self: ArmEmulator):
             del buf[:1]
             continue                        # a third 0xFF: the header starts one later
         ln = buf[3]
+        if ln < 2:                          # a length counts the instruction and the checksum: not a header
+            del buf[:2]
+            continue
         if len(buf) < 4 + ln: return
         pkt = bytes(buf[:4 + ln])
         del buf[:4 + ln]
