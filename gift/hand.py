@@ -73,178 +73,161 @@ class HandDriver:
     def __enter__(self): return self.connect()
     def __exit__(self, *a): self.close()
 
-# %% ../nbs/15_hand_driver.ipynb #46ec779d
-from fastcore.basics import patch
-
-@patch
-def connect(self: HandDriver, apply_caps: bool = True):
-    "Open the port through the SDK and set every servo's torque and speed caps."
-    from aero_open_sdk.aero_hand import AeroHand
-    import serial
-    try:
-        with contextlib.redirect_stdout(io.StringIO()): self.sdk = AeroHand(self.port)
-    except (serial.SerialException, OSError) as e:
-        raise HandError(f"{self.port}: cannot open the hand ({e}). Fix: plug the hand in and power it (6 V), use its "
-                        "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate "
-                        "hand`") from None
-    time.sleep(0.05)
-    self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
-    if apply_caps: self.apply_caps()
-    return self
-
-@patch
-def _call(self: HandDriver, what: str, fn):
-    "Run an SDK call that returns None on failure, retrying after clearing the input buffer."
-    printed = ""
-    for attempt in range(self.retries):
-        buf = io.StringIO()
-        with self.lock, contextlib.redirect_stdout(buf):
-            try: r = fn()
-            except Exception as e:
-                r = None
-                buf.write(f"{type(e).__name__}: {e}")   # timeouts, a vanished port (EIO)
-        if r is not None: return r
-        printed = buf.getvalue().strip() or printed
-        self.counts["read_retries"] += 1
-        with self.lock:
-            try: self.sdk.ser.reset_input_buffer()
-            except Exception: pass
-        time.sleep(self.gap * (attempt + 1))
-    self.counts["read_failures"] += 1
-    raise HandError(f"{self.port}: {what} failed {self.retries} times (the SDK said: {printed or 'nothing'}). Fix: "
-                    "check the USB cable "
-                    "and the hand's power; if it persists, re-home the hand (HandDriver.home)")
-
-@patch
-def apply_caps(self: HandDriver):
-    "Write the limits' torque and speed caps to every servo (each acknowledged)."
-    for i in range(N_ACTUATORS):
-        self._call(f"set_torque({i})", lambda i=i: self.sdk.set_torque(i, int(self.limits.torque_cap_raw[i])))
-        self._call(f"set_speed({i})", lambda i=i: self.sdk.set_speed(i, int(self.limits.speed_raw[i])))
-
-# %% ../nbs/15_hand_driver.ipynb #7a050965
-@patch
-def read(self: HandDriver) -> HandReading:
-    pos = self._call("get_actuations", self.sdk.get_actuations)
-    cur = self._call("get_actuator_currents", self.sdk.get_actuator_currents)
-    spd = self._call("get_actuator_speeds", self.sdk.get_actuator_speeds)
-    tmp = self._call("get_actuator_temperatures", self.sdk.get_actuator_temperatures)
-    self._check_fresh(pos, cur)
-    return HandReading(time.monotonic(), np.array(pos), np.array(cur) * self.sign, np.array(spd) * self.sign,
-                       np.array(tmp))
-
-@patch
-def read_currents(self: HandDriver) -> tuple[np.ndarray, np.ndarray]:
-    "Just positions (deg) and currents (mA, tension positive): the two the force estimator needs, in two round trips."
-    pos = self._call("get_actuations", self.sdk.get_actuations)
-    cur = self._call("get_actuator_currents", self.sdk.get_actuator_currents)
-    self._check_fresh(pos, cur)
-    return np.array(pos), np.array(cur) * self.sign
-
-@patch
-def _check_fresh(self: HandDriver, pos, cur):
-    ("Live telemetry never repeats exactly (current noise); `frozen_reads` identical readings in a row mean the "
-     "firmware's cache froze.")
-    key = (tuple(pos), tuple(cur))
-    self._same, self._last_key = (self._same + 1 if key == self._last_key else 0), key
-    if self._same >= self.limits.frozen_reads:
-        self.counts["frozen"] += 1
-        reason = f"telemetry frozen: {self._same + 1} identical readings (a servo stopped answering the firmware's bus)"
-        self.trip(reason)
-        raise HandError(
-            f"{self.port}: {reason}. Fix: power-cycle the hand, check the servo daisy chain, re-home (HandDriver.home)"
-        )
-
-# %% ../nbs/15_hand_driver.ipynb #1dcee3f6
-@patch
-def command(self: HandDriver, actuations_deg):
-    if self.tripped: raise HandError(f"{self.port}: the hand is stopped ({self.tripped}). Fix: find the cause, "
-                                     "then call reset_trip()")
-    self._send(actuations_deg)
-
-@patch
-def _send(self: HandDriver, actuations_deg):
-    a = np.asarray(actuations_deg, float)
-    if a.shape != (N_ACTUATORS,) or not np.isfinite(a).all():
-        raise ValueError(f"expected 7 finite actuator targets in degrees, got {a!r}")
-    for attempt in range(3):
-        buf = io.StringIO()
-        with self.lock, contextlib.redirect_stdout(buf):
-            try: self.sdk.set_actuations(a.tolist())
-            except Exception as e: raise HandError(f"{self.port}: sending the command failed ({type(e).__name__}: "
-                                                   f"{e}). Fix: check the cable and power; reconnect") from None
-        if "Error" not in buf.getvalue(): break
-        self.counts["write_retries"] += 1
-    self._last_cmd = time.monotonic()
-
-@patch
-def open_hand(self: HandDriver):
-    "Release: every actuator to its open limit (allowed even when tripped)."
-    self._send(ACT_LO.tolist())
-
-@patch
-def open_safely(self: HandDriver, tries: int = 3) -> str | None:
-    ("Open the hand, retrying; None once it is sent, else what failed (kept in `open_error`: the hand "
-     "may still be closed).")
-    err = None
-    for attempt in range(tries):
+    def connect(self, apply_caps: bool = True):
+        "Open the port through the SDK and set every servo's torque and speed caps."
+        from aero_open_sdk.aero_hand import AeroHand
+        import serial
         try:
-            self.open_hand()
-            self.open_error = None
-            return None
-        except Exception as e: err = f"{type(e).__name__}: {e}"
-        time.sleep(self.gap * (attempt + 1))
-    self.open_error = f"THE HAND MAY STILL BE CLOSED: opening it failed {tries} times (last: {err})"
-    return self.open_error
+            with contextlib.redirect_stdout(io.StringIO()): self.sdk = AeroHand(self.port)
+        except (serial.SerialException, OSError) as e:
+            raise HandError(f"{self.port}: cannot open the hand ({e}). Fix: plug the hand in and power it (6 V), "
+                            "use its "
+                            "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate "
+                            "hand`") from None
+        time.sleep(0.05)
+        self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
+        if apply_caps: self.apply_caps()
+        return self
 
-@patch
-def trip(self: HandDriver, reason: str) -> str | None:
-    "Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed if it did not open."
-    if not self.tripped: self.tripped = reason
-    return self.open_safely()
+    def _call(self, what: str, fn):
+        "Run an SDK call that returns None on failure, retrying after clearing the input buffer."
+        printed = ""
+        for attempt in range(self.retries):
+            buf = io.StringIO()
+            with self.lock, contextlib.redirect_stdout(buf):
+                try: r = fn()
+                except Exception as e:
+                    r = None
+                    buf.write(f"{type(e).__name__}: {e}")   # timeouts, a vanished port (EIO)
+            if r is not None: return r
+            printed = buf.getvalue().strip() or printed
+            self.counts["read_retries"] += 1
+            with self.lock:
+                try: self.sdk.ser.reset_input_buffer()
+                except Exception: pass
+            time.sleep(self.gap * (attempt + 1))
+        self.counts["read_failures"] += 1
+        raise HandError(f"{self.port}: {what} failed {self.retries} times (the SDK said: {printed or 'nothing'}). Fix: "
+                        "check the USB cable "
+                        "and the hand's power; if it persists, re-home the hand (HandDriver.home)")
 
-@patch
-def reset_trip(self: HandDriver):
-    self.tripped = None
-    self._last_cmd = time.monotonic()
+    def apply_caps(self):
+        "Write the limits' torque and speed caps to every servo (each acknowledged)."
+        for i in range(N_ACTUATORS):
+            self._call(f"set_torque({i})", lambda i=i: self.sdk.set_torque(i, int(self.limits.torque_cap_raw[i])))
+            self._call(f"set_speed({i})", lambda i=i: self.sdk.set_speed(i, int(self.limits.speed_raw[i])))
 
-@patch
-def check(self: HandDriver, reading: HandReading, force_n=None) -> list[str]:
-    "Check a reading (and optional force estimate) against the limits; trips on any violation."
-    v = limit_violations(self.limits, reading.current_ma, reading.temp_c, force_n)
-    if v: self.trip("; ".join(v))
-    return v
+    def read(self) -> HandReading:
+        pos = self._call("get_actuations", self.sdk.get_actuations)
+        cur = self._call("get_actuator_currents", self.sdk.get_actuator_currents)
+        spd = self._call("get_actuator_speeds", self.sdk.get_actuator_speeds)
+        tmp = self._call("get_actuator_temperatures", self.sdk.get_actuator_temperatures)
+        self._check_fresh(pos, cur)
+        return HandReading(time.monotonic(), np.array(pos), np.array(cur) * self.sign, np.array(spd) * self.sign,
+                           np.array(tmp))
 
-@patch
-def arm_watchdog(self: HandDriver):
-    "Release the hand if no command arrives for `limits.watchdog_s` (until disarmed)."
-    self._last_cmd = time.monotonic()
-    stop = threading.Event()
-    def run():
-        while not stop.wait(self.limits.watchdog_s / 5):
-            if time.monotonic() - self._last_cmd > self.limits.watchdog_s and not self.tripped:
-                self.trip(f"watchdog: no command for {self.limits.watchdog_s} s")
-    self._watchdog = (stop, threading.Thread(target=run, daemon=True, name="hand-watchdog"))
-    self._watchdog[1].start()
+    def read_currents(self) -> tuple[np.ndarray, np.ndarray]:
+        ("Just positions (deg) and currents (mA, tension positive): the two the force estimator needs, in two round "
+         "trips.")
+        pos = self._call("get_actuations", self.sdk.get_actuations)
+        cur = self._call("get_actuator_currents", self.sdk.get_actuator_currents)
+        self._check_fresh(pos, cur)
+        return np.array(pos), np.array(cur) * self.sign
 
-@patch
-def disarm_watchdog(self: HandDriver):
-    if self._watchdog:
-        self._watchdog[0].set()
-        self._watchdog[1].join(timeout=1)
-        self._watchdog = None
+    def _check_fresh(self, pos, cur):
+        ("Live telemetry never repeats exactly (current noise); `frozen_reads` identical readings in a row mean the "
+         "firmware's cache froze.")
+        key = (tuple(pos), tuple(cur))
+        self._same, self._last_key = (self._same + 1 if key == self._last_key else 0), key
+        if self._same >= self.limits.frozen_reads:
+            self.counts["frozen"] += 1
+            reason = (f"telemetry frozen: {self._same + 1} identical readings (a servo stopped answering the "
+                      "firmware's bus)")
+            self.trip(reason)
+            raise HandError(
+                f"{self.port}: {reason}. Fix: power-cycle the hand, check the servo daisy chain, re-home "
+                "(HandDriver.home)"
+            )
 
-@patch
-def home(self: HandDriver, timeout_s: float = 175.0) -> bool:
-    "Run the firmware's homing (1-2 minutes on the real hand; start from a safe pose)."
-    with self.lock: return self.sdk.send_homing(timeout_s=timeout_s)
+    def command(self, actuations_deg):
+        if self.tripped: raise HandError(f"{self.port}: the hand is stopped ({self.tripped}). Fix: find the cause, "
+                                         "then call reset_trip()")
+        self._send(actuations_deg)
 
-@patch
-def close(self: HandDriver):
-    self.disarm_watchdog()
-    if self.sdk is not None:
-        with self.lock: self.sdk.close()
-        self.sdk = None
+    def _send(self, actuations_deg):
+        a = np.asarray(actuations_deg, float)
+        if a.shape != (N_ACTUATORS,) or not np.isfinite(a).all():
+            raise ValueError(f"expected 7 finite actuator targets in degrees, got {a!r}")
+        for attempt in range(3):
+            buf = io.StringIO()
+            with self.lock, contextlib.redirect_stdout(buf):
+                try: self.sdk.set_actuations(a.tolist())
+                except Exception as e: raise HandError(f"{self.port}: sending the command failed ({type(e).__name__}: "
+                                                       f"{e}). Fix: check the cable and power; reconnect") from None
+            if "Error" not in buf.getvalue(): break
+            self.counts["write_retries"] += 1
+        self._last_cmd = time.monotonic()
+
+    def open_hand(self):
+        "Release: every actuator to its open limit (allowed even when tripped)."
+        self._send(ACT_LO.tolist())
+
+    def open_safely(self, tries: int = 3) -> str | None:
+        ("Open the hand, retrying; None once it is sent, else what failed (kept in `open_error`: the hand "
+         "may still be closed).")
+        err = None
+        for attempt in range(tries):
+            try:
+                self.open_hand()
+                self.open_error = None
+                return None
+            except Exception as e: err = f"{type(e).__name__}: {e}"
+            time.sleep(self.gap * (attempt + 1))
+        self.open_error = f"THE HAND MAY STILL BE CLOSED: opening it failed {tries} times (last: {err})"
+        return self.open_error
+
+    def trip(self, reason: str) -> str | None:
+        "Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed if it did not open."
+        if not self.tripped: self.tripped = reason
+        return self.open_safely()
+
+    def reset_trip(self):
+        self.tripped = None
+        self._last_cmd = time.monotonic()
+
+    def check(self, reading: HandReading, force_n=None) -> list[str]:
+        "Check a reading (and optional force estimate) against the limits; trips on any violation."
+        v = limit_violations(self.limits, reading.current_ma, reading.temp_c, force_n)
+        if v: self.trip("; ".join(v))
+        return v
+
+    def arm_watchdog(self):
+        "Release the hand if no command arrives for `limits.watchdog_s` (until disarmed)."
+        self._last_cmd = time.monotonic()
+        stop = threading.Event()
+        def run():
+            while not stop.wait(self.limits.watchdog_s / 5):
+                if time.monotonic() - self._last_cmd > self.limits.watchdog_s and not self.tripped:
+                    self.trip(f"watchdog: no command for {self.limits.watchdog_s} s")
+        self._watchdog = (stop, threading.Thread(target=run, daemon=True, name="hand-watchdog"))
+        self._watchdog[1].start()
+
+    def disarm_watchdog(self):
+        if self._watchdog:
+            self._watchdog[0].set()
+            self._watchdog[1].join(timeout=1)
+            self._watchdog = None
+
+    def home(self, timeout_s: float = 175.0) -> bool:
+        "Run the firmware's homing (1-2 minutes on the real hand; start from a safe pose)."
+        with self.lock: return self.sdk.send_homing(timeout_s=timeout_s)
+
+    def close(self):
+        self.disarm_watchdog()
+        if self.sdk is not None:
+            with self.lock: self.sdk.close()
+            self.sdk = None
+
 
 # %% ../nbs/15_hand_driver.ipynb #30208c8f
 class TelemetryLoop:

@@ -66,160 +66,145 @@ class ArmEmulator(PtyEmulator):
         self.rx, self.out, self.pending, self.realtime, self.dt = bytearray(), bytearray(), {}, realtime, dt
         self.counts = dict(packets=0, bad_checksums=0, corrupted_replies=0, late_replies=0, lost_replies=0)
 
-# %% ../../nbs/16a_arm_emulator.ipynb #f9bb63eb
-from fastcore.basics import patch
-
-@patch
-def _refresh(self: ArmEmulator, sid: int):
-    s, k, arm = self.servos[sid], self.index[sid], self.world.arm
-    off = _unsm(s.u16(31), 11)
-    ticks = int(round(2047.5 + arm.q[k] * TICKS_PER_DEG)) - off
-    speed = int(
-        round((arm.goal[k] - arm.q[k] != 0) * np.clip(arm.goal[k] - arm.q[k], -1, 1) * arm.max_speed * TICKS_PER_DEG)
-    )
-    s.put16(56, _sm(ticks, 15))
-    s.put16(58, _sm(speed, 15))
-    load = int(np.clip(abs(arm.goal[k] - arm.q[k]) * 20, 0, 1000))
-    s.put16(60, _sm(load, 10))
-    s.mem[66] = int(abs(arm.goal[k] - arm.q[k]) > 0.1)
-    s.put16(69, int(40 + load // 4))
-
-@patch
-def _written(self: ArmEmulator, sid: int, addr: int, n: int):
-    s, k, arm = self.servos[sid], self.index[sid], self.world.arm
-    if addr <= 40 < addr + n: arm.torque[k] = bool(s.mem[40])
-    if addr <= 42 < addr + n and s.mem[40]:
+    def _refresh(self, sid: int):
+        s, k, arm = self.servos[sid], self.index[sid], self.world.arm
         off = _unsm(s.u16(31), 11)
-        arm.goal[k] = (_unsm(s.u16(42), 15) + off - 2047.5) / TICKS_PER_DEG
+        ticks = int(round(2047.5 + arm.q[k] * TICKS_PER_DEG)) - off
+        speed = int(
+            round((arm.goal[k] - arm.q[k] != 0) * np.clip(arm.goal[k] - arm.q[k], -1, 1) * arm.max_speed
+                  * TICKS_PER_DEG)
+        )
+        s.put16(56, _sm(ticks, 15))
+        s.put16(58, _sm(speed, 15))
+        load = int(np.clip(abs(arm.goal[k] - arm.q[k]) * 20, 0, 1000))
+        s.put16(60, _sm(load, 10))
+        s.mem[66] = int(abs(arm.goal[k] - arm.q[k]) > 0.1)
+        s.put16(69, int(40 + load // 4))
 
-# %% ../../nbs/16a_arm_emulator.ipynb #1bf5b7e5
-@patch
-def _reply(self: ArmEmulator, sid, data=b""):
-    if sid in self.muted: return
-    p = bytearray(status_packet(sid, data))
-    if self.corrupt_replies and self.rng.random() < self.corrupt_replies:
-        p[-1] ^= 0xFF
-        self.counts["corrupted_replies"] += 1
-    self.out += p
+    def _written(self, sid: int, addr: int, n: int):
+        s, k, arm = self.servos[sid], self.index[sid], self.world.arm
+        if addr <= 40 < addr + n: arm.torque[k] = bool(s.mem[40])
+        if addr <= 42 < addr + n and s.mem[40]:
+            off = _unsm(s.u16(31), 11)
+            arm.goal[k] = (_unsm(s.u16(42), 15) + off - 2047.5) / TICKS_PER_DEG
 
-@patch
-def _packet(self: ArmEmulator, sid, inst, params):
-    self.counts["packets"] += 1
-    if inst == INST_SYNC_READ:
-        addr, n = params[0], params[1]
-        start = len(self.out)
-        for i in params[2:]:
-            if i in self.servos:
-                self._refresh(i)
-                self._reply(i, self.servos[i].mem[addr:addr + n])
-        # held back: it goes out in front of the next answer
-        if self.late_replies > 0:
-            self.held += self.out[start:]
-            del self.out[start:]
-            self.late_replies -= 1
-            self.counts["late_replies"] += 1
-    elif inst == INST_SYNC_WRITE:
-        addr, n = params[0], params[1]
-        for j in range(2, len(params) - n + 1, n + 1):
-            i = params[j]
-            if i in self.servos and i not in self.muted:
-                self.servos[i].mem[addr:addr + n] = bytes(params[j + 1:j + 1 + n])
-                self._written(i, addr, n)
-    elif sid in self.servos:
-        s = self.servos[sid]
-        if inst == INST_PING: self._reply(sid)
-        elif inst == INST_READ:
-            self._refresh(sid)
-            self._reply(sid, s.mem[params[0]:params[0] + params[1]])
-        elif inst in (INST_WRITE, INST_REG_WRITE):
-            if sid in self.muted: return
-            if inst == INST_WRITE:
-                s.mem[params[0]:params[0] + len(params) - 1] = bytes(params[1:])
-                self._written(sid, params[0], len(params) - 1)
-            else: self.pending[sid] = params
-            # the write took effect; its acknowledgement is lost on the way (a busy host, a noisy cable)
-            if self.lost_write_replies > 0:
-                self.lost_write_replies -= 1
-                self.counts["lost_replies"] += 1
-            else: self._reply(sid)
-        elif inst == INST_ACTION and sid in self.pending:
-            p = self.pending.pop(sid)
-            s.mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
-            self._written(sid, p[0], len(p) - 1)
-    elif sid == 0xFE and inst == INST_ACTION:
-        for i, p in list(self.pending.items()):
-            self.servos[i].mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
-            self._written(i, p[0], len(p) - 1)
-        self.pending.clear()
+    def _reply(self, sid, data=b""):
+        if sid in self.muted: return
+        p = bytearray(status_packet(sid, data))
+        if self.corrupt_replies and self.rng.random() < self.corrupt_replies:
+            p[-1] ^= 0xFF
+            self.counts["corrupted_replies"] += 1
+        self.out += p
 
-@patch
-def _parse(self: ArmEmulator):
-    buf = self.rx
-    while True:
-        j = buf.find(b"\xff\xff")
-        if j < 0:
-            del buf[:max(0, len(buf) - 1)]
-            return
-        if j: del buf[:j]
-        if len(buf) < 4: return
-        if buf[2] == 0xFF:
-            del buf[:1]
-            continue                        # a third 0xFF: the header starts one later
-        ln = buf[3]
-        if ln < 2:                          # a length counts the instruction and the checksum: not a header
-            del buf[:2]
-            continue
-        if len(buf) < 4 + ln: return
-        pkt = bytes(buf[:4 + ln])
-        del buf[:4 + ln]
-        sid, inst, params, chk = pkt[2], pkt[4], pkt[5:-1], pkt[-1]
-        if (~sum(pkt[2:-1]) & 0xFF) != chk:
-            self.counts["bad_checksums"] += 1
-            continue
-        if self.held:
-            self.out += self.held
-            self.held.clear()
-        self._packet(sid, inst, params)
+    def _packet(self, sid, inst, params):
+        self.counts["packets"] += 1
+        if inst == INST_SYNC_READ:
+            addr, n = params[0], params[1]
+            start = len(self.out)
+            for i in params[2:]:
+                if i in self.servos:
+                    self._refresh(i)
+                    self._reply(i, self.servos[i].mem[addr:addr + n])
+            # held back: it goes out in front of the next answer
+            if self.late_replies > 0:
+                self.held += self.out[start:]
+                del self.out[start:]
+                self.late_replies -= 1
+                self.counts["late_replies"] += 1
+        elif inst == INST_SYNC_WRITE:
+            addr, n = params[0], params[1]
+            for j in range(2, len(params) - n + 1, n + 1):
+                i = params[j]
+                if i in self.servos and i not in self.muted:
+                    self.servos[i].mem[addr:addr + n] = bytes(params[j + 1:j + 1 + n])
+                    self._written(i, addr, n)
+        elif sid in self.servos:
+            s = self.servos[sid]
+            if inst == INST_PING: self._reply(sid)
+            elif inst == INST_READ:
+                self._refresh(sid)
+                self._reply(sid, s.mem[params[0]:params[0] + params[1]])
+            elif inst in (INST_WRITE, INST_REG_WRITE):
+                if sid in self.muted: return
+                if inst == INST_WRITE:
+                    s.mem[params[0]:params[0] + len(params) - 1] = bytes(params[1:])
+                    self._written(sid, params[0], len(params) - 1)
+                else: self.pending[sid] = params
+                # the write took effect; its acknowledgement is lost on the way (a busy host, a noisy cable)
+                if self.lost_write_replies > 0:
+                    self.lost_write_replies -= 1
+                    self.counts["lost_replies"] += 1
+                else: self._reply(sid)
+            elif inst == INST_ACTION and sid in self.pending:
+                p = self.pending.pop(sid)
+                s.mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
+                self._written(sid, p[0], len(p) - 1)
+        elif sid == 0xFE and inst == INST_ACTION:
+            for i, p in list(self.pending.items()):
+                self.servos[i].mem[p[0]:p[0] + len(p) - 1] = bytes(p[1:])
+                self._written(i, p[0], len(p) - 1)
+            self.pending.clear()
 
-# %% ../../nbs/16a_arm_emulator.ipynb #839c6d9d
-@patch
-def _on_start(self: ArmEmulator):
-    "Answer within the bus timeout while the host spins (`start()` is `PtyEmulator`'s)."
-    sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
+    def _parse(self):
+        buf = self.rx
+        while True:
+            j = buf.find(b"\xff\xff")
+            if j < 0:
+                del buf[:max(0, len(buf) - 1)]
+                return
+            if j: del buf[:j]
+            if len(buf) < 4: return
+            if buf[2] == 0xFF:
+                del buf[:1]
+                continue                        # a third 0xFF: the header starts one later
+            ln = buf[3]
+            if ln < 2:                          # a length counts the instruction and the checksum: not a header
+                del buf[:2]
+                continue
+            if len(buf) < 4 + ln: return
+            pkt = bytes(buf[:4 + ln])
+            del buf[:4 + ln]
+            sid, inst, params, chk = pkt[2], pkt[4], pkt[5:-1], pkt[-1]
+            if (~sum(pkt[2:-1]) & 0xFF) != chk:
+                self.counts["bad_checksums"] += 1
+                continue
+            if self.held:
+                self.out += self.held
+                self.held.clear()
+            self._packet(sid, inst, params)
 
-@patch
-def _run(self: ArmEmulator):
-    last = time.monotonic()
-    while not self._stop.is_set():
-        fd = self._fd
-        if fd is None: return
-        try: r, w, _ = select.select([fd], [fd] if self.out else [], [], self.dt if self.realtime else 0.05)
-        except (OSError, ValueError): return
+    def _on_start(self):
+        "Answer within the bus timeout while the host spins (`start()` is `PtyEmulator`'s)."
+        sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
+
+    def _run(self):
+        last = time.monotonic()
+        while not self._stop.is_set():
+            fd = self._fd
+            if fd is None: return
+            try: r, w, _ = select.select([fd], [fd] if self.out else [], [], self.dt if self.realtime else 0.05)
+            except (OSError, ValueError): return
+            with self.lock:
+                self._service(fd)
+                if self.realtime:
+                    now = time.monotonic()
+                    while now - last >= self.dt:
+                        self.world.step(self.dt)
+                        last += self.dt
+
+    def _service(self, fd):
+        "Take in whatever the host sent, answer it, and send what is queued."
+        read_available(fd, self.rx)
+        self._parse()
+        write_some(fd, self.out)
+
+    def advance(self, seconds: float):
+        "Lockstep: first take in every packet the host has sent, then step the world."
         with self.lock:
-            self._service(fd)
-            if self.realtime:
-                now = time.monotonic()
-                while now - last >= self.dt:
-                    self.world.step(self.dt)
-                    last += self.dt
+            if self._fd is not None: self._service(self._fd)
+            self.world.advance(seconds, self.dt)
 
-@patch
-def _service(self: ArmEmulator, fd):
-    "Take in whatever the host sent, answer it, and send what is queued."
-    read_available(fd, self.rx)
-    self._parse()
-    write_some(fd, self.out)
-
-@patch
-def advance(self: ArmEmulator, seconds: float):
-    "Lockstep: first take in every packet the host has sent, then step the world."
-    with self.lock:
-        if self._fd is not None: self._service(self._fd)
-        self.world.advance(seconds, self.dt)
-
-@patch
-def mute(self: ArmEmulator, sid: int, muted: bool = True):
-    "Motor `sid` stops answering (a loose daisy-chain cable)."
-    (self.muted.add if muted else self.muted.discard)(sid)
-
+    def mute(self, sid: int, muted: bool = True):
+        "Motor `sid` stops answering (a loose daisy-chain cable)."
+        (self.muted.add if muted else self.muted.discard)(sid)
 

@@ -166,158 +166,140 @@ class GloveEmulator(PtyEmulator):
         self._lock, self._stall_until = threading.RLock(), 0.0
         self._truth, self._decoder = [], FrameDecoder()
 
-# %% ../../nbs/11_glove_emulator.ipynb #f54575b9
-from fastcore.basics import patch
+    def _sample(self) -> bytes:
+        dt = 1.0 / self.rate_hz
+        hand = self.hand(self.t_sim)
+        adc, imu_deg = self.sensors.read(hand, dt)
+        if self.faults.extra_adc_noise:
+            adc = np.clip(adc + self.rng.normal(0, self.faults.extra_adc_noise, 10), 0, ADC_MAX).astype(np.uint16)
+        flags = 0
+        if self.t_sim >= self._imu_next: self._imu_next = self.t_sim + 1 / 200
+        else: flags |= FLAG_IMU_STALE
+        if self.t_sim < self.cue_until: flags |= FLAG_CUE
+        if (adc >= ADC_MAX).any(): flags |= FLAG_ADC_SAT
+        t_us = int(round((self.t_sim - self.boot_t) * (1 + self.ppm * 1e-6) * 1e6))
+        frame = encode_sample(self.seq, t_us, adc, imu_to_raw(imu_deg), flags)
+        self._truth.append((self.seq, self.t_sim, *hand.closure, *hand.force_n, *hand.wrist_deg, flags))
+        self.seq += 1
+        self.t_sim += dt
+        return frame
 
-@patch
-def _sample(self: GloveEmulator) -> bytes:
-    dt = 1.0 / self.rate_hz
-    hand = self.hand(self.t_sim)
-    adc, imu_deg = self.sensors.read(hand, dt)
-    if self.faults.extra_adc_noise:
-        adc = np.clip(adc + self.rng.normal(0, self.faults.extra_adc_noise, 10), 0, ADC_MAX).astype(np.uint16)
-    flags = 0
-    if self.t_sim >= self._imu_next: self._imu_next = self.t_sim + 1 / 200
-    else: flags |= FLAG_IMU_STALE
-    if self.t_sim < self.cue_until: flags |= FLAG_CUE
-    if (adc >= ADC_MAX).any(): flags |= FLAG_ADC_SAT
-    t_us = int(round((self.t_sim - self.boot_t) * (1 + self.ppm * 1e-6) * 1e6))
-    frame = encode_sample(self.seq, t_us, adc, imu_to_raw(imu_deg), flags)
-    self._truth.append((self.seq, self.t_sim, *hand.closure, *hand.force_n, *hand.wrist_deg, flags))
-    self.seq += 1
-    self.t_sim += dt
-    return frame
+    def _queue(self, data: bytes):
+        self._outbox.append(data)
+        self._outbox_bytes += len(data)
+        while self._outbox_bytes > self.max_outbox:        # nobody is reading: the glove's USB buffer overflows
+            self._outbox_bytes -= len(self._outbox.popleft())
+            self.injected["outbox_dropped_frames"] += 1
 
-@patch
-def _queue(self: GloveEmulator, data: bytes):
-    self._outbox.append(data)
-    self._outbox_bytes += len(data)
-    while self._outbox_bytes > self.max_outbox:        # nobody is reading: the glove's USB buffer overflows
-        self._outbox_bytes -= len(self._outbox.popleft())
-        self.injected["outbox_dropped_frames"] += 1
-
-@patch
-def advance(self: GloveEmulator, seconds: float) -> int:
-    "Emit `seconds` of simulated samples now (lockstep). Returns how many."
-    with self._lock:
-        # a fraction of a sample carries over: short steps at a low rate still stream
-        self._owed += seconds * self.rate_hz
-        n = int(self._owed + 1e-9)
-        self._owed -= n
-        for _ in range(n):
-            self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
-    return n
-
-@patch
-def truth(self: GloveEmulator):
-    "Ground truth per generated sample: seq, t_sim, closure x5, force_n x5, wrist_deg x3, flags (a DataFrame)."
-    import pandas as pd
-    cols = (
-        ["seq", "t_sim"]
-        + [f"closure_{i}" for i in range(N_FINGERS)]
-        + [f"force_{i}" for i in range(N_FINGERS)]
-        + ["roll", "pitch", "yaw", "flags"]
-    )
-    with self._lock: return pd.DataFrame(self._truth, columns=cols)
-
-@patch
-def pending_bytes(self: GloveEmulator) -> int:
-    "Bytes queued but not yet taken by the reader."
-    with self._lock: return self._outbox_bytes
-
-# %% ../../nbs/11_glove_emulator.ipynb #b8fc83d0
-@patch
-def _on_start(self: GloveEmulator):
-    "The glove's clock starts when its port appears (`start()` is `PtyEmulator`'s)."
-    self._t0 = time.monotonic()
-
-@patch
-def _run(self: GloveEmulator):
-    while not self._stop.is_set():
+    def advance(self, seconds: float) -> int:
+        "Emit `seconds` of simulated samples now (lockstep). Returns how many."
         with self._lock:
-            fd = self._fd
-            if fd is not None and self.realtime:
-                due = int((time.monotonic() - self._t0) * self.rate_hz) - int(round(self.t_sim * self.rate_hz))
-                for _ in range(max(0, min(due, self.rate_hz))):
-                    self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
-        if fd is None:
-            time.sleep(0.005)
-            continue
-        want_w = bool(self._outbox) and time.monotonic() >= self._stall_until
-        try: r, w, _ = select.select([fd], [fd] if want_w else [], [], 0.002)
-        except (OSError, ValueError): continue
+            # a fraction of a sample carries over: short steps at a low rate still stream
+            self._owed += seconds * self.rate_hz
+            n = int(self._owed + 1e-9)
+            self._owed -= n
+            for _ in range(n):
+                self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
+        return n
+
+    def truth(self):
+        "Ground truth per generated sample: seq, t_sim, closure x5, force_n x5, wrist_deg x3, flags (a DataFrame)."
+        import pandas as pd
+        cols = (
+            ["seq", "t_sim"]
+            + [f"closure_{i}" for i in range(N_FINGERS)]
+            + [f"force_{i}" for i in range(N_FINGERS)]
+            + ["roll", "pitch", "yaw", "flags"]
+        )
+        with self._lock: return pd.DataFrame(self._truth, columns=cols)
+
+    def pending_bytes(self) -> int:
+        "Bytes queued but not yet taken by the reader."
+        with self._lock: return self._outbox_bytes
+
+    def _on_start(self):
+        "The glove's clock starts when its port appears (`start()` is `PtyEmulator`'s)."
+        self._t0 = time.monotonic()
+
+    def _run(self):
+        while not self._stop.is_set():
+            with self._lock:
+                fd = self._fd
+                if fd is not None and self.realtime:
+                    due = int((time.monotonic() - self._t0) * self.rate_hz) - int(round(self.t_sim * self.rate_hz))
+                    for _ in range(max(0, min(due, self.rate_hz))):
+                        self._queue(_mangle(self._sample(), self.faults, self.rng, self.injected))
+            if fd is None:
+                time.sleep(0.005)
+                continue
+            want_w = bool(self._outbox) and time.monotonic() >= self._stall_until
+            try: r, w, _ = select.select([fd], [fd] if want_w else [], [], 0.002)
+            except (OSError, ValueError): continue
+            with self._lock:
+                if fd != self._fd: continue
+                if r: self._read_commands(fd)
+                if w: self._flush(fd)
+
+    def _flush(self, fd):
+        while self._outbox:
+            data = self._outbox[0]
+            try: k = os.write(fd, data)
+            except BlockingIOError: return
+            except OSError: return
+            self._outbox_bytes -= k
+            if k < len(data):
+                self._outbox[0] = data[k:]
+                return
+            self._outbox.popleft()
+
+    def _read_commands(self, fd):
+        try: data = os.read(fd, 4096)
+        except (BlockingIOError, OSError): return
+        _, frames = self._decoder.feed(data)
+        for ftype, payload in frames:
+            cmd, value = decode_command(ftype, payload)
+            self.commands.append((self.t_sim, cmd, value))
+            if cmd == C_CUE:
+                self.cue_until = self.t_sim + value / 1000
+                self.cues.append((self.t_sim, value / 1000))
+                self._queue(encode_ack(cmd, ACK_OK))
+            elif cmd == C_RATE:
+                ok = 1 <= (value or 0) <= 1000
+                if ok:
+                    self.rate_hz = value
+                    self._t0 = time.monotonic() - self.t_sim
+                self._queue(encode_ack(cmd, ACK_OK if ok else ACK_BAD_ARG))
+            elif cmd == C_IDENTIFY: self._queue(encode_ident(self.glove_id, (1, 0, 0), self.rate_hz))
+            else: self._queue(encode_ack(cmd, ACK_UNKNOWN))
+
+    def unplug(self):
+        "Pull the USB cable: the port disappears; whatever was in flight is lost."
         with self._lock:
-            if fd != self._fd: continue
-            if r: self._read_commands(fd)
-            if w: self._flush(fd)
+            if self._fd is None: return
+            close_pty_link(self.port, self._fd, self._slave)
+            self._fd = None
+            self._outbox.clear()
+            self._outbox_bytes = 0
+            self.injected["unplug"] += 1
 
-@patch
-def _flush(self: GloveEmulator, fd):
-    while self._outbox:
-        data = self._outbox[0]
-        try: k = os.write(fd, data)
-        except BlockingIOError: return
-        except OSError: return
-        self._outbox_bytes -= k
-        if k < len(data):
-            self._outbox[0] = data[k:]
-            return
-        self._outbox.popleft()
+    def replug(self):
+        "Plug it back in: the same port path returns, and the glove boots again (device time and seq from zero)."
+        with self._lock:
+            if self._fd is not None: return
+            self.boot_t, self.seq, self._decoder = self.t_sim, 0, FrameDecoder()
+            self._open_pty()
+            self._t0 = time.monotonic() - self.t_sim
 
-# %% ../../nbs/11_glove_emulator.ipynb #f80d86bd
-@patch
-def _read_commands(self: GloveEmulator, fd):
-    try: data = os.read(fd, 4096)
-    except (BlockingIOError, OSError): return
-    _, frames = self._decoder.feed(data)
-    for ftype, payload in frames:
-        cmd, value = decode_command(ftype, payload)
-        self.commands.append((self.t_sim, cmd, value))
-        if cmd == C_CUE:
-            self.cue_until = self.t_sim + value / 1000
-            self.cues.append((self.t_sim, value / 1000))
-            self._queue(encode_ack(cmd, ACK_OK))
-        elif cmd == C_RATE:
-            ok = 1 <= (value or 0) <= 1000
-            if ok:
-                self.rate_hz = value
-                self._t0 = time.monotonic() - self.t_sim
-            self._queue(encode_ack(cmd, ACK_OK if ok else ACK_BAD_ARG))
-        elif cmd == C_IDENTIFY: self._queue(encode_ident(self.glove_id, (1, 0, 0), self.rate_hz))
-        else: self._queue(encode_ack(cmd, ACK_UNKNOWN))
+    def stall(self, seconds: float):
+        "Hold all output for `seconds` of wall time (then it arrives in a burst), as a USB hiccup does."
+        self._stall_until = time.monotonic() + seconds
+        self.injected["stall_s"] += seconds
 
-# %% ../../nbs/11_glove_emulator.ipynb #829de20c
-@patch
-def unplug(self: GloveEmulator):
-    "Pull the USB cable: the port disappears; whatever was in flight is lost."
-    with self._lock:
-        if self._fd is None: return
-        close_pty_link(self.port, self._fd, self._slave)
-        self._fd = None
-        self._outbox.clear()
-        self._outbox_bytes = 0
-        self.injected["unplug"] += 1
+    def _close_link(self):
+        "Closing is a pull of the cable that is not counted as an injected fault."
+        self.unplug()
+        self.injected["unplug"] -= 1
 
-@patch
-def replug(self: GloveEmulator):
-    "Plug it back in: the same port path returns, and the glove boots again (device time and seq from zero)."
-    with self._lock:
-        if self._fd is not None: return
-        self.boot_t, self.seq, self._decoder = self.t_sim, 0, FrameDecoder()
-        self._open_pty()
-        self._t0 = time.monotonic() - self.t_sim
-
-@patch
-def stall(self: GloveEmulator, seconds: float):
-    "Hold all output for `seconds` of wall time (then it arrives in a burst), as a USB hiccup does."
-    self._stall_until = time.monotonic() + seconds
-    self.injected["stall_s"] += seconds
-
-@patch
-def _close_link(self: GloveEmulator):
-    "Closing is a pull of the cable that is not counted as an injected fault."
-    self.unplug()
-    self.injected["unplug"] -= 1
 
 # %% ../../nbs/11_glove_emulator.ipynb #40d86485
 class VirtualScale:

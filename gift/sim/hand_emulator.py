@@ -65,144 +65,129 @@ class HandEmulator(PtyEmulator):
         h.cap = np.minimum(np.array(self.world.p.torque_cap_ma, float), np.array(self.torque_raw) * LSB_MA)
         self.max_speed = np.minimum(np.array(self.world.p.max_speed_dps, float), np.array(self.speed_raw) * 360 / 4096)
 
-# %% ../../nbs/14_hand_emulator.ipynb #2163ea13
-from fastcore.basics import patch
-
-@patch
-def _handle(self: HandEmulator, msg: bytes):
-    op, _, *w = struct.unpack("<2B7H", msg)
-    self.frames.append(op)
-    h = self.world.hand
-    if op == CTRL_POS:
-        h.torque_mode = False
-        h.u_cmd = np.array(w, float) / 65535
-    elif op == CTRL_TOR:
-        h.torque_mode = True
-        h.torque_target_ma = np.minimum(np.array(w, float), 1000) * LSB_MA
-    elif op in (GET_POS, GET_VEL, GET_CURR, GET_TEMP):
-        self.out += frame(op, self.cache[op])
-    elif op in (SET_SPE, SET_TOR):
-        sid, val = w[0], w[1]
-        if sid >= 7:
-            self.out += frame(op, [0xFFFF, 0xFFFF])
-            return
-        if op == SET_SPE: self.speed_raw[sid] = min(val, 32766)
-        else: self.torque_raw[sid] = min(val, 1023)
-        self._apply_limits()
-        self.out += frame(op, [sid, min(val, 32766 if op == SET_SPE else 1023)])
-    elif op == TRIM:
-        ch, deg = w[0], struct.unpack("<h", struct.pack("<H", w[1]))[0]
-        if ch > 6:
+    def _handle(self, msg: bytes):
+        op, _, *w = struct.unpack("<2B7H", msg)
+        self.frames.append(op)
+        h = self.world.hand
+        if op == CTRL_POS:
+            h.torque_mode = False
+            h.u_cmd = np.array(w, float) / 65535
+        elif op == CTRL_TOR:
+            h.torque_mode = True
+            h.torque_target_ma = np.minimum(np.array(w, float), 1000) * LSB_MA
+        elif op in (GET_POS, GET_VEL, GET_CURR, GET_TEMP):
+            self.out += frame(op, self.cache[op])
+        elif op in (SET_SPE, SET_TOR):
+            sid, val = w[0], w[1]
+            if sid >= 7:
+                self.out += frame(op, [0xFFFF, 0xFFFF])
+                return
+            if op == SET_SPE: self.speed_raw[sid] = min(val, 32766)
+            else: self.torque_raw[sid] = min(val, 1023)
+            self._apply_limits()
+            self.out += frame(op, [sid, min(val, 32766 if op == SET_SPE else 1023)])
+        elif op == TRIM:
+            ch, deg = w[0], struct.unpack("<h", struct.pack("<H", w[1]))[0]
+            if ch > 6:
+                self.unanswered += 1
+                return                        # the firmware consumes it with no reply
+            self.extend[ch] = int(np.clip(self.extend[ch] + int(deg * 11.375), 0, 4095))
+            self.out += frame(op, [ch, self.extend[ch]])
+        elif op == SET_ID:
+            # seven servos on the bus: "two or more servos"
+            self.out += bytes([op, 0]) + b"\xff" * 8 + bytes(6)
+        elif op == HOMING:
+            self._home()                                                    # the ACK follows when homing is done
+        else:
+            # GET_ALL and unknown opcodes: consumed silently
             self.unanswered += 1
-            return                        # the firmware consumes it with no reply
-        self.extend[ch] = int(np.clip(self.extend[ch] + int(deg * 11.375), 0, 4095))
-        self.out += frame(op, [ch, self.extend[ch]])
-    elif op == SET_ID:
-        self.out += bytes([op, 0]) + b"\xff" * 8 + bytes(6)             # seven servos on the bus: "two or more servos"
-    elif op == HOMING:
-        self._home()                                                    # the ACK follows when homing is done
-    else:
-        self.unanswered += 1                                            # GET_ALL and unknown opcodes: consumed silently
 
-# %% ../../nbs/14_hand_emulator.ipynb #63d80b01
-@patch
-def _home(self: HandEmulator):
-    h = self.world.hand
-    h.torque_mode = False
-    h.u_cmd = np.zeros(N_ACTUATORS)
-    self._homing_until = (time.monotonic() if self.realtime else self.world.t) + self.homing_s
+    def _home(self):
+        h = self.world.hand
+        h.torque_mode = False
+        h.u_cmd = np.zeros(N_ACTUATORS)
+        self._homing_until = (time.monotonic() if self.realtime else self.world.t) + self.homing_s
 
-@patch
-def _homing_step(self: HandEmulator) -> bool:
-    "Advance an ongoing homing; True while it is still running."
-    if self._homing_until is None: return False
-    if self.realtime: done = time.monotonic() >= self._homing_until
-    else:
-        for _ in range(10): self.world.step(self.dt)
-        done = self.world.t >= self._homing_until - 1e-9
-    if done:
-        self._homing_until = None
-        self._t_cache = self.world.t
-        self.out += frame(HOMING)
-    return not done
+    def _homing_step(self) -> bool:
+        "Advance an ongoing homing; True while it is still running."
+        if self._homing_until is None: return False
+        if self.realtime: done = time.monotonic() >= self._homing_until
+        else:
+            for _ in range(10): self.world.step(self.dt)
+            done = self.world.t >= self._homing_until - 1e-9
+        if done:
+            self._homing_until = None
+            self._t_cache = self.world.t
+            self.out += frame(HOMING)
+        return not done
 
-# %% ../../nbs/14_hand_emulator.ipynb #19b752f6
-@patch
-def sync(self: HandEmulator):
-    "Refresh the telemetry cache if 10 ms of world time passed since the last refresh."
-    if self.world.t - self._t_cache >= 0.01 - 1e-9:
-        if not self.frozen:
-            self.cache = telemetry_words(self.world, _rpm)
-        self._t_cache = self.world.t
+    def sync(self):
+        "Refresh the telemetry cache if 10 ms of world time passed since the last refresh."
+        if self.world.t - self._t_cache >= 0.01 - 1e-9:
+            if not self.frozen:
+                self.cache = telemetry_words(self.world, _rpm)
+            self._t_cache = self.world.t
 
-@patch
-def advance(self: HandEmulator, seconds: float):
-    "Lockstep: first take in every frame the host has sent, then step the world."
-    with self.lock:
-        if self._fd is not None: self._service(self._fd)
-        for _ in range(max(1, int(round(seconds / self.dt)))):
-            self.world.step(self.dt)
-            self.sync()
-
-@patch
-def freeze_servo(self: HandEmulator, k: int, frozen: bool = True):
-    "Servo k stops answering the bus: the firmware's sync read fails and all seven cached values freeze."
-    (self.frozen.add if frozen else self.frozen.discard)(k)
-
-# %% ../../nbs/14_hand_emulator.ipynb #fc7ade11
-@patch
-def _on_start(self: HandEmulator):
-    "A wake-up pipe for injected bytes, and the firmware's boot text (`start()` is `PtyEmulator`'s)."
-    self._wake_r, self._wake_w = os.pipe()
-    os.set_blocking(self._wake_r, False)
-    self.boot_text()
-    # answer inside the SDK's 10 ms timeouts while the host spins
-    sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
-
-@patch
-def boot_text(self: HandEmulator):
-    "Print the firmware's boot text on the port, as the hand does whenever it (re)boots."
-    self.inject(BOOT_TEXT.encode())
-
-@patch
-def inject(self: HandEmulator, data: bytes):
-    "Put raw bytes on the wire towards the host (a misaligned or stray frame)."
-    with self.lock: self.out += data
-    if self._wake_w is not None: os.write(self._wake_w, b"x")
-
-@patch
-def _run(self: HandEmulator):
-    last = time.monotonic()
-    while not self._stop.is_set():
-        fd = self._fd
-        if fd is None: return
-        homing = self._homing_until is not None
-        wait = 0.0005 if homing else (self.dt if self.realtime else 0.05)   # select wakes at once on a request
-        try: r, w, _ = select.select([fd, self._wake_r], [fd] if self.out else [], [], wait)
-        except (OSError, ValueError): return
-        if self._wake_r in r:
-            try: os.read(self._wake_r, 4096)
-            except BlockingIOError: pass
+    def advance(self, seconds: float):
+        "Lockstep: first take in every frame the host has sent, then step the world."
         with self.lock:
-            self._homing_step()
-            self._service(fd)
-            if self.realtime:
-                now = time.monotonic()
-                while now - last >= self.dt:
-                    self.world.step(self.dt)
-                    last += self.dt
-                    if self._homing_until is None: self.sync()
+            if self._fd is not None: self._service(self._fd)
+            for _ in range(max(1, int(round(seconds / self.dt)))):
+                self.world.step(self.dt)
+                self.sync()
 
-@patch
-def _service(self: HandEmulator, fd):
-    "Take in what the host sent, handle whole frames (one at a time, no resync, as the firmware), send replies."
-    read_available(fd, self.rx)
-    while len(self.rx) >= 16 and self._homing_until is None:
-        msg, self.rx = bytes(self.rx[:16]), self.rx[16:]
-        self._handle(msg)
-    write_some(fd, self.out)
+    def freeze_servo(self, k: int, frozen: bool = True):
+        "Servo k stops answering the bus: the firmware's sync read fails and all seven cached values freeze."
+        (self.frozen.add if frozen else self.frozen.discard)(k)
 
-@patch
-def _close_link(self: HandEmulator):
-    close_pty_link(self.port, self._fd, self._slave, self._wake_r, self._wake_w)
-    self._fd = self._wake_r = self._wake_w = None
+    def _on_start(self):
+        "A wake-up pipe for injected bytes, and the firmware's boot text (`start()` is `PtyEmulator`'s)."
+        self._wake_r, self._wake_w = os.pipe()
+        os.set_blocking(self._wake_r, False)
+        self.boot_text()
+        # answer inside the SDK's 10 ms timeouts while the host spins
+        sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
+
+    def boot_text(self):
+        "Print the firmware's boot text on the port, as the hand does whenever it (re)boots."
+        self.inject(BOOT_TEXT.encode())
+
+    def inject(self, data: bytes):
+        "Put raw bytes on the wire towards the host (a misaligned or stray frame)."
+        with self.lock: self.out += data
+        if self._wake_w is not None: os.write(self._wake_w, b"x")
+
+    def _run(self):
+        last = time.monotonic()
+        while not self._stop.is_set():
+            fd = self._fd
+            if fd is None: return
+            homing = self._homing_until is not None
+            wait = 0.0005 if homing else (self.dt if self.realtime else 0.05)   # select wakes at once on a request
+            try: r, w, _ = select.select([fd, self._wake_r], [fd] if self.out else [], [], wait)
+            except (OSError, ValueError): return
+            if self._wake_r in r:
+                try: os.read(self._wake_r, 4096)
+                except BlockingIOError: pass
+            with self.lock:
+                self._homing_step()
+                self._service(fd)
+                if self.realtime:
+                    now = time.monotonic()
+                    while now - last >= self.dt:
+                        self.world.step(self.dt)
+                        last += self.dt
+                        if self._homing_until is None: self.sync()
+
+    def _service(self, fd):
+        "Take in what the host sent, handle whole frames (one at a time, no resync, as the firmware), send replies."
+        read_available(fd, self.rx)
+        while len(self.rx) >= 16 and self._homing_until is None:
+            msg, self.rx = bytes(self.rx[:16]), self.rx[16:]
+            self._handle(msg)
+        write_some(fd, self.out)
+
+    def _close_link(self):
+        close_pty_link(self.port, self._fd, self._slave, self._wake_r, self._wake_w)
+        self._fd = self._wake_r = self._wake_w = None
+
