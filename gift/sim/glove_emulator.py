@@ -14,7 +14,7 @@ from ..spec import ADC_MAX, N_FINGERS
 from ..glove_protocol import (C_CUE, C_IDENTIFY, C_RATE, ACK_BAD_ARG, ACK_OK, ACK_UNKNOWN, FLAG_ADC_SAT, FLAG_CUE,
                                  FLAG_IMU_STALE, FrameDecoder, decode_command, encode_ack, encode_ident, encode_sample,
                                  imu_to_raw)
-from .world import HandState
+from .world import HandState, WorldParams
 
 # %% auto #0
 __all__ = ['PosedHand', 'GraspCycle', 'FSRModel', 'GloveSensors', 'GloveFaults', 'GloveEmulator', 'VirtualScale']
@@ -34,8 +34,10 @@ class PosedHand:
 # %% ../../nbs/11_glove_emulator.ipynb #2ce26921
 class GraspCycle:
     "A scripted, seeded human grasp-and-hold, repeated every `period_s`."
-    def __init__(self, seed=0, period_s=6.0, hold_force_n=1.5, contact_closure=0.55):
+    def __init__(self, seed=0, period_s=6.0, hold_force_n=1.5, contact_closure: float | None = None):
         self.rng = np.random.default_rng(seed)
+        # the cup's contact closure for a centred cup, as the world's demonstrator feels it
+        contact_closure = WorldParams.human_contact_closure if contact_closure is None else contact_closure
         self.period, self.hold, self.contact = period_s, hold_force_n, contact_closure
         self._cycles = {}
     def _cycle(self, k):

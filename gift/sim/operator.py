@@ -110,8 +110,8 @@ def human_scene_fn(demo, emu):
         return Scene(demo.c.copy(), height, shift, 1.0, max(0.0, -height), "intact", 1.0, t < emu.cue_until)
     return scene
 
-def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_path=None, target_n: float = 1.2,
-                     end_cue: bool = False,
+def capture_emulated(folder, seed: int = 0, seconds: float = 6.0, calibration_path=None,
+                     target_n: float | None = None, end_cue: bool = False,
                      camera_size=(96, 128), params=None, glove_seed: int = 0):
     ("Record one emulated demonstration session into `folder`; returns the folder. `seed`: the session (person, cup, "
      "noise); `glove_seed`: the glove unit.")

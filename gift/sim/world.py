@@ -20,6 +20,9 @@ __all__ = ['WORLDS', 'WorldParams', 'Cup', 'new_cup', 'stiffness_factor', 'Robot
 class WorldParams:
     "Every parameter of the simulated lab (units in the names)."
     seed: int = 0
+    # the SO-101 body: joint speed limit (deg/s), and how close to a goal counts as there (deg)
+    arm_speed_dps: float = 90.0
+    arm_tolerance_deg: float = 3.0
     # servo: per-actuator speed (deg/s) and torque cap (mA); HLS3606M-class coreless servos
     max_speed_dps: tuple = (200, 200, 360, 360, 360, 360, 360)
     servo_gain_per_s: float = 25.0                                      # position-loop bandwidth: a 40 ms time constant
@@ -63,6 +66,8 @@ class WorldParams:
     # the human demonstrator (glove side): same cup, human fingertip stiffness
     human_contact_closure: float = 0.55
     human_stiffness_n_per_closure: float = 30.0
+    human_target_n: float = 1.2                                         # a sufficient grip (N), session mean ...
+    human_target_sd_n: float = 0.15                                     # ... and its sd between sessions
     human_close_rate_per_s: float = 0.6
     # per finger, closure past the thumb's contact (the pinky never reaches)
     human_contact_offset: tuple = (0.0, 0.0, 0.08, 0.16, 0.6)
@@ -241,13 +246,13 @@ def update_cup(cup: Cup, hand: RobotHand, p: WorldParams, dt: float, lifting: bo
 # %% ../../nbs/13_world.ipynb #dd76ec67
 class Arm:
     "Five position servos (deg) tracking their goals at a speed limit."
-    def __init__(self, max_speed_dps=90.0):
+    def __init__(self, max_speed_dps: float, tolerance_deg: float):
         self.q = np.zeros(N_ARM_JOINTS)
         self.goal = np.zeros(N_ARM_JOINTS)
         self.max_speed = max_speed_dps
         # the wrist lifts
         self.grasp_pose = np.zeros(N_ARM_JOINTS)
-        self.tolerance_deg = 3.0
+        self.tolerance_deg = tolerance_deg
         self.lift_dir = np.array([0, 0, 0, 1.0, 0])
         self.torque = np.ones(N_ARM_JOINTS, bool)
     def step(self, dt):
@@ -267,9 +272,12 @@ class HandState:
 
 class HumanDemonstrator:
     "A person grasping and holding a cup with force feedback, for the glove emulator."
-    def __init__(self, p: WorldParams, rng, target_n: float = 1.2, target_sd_n: float = 0.15, reach_s: float = 1.0,
-                 release_at_s: float | None = None, lift_s: float = 1.5):
+    def __init__(self, p: WorldParams, rng, target_n: float | None = None, target_sd_n: float | None = None,
+                 reach_s: float = 1.0, release_at_s: float | None = None, lift_s: float = 1.5):
         self.p, self.rng = p, rng
+        # the world's demonstrator unless the caller sets another target
+        target_n = p.human_target_n if target_n is None else target_n
+        target_sd_n = p.human_target_sd_n if target_sd_n is None else target_sd_n
         shift = (rng.normal(0, p.cup_offset_sd_u) + rng.normal(0, p.cup_size_sd_u))
         self.contact = np.clip(p.human_contact_closure + shift + np.array(p.human_contact_offset), 0, 2)
         self.target = max(0.4, rng.normal(target_n, target_sd_n))
@@ -334,7 +342,7 @@ class World:
         self.p = p or WorldParams()
         self.rng = np.random.default_rng(self.p.seed)
         self.t = 0.0
-        self.hand, self.arm = RobotHand(self.p, self.rng), Arm()
+        self.hand, self.arm = RobotHand(self.p, self.rng), Arm(self.p.arm_speed_dps, self.p.arm_tolerance_deg)
         self.cup: Cup | None = None
         self.lighting = 1.0
         self.trial = 0
