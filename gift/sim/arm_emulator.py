@@ -186,11 +186,7 @@ class ArmEmulator(PtyEmulator):
             except (OSError, ValueError): return
             with self.lock:
                 self._service(fd)
-                if self.realtime:
-                    now = time.monotonic()
-                    while now - last >= self.dt:
-                        self.world.step(self.dt)
-                        last += self.dt
+                if self.realtime: last = self._catch_up(last)
 
     def _service(self, fd):
         "Take in whatever the host sent, answer it, and send what is queued."

@@ -172,12 +172,11 @@ class HandEmulator(PtyEmulator):
             with self.lock:
                 self._homing_step()
                 self._service(fd)
-                if self.realtime:
-                    now = time.monotonic()
-                    while now - last >= self.dt:
-                        self.world.step(self.dt)
-                        last += self.dt
-                        if self._homing_until is None: self.sync()
+                if self.realtime: last = self._catch_up(last, self._sync_unless_homing)
+
+    def _sync_unless_homing(self):
+        "After a wall-clock step: the firmware's telemetry cache follows the world, except while homing holds the bus."
+        if self._homing_until is None: self.sync()
 
     def _service(self, fd):
         "Take in what the host sent, handle whole frames (one at a time, no resync, as the firmware), send replies."

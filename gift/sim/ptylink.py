@@ -4,7 +4,7 @@
 
 # %% ../../nbs/10a_ptylink.ipynb #2f22f769
 from __future__ import annotations
-import os, shutil, tempfile, threading, tty
+import os, shutil, tempfile, threading, time, tty
 from pathlib import Path
 
 # %% auto #0
@@ -66,6 +66,14 @@ class PtyEmulator:
     def _open_pty(self): self._fd, self._slave = open_pty_link(self.port)
     def _on_start(self): "Work once the port exists and before the service thread runs (a subclass's)."
     def _run(self): raise NotImplementedError(f"{type(self).__name__} has no service loop (_run)")
+    def _catch_up(self, last: float, after_step=None) -> float:
+        "Wall-clock mode: step `self.world` in `self.dt` steps up to now from `last`; returns the new `last`."
+        now = time.monotonic()
+        while now - last >= self.dt:
+            self.world.step(self.dt)
+            last += self.dt
+            if after_step is not None: after_step()
+        return last
 
     def start(self):
         "Publish the port and start servicing it. Returns self."
