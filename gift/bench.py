@@ -6,7 +6,7 @@
 from __future__ import annotations
 import json, os, platform, subprocess, sys, tempfile, time
 from pathlib import Path
-from .files import FileProblem, atomic_write, read_json_object
+from .files import FileProblem, read_json_object, write_output
 from .schemas import BenchRowFile, validate
 
 # %% auto #0
@@ -160,5 +160,5 @@ def run_suite(quick: bool = False, only=None, json_out=None, say=print) -> dict:
     res = dict(schema="gift.bench", version=1, quick=quick, machine=machine(), seconds=time.monotonic() - t0,
                at=time.strftime("%Y-%m-%dT%H:%M:%S%z"), rows=rows)
     say(format_table(rows))
-    if json_out: atomic_write(json_out, json.dumps(res, indent=1, default=str) + "\n")
+    if json_out: write_output(json_out, json.dumps(res, indent=1, default=str) + "\n", schema="gift.bench")
     return res

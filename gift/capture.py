@@ -4,22 +4,22 @@
 
 # %% ../nbs/01_capture.ipynb #fa81f22f
 from __future__ import annotations
-import datetime as dt, json, math, os, time
+import datetime as dt, json, math, os, shutil, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
-from .files import FileProblem, atomic_write, read_json, sha256_file
+from .files import FileProblem, atomic_write, fsync_dir, read_json, sha256_file, write_figure
 from .schemas import SessionFile, validate
-from .spec import ADC_CHANNELS, CAMERA_FPS
+from .spec import ADC_CHANNELS, ADC_MAX, CAMERA_FPS, IMU_AXES
 from .glove_protocol import FLAG_CUE
 from .panel import Panel
 
 # %% auto #0
 __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'VideoSegments', 'read_segment', 'SessionWriter',
-           'CaptureSession', 'Session', 'refit_host_times', 'read_session_json', 'load_session', 'session_images',
-           'recover_session', 'glove_cue_times', 'video_cue_times', 'session_qa', 'qa_table', 'qa_figure',
-           'CapturePanel']
+           'CaptureSession', 'Session', 'refit_host_times', 'read_session_json', 'valid_messages', 'load_session',
+           'session_images', 'recover_session', 'glove_cue_times', 'video_cue_times', 'session_qa', 'qa_table',
+           'qa_figure', 'CapturePanel']
 
 # %% ../nbs/01_capture.ipynb #1ad6231c
 SESSION_SCHEMA = "gift.capture_session"
@@ -238,6 +238,51 @@ def read_session_json(folder) -> dict:
     )
     return meta
 
+def _is_num(v) -> bool: return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+def _is_uint(v, hi: int) -> bool: return isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= hi
+
+def _glove_batch_problem(d) -> str | None:
+    "Why a /glove/samples message is not one the recorder writes, or None."
+    if not isinstance(d, dict): return f"a JSON {type(d).__name__}, not an object"
+    missing = [k for k in GLOVE_SCHEMA["properties"] if not isinstance(d.get(k), list)]
+    if missing: return f"no list {missing[0]!r}"
+    n = len(d["seq"])
+    if any(len(d[k]) != n for k in GLOVE_SCHEMA["properties"]): return "its lists are of different lengths"
+    for k, hi in (("seq", 2 ** 63 - 1), ("flags", 0xFFFF)):
+        if not all(_is_uint(v, hi) for v in d[k]): return f"{k!r} holds a value that is not a whole number in 0..{hi}"
+    if not all(_is_num(v) for k in ("t_device", "t_rx", "t_host") for v in d[k]): return "a time is not a number"
+    n_adc = len(ADC_CHANNELS)
+    if not all(isinstance(a, list) and len(a) == n_adc and all(_is_uint(v, ADC_MAX) for v in a) for a in d["adc"]):
+        return f"'adc' holds a sample that is not {n_adc} readings in 0..{ADC_MAX}"
+    if not all(isinstance(a, list) and len(a) == len(IMU_AXES) and all(_is_num(v) for v in a) for a in d["imu_deg"]):
+        return f"'imu_deg' holds a sample that is not {len(IMU_AXES)} angles"
+    return None
+
+def _message_problem(topic: str, d) -> str | None:
+    "Why a message is not one the recorder writes on `topic`, or None."
+    if topic == "/glove/samples": return _glove_batch_problem(d)
+    if topic == "/camera/frames":
+        if not isinstance(d, dict) or not all(_is_num(d.get(k)) for k in FRAME_SCHEMA["properties"]):
+            return f"not a frame record with numbers {list(FRAME_SCHEMA['properties'])}"
+    if topic == "/events" and not (isinstance(d, dict) and isinstance(d.get("kind"), str)):
+        return "not an event record with a 'kind'"
+    return None
+
+def valid_messages(msgs, path, strict: bool = True) -> list:
+    ("The (topic, log_time, parsed) messages the recorder could have written; `strict`: a FileProblem names the "
+     "first other one, else it is set aside (what recovery does).")
+    out = []
+    for i, (topic, ns, data) in enumerate(msgs):
+        try: d = json.loads(data)
+        except ValueError: d = None
+        why = "not JSON" if d is None else _message_problem(topic, d)
+        if why is None: out.append((topic, ns, d))
+        elif strict:
+            raise FileProblem(path, f"message {i + 1} on {topic}: {why}",
+                              "run `gift capture recover` on the session: it keeps every valid message (the file as "
+                              "it was is kept beside it)")
+    return out
+
 def load_session(folder) -> Session:
     "Read a session folder (complete, or interrupted: what survived)."
     folder = Path(folder)
@@ -245,20 +290,23 @@ def load_session(folder) -> Session:
     if not (folder / "streams.mcap").exists():
         raise FileProblem(folder / "streams.mcap", "missing", "the session never started recording; record it again")
     msgs, complete = _messages(folder / "streams.mcap")
+    return _session(folder, meta, valid_messages(msgs, folder / "streams.mcap"), complete)
+
+def _session(folder: Path, meta: dict, msgs: list, complete: bool) -> Session:
+    "A Session from its parsed messages."
     g = {k: [] for k in GLOVE_SCHEMA["properties"]}
     fr = {k: [] for k in FRAME_SCHEMA["properties"]}
     ev = []
-    for topic, _, data in msgs:
-        try: d = json.loads(data)
-        except ValueError: continue
+    for topic, _, d in msgs:
         if topic == "/glove/samples":
             for k in g: g[k].extend(d[k])
         elif topic == "/camera/frames":
             for k in fr: fr[k].append(d[k])
         elif topic == "/events": ev.append(d)
-    glove = dict(seq=np.array(g["seq"], np.int64), t_device=np.array(g["t_device"]), t_rx=np.array(g["t_rx"]),
-                 t_host_online=np.array(g["t_host"]),
-                 adc=np.array(g["adc"], np.uint16).reshape(-1, 10), imu_deg=np.array(g["imu_deg"]).reshape(-1, 3),
+    glove = dict(seq=np.array(g["seq"], np.int64), t_device=np.array(g["t_device"], float),
+                 t_rx=np.array(g["t_rx"], float), t_host_online=np.array(g["t_host"], float),
+                 adc=np.array(g["adc"], np.uint16).reshape(-1, len(ADC_CHANNELS)),
+                 imu_deg=np.array(g["imu_deg"], float).reshape(-1, len(IMU_AXES)),
                  flags=np.array(g["flags"], np.uint16))
     glove["t_host"] = refit_host_times(glove["t_device"], glove["t_rx"])
     frames = {k: np.array(v) for k, v in fr.items()}
@@ -278,43 +326,69 @@ def session_images(s: Session) -> np.ndarray:
     return np.array(imgs)
 
 # %% ../nbs/01_capture.ipynb #96941925
-def recover_session(folder) -> dict:
-    "Repair an interrupted capture session in place; returns what was recovered."
+def _write_mcap(path: Path, msgs: list):
+    "A clean, indexed MCAP of parsed `msgs` at `path`, on disk (fsync) before it returns."
     from mcap.writer import Writer
-    folder = Path(folder)
-    meta = read_session_json(folder)
-    if meta.get("complete"):
-        _, whole = _messages(folder / "streams.mcap") if (folder / "streams.mcap").exists() else ([], False)
-        if not whole:
-            raise FileProblem(folder / "streams.mcap",
-                              "missing or unreadable although session.json says the session is complete",
-                              "restore streams.mcap from a backup; recover repairs only sessions that were interrupted")
-        return dict(recovered=False, reason="the session is complete")
-    msgs, _ = _messages(folder / "streams.mcap")
-    s = load_session(folder)
-    n_img = len(session_images(s))
-    kept_frames = set(s.frames["index"].tolist())                          # frames whose video survived
-    (folder / "streams.mcap").replace(folder / "streams.mcap.interrupted")
-    with open(folder / "streams.mcap", "wb") as f:
+    with open(path, "wb") as f:
         w = Writer(f)
         w.start(profile="", library=f"gift {__version__} (recovered)")
         sch = {t: w.register_schema(n, "jsonschema", json.dumps(sc).encode()) for t, n, sc in
                (("/glove/samples", "gift.GloveBatch", GLOVE_SCHEMA), ("/camera/frames", "gift.Frame", FRAME_SCHEMA),
                 ("/events", "gift.Event", EVENT_SCHEMA))}
         ch = {t: w.register_channel(t, "json", sid) for t, sid in sch.items()}
-        for topic, ns, data in msgs:
-            if topic in ch and (topic != "/camera/frames" or json.loads(data)["index"] in kept_frames):
-                w.add_message(ch[topic], log_time=ns, data=data, publish_time=ns)
+        for topic, ns, d in msgs:
+            w.add_message(ch[topic], log_time=ns, data=json.dumps(d).encode(), publish_time=ns)
         w.finish()
-    info = dict(
-        recovered=True,
-        glove_samples=int(len(s.glove["seq"])),
-        frames=int(n_img),
-        last_t=float(s.glove["t_host"][-1]) if len(s.glove["t_host"]) else None,
-    )
+        f.flush()
+        os.fsync(f.fileno())
+
+def _set_aside(stream: Path, original: Path):
+    "Keep the recording's bytes as `original` (a second name for the same file; a copy where links are not possible)."
+    try: os.link(stream, original)
+    except OSError:                                           # FAT and exFAT cards have no links
+        tmp = original.with_name(original.name + ".copying")
+        shutil.copy2(stream, tmp)
+        with open(tmp, "rb+") as f: os.fsync(f.fileno())
+        os.replace(tmp, original)
+    fsync_dir(stream.parent)
+
+def recover_session(folder) -> dict:
+    ("Repair an interrupted or damaged capture session in place; returns what was recovered. The recording as it "
+     "was is kept as `streams.mcap.interrupted` and is only ever read: any number of retries, after any failure, "
+     "recover from it again.")
+    folder = Path(folder)
+    meta = read_session_json(folder)
+    stream, original = folder / "streams.mcap", folder / "streams.mcap.interrupted"
+    if meta.get("complete"):
+        msgs, whole = _messages(stream) if stream.exists() else ([], False)
+        if not whole:
+            raise FileProblem(stream, "missing or unreadable although session.json says the session is complete",
+                              "restore streams.mcap from a backup; recover repairs only sessions that were interrupted")
+        if len(valid_messages(msgs, stream, strict=False)) == len(msgs):
+            return dict(recovered=False, reason="the session is complete")
+    if not original.exists():                        # the first try: the recording is set aside, never written again
+        if not stream.exists(): raise FileProblem(stream, "missing", "the session never started recording")
+        _set_aside(stream, original)
+    raw, _ = _messages(original)
+    msgs = valid_messages(raw, original, strict=False)
+    s = _session(folder, meta, msgs, False)
+    n_img = len(session_images(s))
+    kept_frames = set(s.frames["index"].tolist())
+    msgs = [m for m in msgs if m[0] != "/camera/frames" or m[2]["index"] in kept_frames]   # frames whose video survived
+    tmp = folder / "streams.mcap.recovering"
+    _write_mcap(tmp, msgs)
+    back, whole = _messages(tmp)
+    if not whole or len(back) != len(msgs):
+        raise OSError(f"{tmp}: the recovered file did not read back whole; {original} is untouched, run recover again")
+    os.replace(tmp, stream)
+    fsync_dir(folder)
+    info = dict(recovered=True, glove_samples=int(len(s.glove["seq"])), frames=int(n_img),
+                set_aside=len(raw) - len(valid_messages(raw, original, strict=False)),
+                last_t=float(s.glove["t_host"][-1]) if len(s.glove["t_host"]) else None)
     meta.update(recovered=info, complete=True, counts=dict(glove_samples=info["glove_samples"], frames=info["frames"]))
     atomic_write(folder / "session.json", json.dumps(meta, indent=1) + "\n")
     return info
+
 
 # %% ../nbs/01_capture.ipynb #47bdb7e4
 from .camera import LED_ROI
@@ -412,7 +486,7 @@ def qa_figure(s: Session, calibration=None, path=None):
     if len(t) > 1:
         ax2.hist(np.diff(t) * 1000, bins=50)
         ax2.set_xlabel("glove inter-sample interval (ms)")
-    if path: fig.savefig(path, dpi=120)
+    if path: write_figure(path, fig, 120)
     return fig
 
 # %% ../nbs/01_capture.ipynb #7d26b655

@@ -7,7 +7,8 @@ from __future__ import annotations
 import contextlib, io
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, read_json, read_json_object
+from .dataset import check_dataset
+from .files import FileProblem, read_json, read_json_object, write_figure
 from .policy import VARIANTS, _lerobot
 from .spec import FLEX_DIMS, STATE_NAMES
 
@@ -139,6 +140,7 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
     "Predicted vs demonstrated actions on one episode of a dataset (its recorded states and frames as observations)."
     torch, LeRobotDataset, *_ = _lerobot()
     policy, pre, post, meta = load_policy(ckpt)
+    check_dataset(dataset_root)
     ds = LeRobotDataset(repo_id, root=dataset_root, episodes=[episode], video_backend="pyav")
     pred, demo = [], []
     for i in range(0, len(ds), every):
@@ -163,5 +165,5 @@ def heldout_figure(result: dict, path=None):
         ax.set_title(f"target flex, {name}", fontsize=9)
         ax.set_xlabel("frame")
     axs[0].legend(fontsize=8)
-    if path: fig.savefig(path, dpi=120)
+    if path: write_figure(path, fig, 120)
     return fig

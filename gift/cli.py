@@ -13,8 +13,8 @@ from .spec import BACKBONES, NORMALISATIONS, VARIANTS, WORLD_NAMES
 
 # %% auto #0
 __all__ = ['COMMANDS', 'Command', 'group', 'command', 'main', 'summary_text', 'cmd_stats', 'cmd_capture_recover',
-           'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run', 'cmd_train_compare', 'cmd_train_probe',
-           'train_overrides', 'cmd_demo', 'cmd_bench']
+           'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run', 'claim_train_folder', 'cmd_train_compare',
+           'cmd_train_probe', 'train_overrides', 'cmd_demo', 'cmd_bench']
 
 # %% ../nbs/09_cli.ipynb #9822bf34
 class _Parser(argparse.ArgumentParser):
@@ -87,7 +87,7 @@ _DEVICE_ERRORS = ("HandError", "ArmError", "CameraError", "SessionError", "Glove
 
 def main(argv=None) -> int:
     "The console script: parse `argv` and run its subcommand; a bad input is one line on stderr and exit status 2."
-    from gift.files import FileProblem
+    from gift.files import FileProblem, printable
     ap = _parser()
     args = ap.parse_args(argv)
     if not getattr(args, "func", None):
@@ -95,18 +95,18 @@ def main(argv=None) -> int:
         return 0
     try: return args.func(args)
     except (FileProblem, ValueError) as e:
-        print(f"gift {args.command}: error: {e}", file=sys.stderr)
+        print(f"gift {args.command}: error: {printable(e, 2000)}", file=sys.stderr)
         return 2
     # an unwritable or unreadable path: the one the user gave
     except OSError as e:
         named = e.filename and e.strerror
         what = f"{e.filename}: {e.strerror}. Fix: check the path and its permissions" if named else str(e)
-        print(f"gift {args.command}: error: {what}", file=sys.stderr)
+        print(f"gift {args.command}: error: {printable(what, 2000)}", file=sys.stderr)
         return 2
     # a device or session that cannot go on: its message has the fix
     except RuntimeError as e:
         if type(e).__name__ not in _DEVICE_ERRORS: raise
-        print(f"gift {args.command}: error: {e}", file=sys.stderr)
+        print(f"gift {args.command}: error: {printable(e, 2000)}", file=sys.stderr)
         return 2
 
 # %% ../nbs/09_cli.ipynb #80ee9f9a
@@ -145,6 +145,8 @@ def _stats_arguments(p):
     p.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
     p.add_argument("--allow-other-protocol", action="store_true",
                     help="report logs recorded under another protocol (listed as protocol_mismatch), not refuse them")
+    p.add_argument("--expect-sha256", metavar="HEX",
+                    help="the protocol's sha256 from its registration receipt: refuse any other protocol")
     p.add_argument("--count-unverified", action="store_true",
                     help="count logs whose seal cannot be checked with the protocol's session key "
                          "(reported as unverified)")
@@ -170,20 +172,21 @@ def cmd_stats(args) -> int:
         proto = proto or example_dir() / "protocol.json"
         out = out or "runs/example"
     if inp is None: raise SystemExit("gift stats: give INPUT (a folder of rollout logs or a summary CSV), or --example")
-    report = analyse_input(inp, proto, count_unverified=args.count_unverified,
-                          allow_other_protocol=args.allow_other_protocol)
+    from gift.files import safe_output
+    from gift.protocol import key_path
+    inputs = [inp, proto, *([key_path(proto)] if proto else [])]
     json_out = args.json_out or (Path(out) / "report.json" if out else None)
+    if json_out: safe_output(json_out, inputs, "gift.stats_report")          # a slip of --json: refused before the work
+    report = analyse_input(inp, proto, count_unverified=args.count_unverified,
+                          allow_other_protocol=args.allow_other_protocol, expect_sha256=args.expect_sha256)
     written = []
-    if json_out:
-        from gift.protocol import key_path
-        keys = [key_path(proto)] if proto else []
-        written.append(write_report(report, json_out, inputs=[inp, proto, *keys]))
+    if json_out: written.append(write_report(report, json_out, inputs=inputs))
     if out:
         p = load_protocol(proto) if proto else Protocol()
         from gift.stats import reporting_calibration
         rep = reporting_calibration(p, proto) if proto else None
         written += list(write_figures(report, out, p, logs_folder=inp if Path(inp).is_dir() else None,
-                                      reporting=rep).values())
+                                      reporting=rep, inputs=inputs).values())
     print(summary_text(report))
     for w in written: print(f"wrote {w}")
     return 0
@@ -288,6 +291,22 @@ def cmd_train_run(args) -> int:
     if args.backbone: kw.update(backbone=args.backbone, feature_cache=args.backbone == "frozen")
     if args.no_feature_cache: kw["feature_cache"] = False
     cfg = TrainConfig.small(**kw) if args.small else TrainConfig(**kw)
+    from gift.files import output_lock
+    with output_lock(claim_train_folder(args.out, args.resume)): return _train_run(args, cfg)
+
+def claim_train_folder(out, resume: bool) -> Path:
+    ("`out` if `train run` may write there: new or empty, or (with --resume) a training run's folder; never through "
+     "a link, never a folder of the user's.")
+    from gift.files import FileProblem
+    out, fix = Path(out), "choose a new --out, or pass --resume to continue the training run there"
+    if out.is_symlink(): raise FileProblem(out, "is a symbolic link: the kit never writes through one", fix)
+    if out.exists() and not out.is_dir(): raise FileProblem(out, "exists and is not a folder", fix)
+    if out.exists() and any(out.iterdir()) and not resume:
+        raise FileProblem(out, "is a folder with files in it: training would mix its checkpoints with them", fix)
+    return out
+
+def _train_run(args, cfg) -> int:
+    from gift.policy import VARIANTS, train, train_together
     if args.variant != "all":
         r = train(cfg.with_variant(args.variant), args.out, resume=args.resume)
         print(f"checkpoint {r['checkpoint']} (final loss {r['losses'][-1]['loss']:.4f})")
@@ -334,14 +353,16 @@ def _train_probe_arguments(p):
 def cmd_train_probe(args) -> int:
     "`gift train probe`: Does a policy use its force input? (the force-reliance probe)."
     from gift.probe import force_probe, probe_line
+    from gift.files import safe_output
+    if args.json_out: safe_output(args.json_out, [args.checkpoint, args.dataset], "gift.force_probe")
     r = force_probe(args.checkpoint, args.dataset, max_frames=args.frames, step=args.step, served=args.served)
     print(probe_line(r))
     for name, pr in r["probes"].items():
         m, lo, hi = pr["slope_flex_per_n"]["grip pair target"]
         print(f"  {name:>9} force input: grip-pair target {m:+.4f} flex/N ({lo:+.4f} to {hi:+.4f})")
     if args.json_out:
-        from gift.files import atomic_write
-        atomic_write(args.json_out, json.dumps(r, indent=1) + "\n")
+        from gift.files import write_output
+        write_output(args.json_out, json.dumps(r, indent=1) + "\n", [args.checkpoint, args.dataset], "gift.force_probe")
         print(f"wrote {args.json_out}")
     return 0
 
@@ -410,6 +431,8 @@ def _bench_arguments(p):
 def cmd_bench(args) -> int:
     "`gift bench`: The benchmark suite (08_bench): one table, ours against the reference in the same run."
     from gift.bench import run_suite
+    from gift.files import safe_output
+    if args.json_out: safe_output(args.json_out, schema="gift.bench")
     res = run_suite(args.quick, args.only, args.json_out, say=lambda m: print(m, flush=True))
     return 1 if any(r.get("error") for r in res["rows"]) else 0
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from .cli import _at_least, command, group
 
 # %% auto #0
-__all__ = ['cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status']
+__all__ = ['cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status', 'cmd_rollout_seal']
 
 # %% ../nbs/09a_cli_rollout.ipynb #cb5efdd0
 group("rollout",
@@ -54,12 +54,13 @@ def cmd_rollout_register(args) -> int:
     p = register_protocol(
         proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe
     )
-    from gift.protocol import protocol_hash
-    print(f"froze {args.out}: sha256 {protocol_hash(p)[:12]} at {p.frozen_at}, {len(p.artefacts)} artefacts hashed")
+    from gift.protocol import receipt
+    print(f"froze {args.out}: {len(p.artefacts)} artefacts hashed; record this line outside the kit:")
+    print(receipt(p, args.out))
     if probe is not None:
         from gift.probe import probe_line
-        from gift.protocol import PROBE_FILE
-        pre = json.loads((Path(args.out).parent / PROBE_FILE).read_text())
+        from gift.protocol import probe_path
+        pre = json.loads(probe_path(args.out).read_text())
         for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
         for w in pre["warnings"]: print("WARNING: " + w)
     return 0
@@ -153,6 +154,7 @@ def _rollout_run_arguments(p):
         "--resume-after-interrupt", action="store_true", help="resume automatically after an e-stop, a limit or a crash"
     )
     p.add_argument("--operator", default="")
+    p.add_argument("--expect-sha256", metavar="HEX", help="the protocol's sha256 from its registration receipt")
     p.add_argument("--device", default="cpu")
 
 @command("rollout run",
@@ -163,8 +165,17 @@ def cmd_rollout_run(args) -> int:
     import contextlib, signal
     from gift.protocol import load_protocol
     from gift.rollouts import RolloutSession, run_protocol
+    if Path(args.logs).is_symlink():
+        from gift.files import FileProblem
+        raise FileProblem(args.logs, "is a symbolic link: the kit never writes logs through one",
+                          "give the log folder's real path")
     p = load_protocol(args.protocol)
+    if args.expect_sha256:
+        from gift.protocol import check_receipt
+        check_receipt(p, args.protocol, args.expect_sha256)
     with contextlib.ExitStack() as stack:
+        from gift.files import output_lock
+        stack.enter_context(output_lock(Path(args.logs)))              # one session at a time per log folder
         if args.emulated:
             rig, lab = _emulated_rig(args, p, stack)
             from gift.sim.lab import physics_outcome
@@ -216,3 +227,19 @@ def cmd_rollout_status(args) -> int:
             file=sys.stderr,
         )
     return 2 if bad else 0
+
+# %% ../nbs/09a_cli_rollout.ipynb #5b321dde
+def _rollout_seal_arguments(p):
+    p.add_argument("--protocol", required=True)
+    p.add_argument("--expect-sha256", required=True, metavar="HEX",
+                   help="the sha256 on the lab's registration receipt (its first 12 digits or more)")
+
+@command("rollout seal",
+         help="seal a protocol registered by a kit from before seals, against its receipt",
+         arguments=_rollout_seal_arguments)
+def cmd_rollout_seal(args) -> int:
+    "`gift rollout seal`: Seal a protocol registered by a kit from before seals, against its receipt."
+    from gift.protocol import load_protocol, receipt, seal_registered
+    seal_registered(args.protocol, args.expect_sha256)
+    print("sealed: " + receipt(load_protocol(args.protocol), args.protocol))
+    return 0

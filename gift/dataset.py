@@ -4,17 +4,17 @@
 
 # %% ../nbs/01a_dataset.ipynb #92bf1161
 from __future__ import annotations
-import math, os, shutil
+import math, os, shutil, tempfile
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, sha256_file
+from .files import FileProblem, output_lock, read_json_object, require_number, sha256_file
 from .capture import Session, glove_cue_times, load_session, read_session_json, session_images, session_qa
 from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['IMAGE_KEY', 'TASK', 'dataset_features', 'check_session_files', 'session_calibration', 'episode_arrays',
-           'video_encoder', 'quiet_datasets', 'prepare_session', 'serve_prepare', 'PrepareHelper', 'SessionPrefetch',
-           'build_dataset']
+__all__ = ['IMAGE_KEY', 'TASK', 'SCRATCH_MARK', 'dataset_features', 'check_session_files', 'session_calibration',
+           'episode_arrays', 'video_encoder', 'quiet_datasets', 'prepare_session', 'serve_prepare', 'PrepareHelper',
+           'SessionPrefetch', 'refuse_repeated_sessions', 'build_dataset', 'check_dataset']
 
 # %% ../nbs/01a_dataset.ipynb #b64a0e90
 IMAGE_KEY, TASK = "observation.images.head", "grasp and hold the cup"
@@ -213,23 +213,54 @@ class SessionPrefetch:
         finally:
             if helper is not None: helper.close()
 
+# %% ../nbs/01a_dataset.ipynb #76e8e168
+def refuse_repeated_sessions(dirs):
+    ("One session once per dataset: the same folder named twice, or a copy of a session (the same recording's bytes) "
+     "under another name, is refused (it would count one demonstration twice).")
+    seen = {}
+    for d in map(Path, dirs):
+        q = d / "streams.mcap"
+        key = sha256_file(q) if q.is_file() else str(d.resolve())
+        if key in seen:
+            raise FileProblem(d, f"is the same session as {seen[key]} (the same recording)",
+                              "name each session once; a copied session is the same demonstration")
+        seen[key] = d
+
 # %% ../nbs/01a_dataset.ipynb #00cc5bf6
 def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibration=None, include_flagged: bool = False,
                   fps: int = 30, task: str = TASK, progress: bool = True) -> dict:
     "Write the LeRobot dataset; returns a report (episodes, frames, excluded sessions with reasons)."
-    from lerobot.datasets.lerobot_dataset import LeRobotDataset
     final = Path(out)
+    fix = "choose a new --out (a dataset is never built over anything)"
+    if final.is_symlink(): raise FileProblem(final, "is a symbolic link: the kit never writes through one", fix)
     if final.exists():
-        if (final / "meta" / "info.json").exists():
-            raise FileExistsError(f"{final}: a dataset already exists here; choose a new --out")
-        raise FileExistsError(f"{final}: exists and is not a dataset; choose a new --out (nothing there was touched)")
+        what = "a dataset" if (final / "meta" / "info.json").exists() else "something that is not a dataset"
+        raise FileProblem(final, f"exists ({what}); nothing there was touched", fix)
     dirs = list(session_dirs)
-    quiet_datasets()
-    # a bad session.json or another glove's calibration: refused before anything is written
+    # a bad session.json, another glove's calibration, one session twice: refused before anything is written
     for d in dirs: check_session_files(d, calibration)
-    # built aside, renamed when complete: a killed build is never taken for a dataset
-    out = final.with_name(final.name + ".building")
-    if out.exists(): shutil.rmtree(out)                                    # an earlier build that did not finish
+    refuse_repeated_sessions(dirs)
+    with output_lock(final):
+        scratch = _scratch_folder(final)
+        try: return _build(dirs, scratch / "dataset", final, repo_id, calibration, include_flagged, fps, task, progress)
+        finally: shutil.rmtree(scratch, ignore_errors=True)
+
+SCRATCH_MARK = "gift-dataset-build"        # in the build's own scratch folder: what a later build may clear away
+
+def _scratch_folder(final: Path) -> Path:
+    ("A new scratch folder beside `final` for this build alone (built aside, renamed when complete: a killed build "
+     "is never taken for a dataset); killed builds' scratch folders for `final` are cleared (the caller holds "
+     "`final`'s lock, so no build is using them), nothing else is.")
+    for old in final.parent.glob(f".{final.name}.building-*"):
+        if (old / SCRATCH_MARK).is_file() and not old.is_symlink(): shutil.rmtree(old)
+    scratch = Path(tempfile.mkdtemp(prefix=f".{final.name}.building-", dir=final.parent))
+    (scratch / SCRATCH_MARK).write_text(f"scratch of `gift dataset build --out {final}`\n")
+    return scratch
+
+def _build(dirs, out: Path, final: Path, repo_id, calibration, include_flagged, fps, task, progress) -> dict:
+    "Build into `out` (inside this build's scratch folder) and rename it to `final` when complete."
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+    quiet_datasets()
     report, ds = dict(episodes=0, frames=0, excluded=[], sessions=[]), None
     sessions = SessionPrefetch(dirs, calibration, include_flagged)
     if progress:
@@ -259,4 +290,71 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
     ds.finalize()
     out.rename(final)
     return report
+
+
+# %% ../nbs/01a_dataset.ipynb #71fa5080
+def _dataset_problem(root, problem, field=None):
+    return FileProblem(root, problem, "rebuild it with `gift dataset build` (the kit checks a dataset before LeRobot "
+                       "reads it)", field)
+
+def _frames_per_second(df) -> float | None:
+    "The rate the frames were recorded at, from their timestamps (None with under two frames in every episode)."
+    dts = [np.diff(g.to_numpy(float)) for _, g in df.groupby("episode_index")["timestamp"] if len(g) > 1]
+    dts = np.concatenate(dts) if dts else np.zeros(0)
+    return 1.0 / float(np.median(dts)) if len(dts) and np.median(dts) > 0 else None
+
+def check_dataset(root) -> dict:
+    ("Check a LeRobot dataset the kit built before LeRobot reads it: info.json's shapes, counts and rate against the "
+     "data files, every data and video file it names, finite states and actions. Returns info.json; a FileProblem "
+     "names what is wrong.")
+    import pandas as pd
+    root = Path(root)
+    if not root.is_dir(): raise FileProblem(root, "no such dataset folder", "build one with `gift dataset build`")
+    info_path = root / "meta" / "info.json"
+    if not info_path.exists():
+        raise FileProblem(root, "not a LeRobot dataset (no meta/info.json)", "build one with `gift dataset build`")
+    info = read_json_object(info_path, "rebuild it with `gift dataset build`")
+    feats = info.get("features") if isinstance(info.get("features"), dict) else {}
+    for key, n in (("observation.state", len(STATE_NAMES)), ("action", len(ACTION_NAMES))):
+        shape = (feats.get(key) or {}).get("shape") if isinstance(feats.get(key), dict) else None
+        if shape != [n]: raise _dataset_problem(info_path, f"{key} has shape {shape!r}, expected [{n}]",
+                                                f"features.{key}.shape")
+    if IMAGE_KEY not in feats: raise _dataset_problem(info_path, f"no {IMAGE_KEY} feature", "features")
+    fps = require_number(info, "fps", info_path, 1, 1000, "rebuild it with `gift dataset build`")
+    data = sorted(root.glob("data/*/*.parquet"))
+    if not data: raise _dataset_problem(root, "no data files (data/*/*.parquet)")
+    try: df = pd.concat([pd.read_parquet(f, columns=["observation.state", "action", "timestamp", "episode_index"])
+                         for f in data])
+    except Exception as e:
+        raise _dataset_problem(root, f"a data file cannot be read ({type(e).__name__}: {e})") from None
+    if info.get("total_frames") != len(df):
+        raise _dataset_problem(info_path, f"says {info.get('total_frames')!r} frames, the data files hold {len(df)}",
+                               "total_frames")
+    if info.get("total_episodes") != df["episode_index"].nunique():
+        raise _dataset_problem(info_path, f"says {info.get('total_episodes')!r} episodes, the data files hold "
+                               f"{df['episode_index'].nunique()}", "total_episodes")
+    for key, n in (("observation.state", len(STATE_NAMES)), ("action", len(ACTION_NAMES))):
+        col = df[key].to_numpy()
+        if any(v is None or len(v) != n for v in col):
+            raise _dataset_problem(root, f"a {key} row does not have {n} values", key)
+        bad = ~np.isfinite(np.stack(col).astype(float)).all(1)
+        if bad.any():
+            raise _dataset_problem(root, f"{int(bad.sum())} {key} row(s) hold NaN or infinity (first: episode "
+                                   f"{int(df['episode_index'].to_numpy()[bad][0])})", key)
+    seen = _frames_per_second(df)
+    if seen is not None and abs(seen - fps) > 0.01 * fps:
+        raise _dataset_problem(info_path, f"says {fps:g} frames per second, its timestamps are {seen:.3g} per second",
+                               "fps")
+    episodes = sorted(root.glob("meta/episodes/*/*.parquet"))
+    if not episodes: raise _dataset_problem(root, "no episode index (meta/episodes/*/*.parquet)")
+    ep = pd.concat([pd.read_parquet(f) for f in episodes])
+    template = info.get("video_path") or ""
+    for _, r in ep.iterrows():
+        try: video = root / template.format(video_key=IMAGE_KEY, chunk_index=int(r[f"videos/{IMAGE_KEY}/chunk_index"]),
+                                            file_index=int(r[f"videos/{IMAGE_KEY}/file_index"]))
+        except (KeyError, IndexError, ValueError): raise _dataset_problem(info_path, "no usable video_path",
+                                                                          "video_path") from None
+        if not video.is_file():
+            raise _dataset_problem(video, f"missing: episode {int(r['episode_index'])}'s video")
+    return info
 

@@ -9,17 +9,17 @@ from dataclasses import dataclass, asdict
 from pathlib import Path
 from typing import NamedTuple
 import numpy as np
-from .files import atomic_write, read_json_object
+from .files import FileProblem, atomic_write, output_lock, read_json_object, write_figure, write_output
 from .schemas import DemoConfigFile, validate
 from .spec import FINGERS
-from .protocol import PROBE_FILE
+from .protocol import probe_path
 
 # %% auto #0
 __all__ = ['STAGES', 'SeedPlan', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset',
            'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'truth_dose_response',
            'stage_analysis', 'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings',
            'positive_control_verdict', 'force_channel_markdown', 'write_markdown_report', 'Stages', 'default_out',
-           'run_demo']
+           'claim_run_folder', 'run_demo']
 
 # %% ../nbs/07_demo.ipynb #64158dbd
 @dataclass(frozen=True)
@@ -254,7 +254,7 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     frozen = register_protocol(
         p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe
     )
-    pre = json.loads((out / "evaluation" / PROBE_FILE).read_text())
+    pre = json.loads((probe_path(out / "evaluation" / "protocol.json")).read_text())
     for r in pre["probes"].values(): say("  force reliance, " + probe_line(r))
     for w in pre["warnings"]: say("  WARNING: " + w)
     return frozen
@@ -353,7 +353,8 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     from gift.probe import probe_figure
     figs, fd = {}, out / "figures"
     fd.mkdir(parents=True, exist_ok=True)
-    probe = json.loads((ev / PROBE_FILE).read_text()) if (ev / PROBE_FILE).exists() else None
+    pf = probe_path(ev / "protocol.json")
+    probe = json.loads(pf.read_text()) if pf.exists() else None
     if probe:
         probe_figure(list(probe["probes"].values()), fd / "force_reliance.png")
         figs["force_reliance"] = fd / "force_reliance.png"
@@ -379,7 +380,7 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     a2.set_ylabel("force input, hold median (N)")
     a2.set_title("what the policy was told against what the world did", fontsize=9)
     a2.legend(fontsize=7)
-    fig.savefig(fd / "force_channel.png", dpi=120)
+    write_figure(fd / "force_channel.png", fig, 120)
     figs["force_channel"] = fd / "force_channel.png"
     return figs
 
@@ -554,7 +555,7 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
             ("retargeting fit", out / "retarget.json"), ("deployment force calibration", out / "force_deployment.json"),
             ("reporting force calibration", out / "force_reporting.json"), ("policies (checkpoints)", out / "policies"),
             ("frozen protocol", out / "evaluation" / "protocol.json"),
-            ("force-reliance probe", out / "evaluation" / PROBE_FILE),
+            ("force-reliance probe", probe_path(out / "evaluation" / "protocol.json")),
             ("rollout logs and probes", out / "evaluation" / "logs"),
             ("true forces (simulation only)", out / "evaluation" / "truth"),
             ("JSON report", out / "report.json"), ("figures and tables", out / "figures"),
@@ -562,7 +563,7 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]
     L += [f"Protocol `{p.name}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: "
           f"{r['force_source']}.", ""]
-    return atomic_write(out / "report.md", "\n".join(L))
+    return write_output(out / "report.md", "\n".join(L))
 
 # %% ../nbs/07_demo.ipynb #ae53ec33
 class Stages(NamedTuple):
@@ -588,10 +589,24 @@ def _read_config(path) -> dict:
     validate(DemoConfigFile, d, path, "choose a new --out (this file belongs to the earlier run)")
     return d
 
-def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
-    "Run the whole pipeline into `out`; returns dict(out, report, report_md, times)."
-    out = Path(out or default_out(cfg))
+def claim_run_folder(out) -> Path:
+    ("`out` if a demo may write there: new, empty, or an earlier demo run (resumed); never through a link, never "
+     "a folder of the user's, whose files a run would mix with or replace.")
+    out = Path(out)
+    fix = "choose a new --out (a demo run gets a folder of its own)"
+    if out.is_symlink(): raise FileProblem(out, "is a symbolic link: the kit never writes through one", fix)
+    if out.exists() and not out.is_dir(): raise FileProblem(out, "exists and is not a folder", fix)
+    if out.exists() and any(out.iterdir()) and not (out / "demo_config.json").is_file():
+        raise FileProblem(out, "is a folder with files in it and no demo run (no demo_config.json)", fix)
     out.mkdir(parents=True, exist_ok=True)
+    return out
+
+def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
+    "Run the whole pipeline into `out` (one run at a time per folder); returns dict(out, report, report_md, times)."
+    out = claim_run_folder(out or default_out(cfg))
+    with output_lock(out): return _run_demo(cfg, out, quiet)
+
+def _run_demo(cfg: DemoConfig, out: Path, quiet: bool) -> dict:
     cfg_file = out / "demo_config.json"
     if cfg_file.exists() and _read_config(cfg_file) != json.loads(json.dumps(asdict(cfg))):
         raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun "

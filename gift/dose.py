@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pandas as pd
 import scipy.stats as sps
+from .files import write_figure
 from .rollout_log import is_success
 
 # %% auto #0
@@ -91,5 +92,5 @@ def dose_figure(dr: dict, target_n: float | None = None, path=None):
     ax.set(xlabel="cup wall stiffness (relative to nominal)", ylabel="hold-phase grip force (N)",
            title="does the grip follow the cup?")
     ax.legend(fontsize=7)
-    if path is not None: fig.savefig(path, dpi=110)
+    if path is not None: write_figure(path, fig, 110)
     return fig

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 import numpy as np
-from .files import atomic_write
+from .files import FileProblem, check_outputs, write_figure, write_output
 from .protocol import Protocol
 from .rollout_log import RolloutLog, is_grasp, is_success
 
@@ -68,7 +68,7 @@ def ablation_chart(report: dict, path=None, p: Protocol | None = None):
     if fc.get("p") is not None:
         ax.set_title(f"{fc['a']} vs {fc['b']}: reduction {fc['reduction']:.0%}, one-sided MWU p = {fc['p']:.2g}",
                      fontsize=8, pad=28)
-    if path is not None: fig.savefig(path, dpi=150)
+    if path is not None: write_figure(path, fig, 150)
     return fig
 
 # %% ../nbs/06a_figures.ipynb #0ebb43a1
@@ -93,7 +93,7 @@ def force_traces(logs: dict, report: dict, path=None, p: Protocol | None = None)
     ax.set_xlabel("time (s)")
     ax.set_ylabel(f"grip force, mean {'-'.join(p.grip_fingers)} (N)")
     ax.legend(fontsize=8, loc="upper right")
-    if path is not None: fig.savefig(path, dpi=150)
+    if path is not None: write_figure(path, fig, 150)
     return fig
 
 # %% ../nbs/06a_figures.ipynb #58d4c761
@@ -130,24 +130,28 @@ def ablation_table_markdown(report: dict, p: Protocol | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 # %% ../nbs/06a_figures.ipynb #8359505d
-def write_figures(report: dict, out, p: Protocol | None = None, logs_folder=None, reporting=None) -> dict:
+def write_figures(report: dict, out, p: Protocol | None = None, logs_folder=None, reporting=None, inputs=()) -> dict:
     ("Write ablation.png/.pdf, ablation_table.tex/.md and (from logs) force_traces.png into `out` (forces recomputed "
      "with `reporting`, if given).")
     from gift.rollout_log import read_rollout_log, log_name
     out = Path(out)
+    if out.is_symlink(): raise FileProblem(out, "is a symbolic link: the kit never writes through one",
+                                           "give the figures' folder by its real path, or a new one")
     out.mkdir(parents=True, exist_ok=True)
     p = p or Protocol()
     paths = dict(ablation_png=out / "ablation.png", ablation_pdf=out / "ablation.pdf",
                  table_tex=out / "ablation_table.tex", table_md=out / "ablation_table.md")
+    traces = logs_folder is not None and report.get("representative")
+    if traces: paths["traces_png"] = out / "force_traces.png"
+    check_outputs(paths.values(), inputs)                                 # a user's file among them: none written
     fig = ablation_chart(report, None, p)
-    for k in ("ablation_png", "ablation_pdf"): fig.savefig(paths[k], dpi=150)
-    atomic_write(paths["table_tex"], ablation_table_latex(report, p))
-    atomic_write(paths["table_md"], ablation_table_markdown(report, p))
-    if logs_folder is not None and report.get("representative"):
+    for k in ("ablation_png", "ablation_pdf"): write_figure(paths[k], fig, 150, inputs)
+    write_output(paths["table_tex"], ablation_table_latex(report, p), inputs)
+    write_output(paths["table_md"], ablation_table_markdown(report, p), inputs)
+    if traces:
         logs = {pol: read_rollout_log(Path(logs_folder) / log_name(k)) for pol, k in report["representative"].items()}
         if reporting is not None:
             from gift.stats import reporting_forces
             for log in logs.values(): log.steps["force"] = reporting_forces(log, reporting)
-        paths["traces_png"] = out / "force_traces.png"
         force_traces(logs, report, paths["traces_png"], p)
     return paths

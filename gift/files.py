@@ -8,9 +8,10 @@ import hashlib, json, math, os, tempfile
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'printable', 'FileProblem', 'fsync_dir', 'atomic_write', 'sha256_bytes',
-           'sha256_file', 'canonical_json', 'loads_strict', 'regular_file', 'read_json_object', 'read_json',
-           'require_number', 'safe_output', 'dataset_columns']
+__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'OUTPUTS_FILE', 'printable', 'FileProblem', 'fsync_dir', 'atomic_write',
+           'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file', 'read_json_object',
+           'read_json', 'require_number', 'owned_files', 'safe_output', 'write_output', 'check_outputs', 'write_figure',
+           'output_lock', 'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
 import re
@@ -19,8 +20,8 @@ import re
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 
 def printable(text, limit: int = 300) -> str:
-    "`text` with control characters shown as '?' and cut to `limit` characters (a message never echoes a whole field)."
-    s = _CONTROL.sub("?", str(text))
+    "`text` on one line, control characters as '?', cut to `limit` characters (a message never echoes a whole field)."
+    s = _CONTROL.sub("?", re.sub(r"\s*[\t\r\n]\s*", " ", str(text)))        # one line, always
     return s if len(s) <= limit else s[:limit] + f"... ({len(s) - limit} more characters)"
 
 class FileProblem(ValueError):
@@ -158,9 +159,25 @@ def _same(a: Path, b: Path) -> bool:
     try: return a.exists() and b.exists() and os.path.samefile(a, b)
     except OSError: return False
 
+OUTPUTS_FILE = ".gift-outputs.json"      # in a folder the kit writes into: the files it wrote there, with their hashes
+
+def owned_files(folder) -> dict:
+    "The files the kit wrote in `folder` (name -> sha256 as written); {} when none, or the record is unreadable."
+    q = Path(folder) / OUTPUTS_FILE
+    if q.is_symlink() or not q.is_file(): return {}
+    try: d = read_json_object(q)
+    except FileProblem: return {}
+    files = d.get("files") if d.get("schema") == "gift.outputs" else None
+    return {k: v for k, v in files.items() if isinstance(v, str)} if isinstance(files, dict) else {}
+
+def _owned(path: Path) -> bool:
+    "The kit wrote `path` and nobody has changed it since (its bytes still hash to what was recorded)."
+    return owned_files(path.parent).get(path.name) == sha256_file(path)
+
 def safe_output(path, inputs=(), schema: str | None = None) -> Path:
     ("`path` if a command may write it: not a symbolic link, none of the command's `inputs`, and, where it exists, "
-     "a regular JSON file of `schema` (the kind the command writes); else a FileProblem, before anything is written.")
+     "a file the kit owns: a JSON file of `schema` (the kind the command writes) or, with no schema, one the kit "
+     "wrote there itself (`owned_files`) and nobody changed; else a FileProblem, before anything is written.")
     path = Path(path)
     fix = "choose a new output path"
     if path.is_symlink(): raise FileProblem(path, "is a symbolic link: the kit never writes through one", fix)
@@ -168,12 +185,68 @@ def safe_output(path, inputs=(), schema: str | None = None) -> Path:
         if q is not None and _same(path, Path(q)): raise FileProblem(path, "is one of this command's inputs", fix)
     if not path.exists(): return path
     if not path.is_file(): raise FileProblem(path, "exists and is not a regular file", fix)
-    if schema is None: raise FileProblem(path, "exists: the kit never replaces a file it did not write", fix)
+    if schema is None:
+        if _owned(path): return path
+        raise FileProblem(path, "exists and the kit did not write it (or it was changed since): the kit never "
+                          "replaces such a file", fix)
     try: kind = read_json_object(path).get("schema")
     except FileProblem: kind = None
     if kind != schema:
         raise FileProblem(path, f"exists and is not a {schema} file (the kit replaces only its own)", fix)
     return path
+
+
+# %% ../nbs/000_files.ipynb #09a5064f
+def _record_owned(paths):
+    "Add `paths` (written by the kit just now) to their folders' `OUTPUTS_FILE`."
+    by_folder = {}
+    for p in map(Path, paths): by_folder.setdefault(p.parent, []).append(p)
+    for folder, ps in by_folder.items():
+        files = {**owned_files(folder), **{p.name: sha256_file(p) for p in ps}}
+        atomic_write(folder / OUTPUTS_FILE, json.dumps(dict(schema="gift.outputs", version=1, files=files), indent=1))
+
+def write_output(path, data: str | bytes, inputs=(), schema: str | None = None) -> Path:
+    ("The one way a command writes a file: checked by `safe_output` (no link, no input, nothing it does not own), "
+     "written atomically; a file without a schema is recorded as the kit's in its folder's `OUTPUTS_FILE`.")
+    path = atomic_write(safe_output(path, inputs, schema), data)
+    if schema is None: _record_owned([path])
+    return path
+
+def check_outputs(paths, inputs=(), schema: str | None = None) -> list[Path]:
+    "Every one of `paths` checked by `safe_output` before the first is written (a refused one writes none)."
+    return [safe_output(p, inputs, schema) for p in paths]
+
+
+# %% ../nbs/000_files.ipynb #f2fa4a32
+def write_figure(path, fig, dpi: int = 150, inputs=()) -> Path:
+    "Save a matplotlib figure through `write_output` (the format from the suffix: png, pdf, svg)."
+    import io
+    safe_output(path, inputs)                                            # refused before anything is drawn
+    buf = io.BytesIO()
+    fig.savefig(buf, format=Path(path).suffix.lstrip(".").lower() or "png", dpi=dpi)
+    return write_output(path, buf.getvalue(), inputs)
+
+
+# %% ../nbs/000_files.ipynb #43c28fc5
+from contextlib import contextmanager
+
+@contextmanager
+def output_lock(path):
+    ("Hold `path`'s output lock while a command writes it (a lock file beside it, released when the command ends, "
+     "however it ends); a second command writing the same output is refused by name, not interleaved.")
+    import fcntl
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lock = path.parent / f".{path.name}.lock"
+    fd = os.open(lock, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
+    try: fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise FileProblem(path, "another gift command is writing this output now",
+                          "wait for it to finish, or choose another output path") from None
+    try: yield path
+    finally: os.close(fd)
+
 
 # %% ../nbs/000_files.ipynb #b79cbf4b
 def dataset_columns(root, columns) -> dict:

@@ -8,7 +8,7 @@ import bisect, json, math
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, atomic_write, dataset_columns, read_json
+from .files import FileProblem, dataset_columns, read_json, write_figure, write_output
 from .schemas import ForceCalibrationFile, validate
 from .spec import (ACTUATORS, FINGERS, FORCE_DIMS, NORMALISATIONS, TENDON_OF_FINGER, N_ACTUATORS, N_FINGERS,
                       CONTROL_HZ)
@@ -383,7 +383,7 @@ def instrument_figure(sweep, baseline: Baseline, contact_rows=None, actuators=(2
         ax.set_xlabel("position (deg)")
         ax.set_ylabel("current (mA, tension +)")
         ax.legend(fontsize=7)
-    if path: fig.savefig(path, dpi=150)
+    if path: write_figure(path, fig, 150)
     return fig
 
 # %% ../nbs/03_free_space_baseline.ipynb #2118619b
@@ -403,7 +403,7 @@ def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma,
              fsr_range=asdict(fsr_range) if fsr_range else None,
              data=dict(sweep=_jsonable(sweep) if sweep else None,
                        contact=_jsonable(contact_rows) if contact_rows else None))
-    return atomic_write(path, json.dumps(_jsonable(d)) + "\n")
+    return write_output(path, json.dumps(_jsonable(d)) + "\n", schema=SCHEMA)
 
 def load_force_calibration(path, rate_hz: float = CONTROL_HZ, normalisation: str = "clip") -> ForceEstimator:
     "A ForceEstimator from a saved calibration (validated)."

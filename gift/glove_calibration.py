@@ -8,7 +8,7 @@ import datetime as dt, json, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, atomic_write, read_json
+from .files import FileProblem, read_json, write_output
 from .schemas import GloveCalibrationFile, validate
 from .spec import ADC_MAX, FINGERS, IMU_AXES, N_FINGERS
 from .panel import Panel, Ticker, show_figure
@@ -187,7 +187,7 @@ class GloveCalibration:
                     flex=asdict(self.flex), imu_zero_deg=list(self.imu_zero_deg))
 
     def save(self, path) -> Path:
-        return atomic_write(path, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
+        return write_output(path, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n", schema=SCHEMA)
 
 # %% ../nbs/00_glove_calibration.ipynb #cd669009
 def load_glove_calibration(path, glove_id: str | None = None) -> GloveCalibration:

@@ -9,9 +9,9 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
-from .dataset import quiet_datasets
+from .dataset import check_dataset, quiet_datasets
 from .features import feature_cache, features_as_images
-from .files import FileProblem, atomic_write, sha256_file
+from .files import FileProblem, atomic_write, sha256_file, write_figure
 from .panel import progress as progress_bar
 from fastcore.basics import patch
 from .spec import (BACKBONES, VARIANTS, FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES,
@@ -155,7 +155,7 @@ def preprocessing_figure(state: np.ndarray, baseline=None, path=None):
         ax.set_xlabel("frame")
     axs[0].set_ylabel("force (N)")
     axs[0].legend(fontsize=8)
-    if path: fig.savefig(path, dpi=120)
+    if path: write_figure(path, fig, 120)
     return fig
 
 # %% ../nbs/04_train_act.ipynb #f2cf9759
@@ -251,8 +251,7 @@ class TrainingSet:
         torch, LeRobotDataset, LeRobotDatasetMetadata, *_ = _lerobot()
         from lerobot.transforms.transforms import ImageTransforms, ImageTransformsConfig
         root = Path(cfg.dataset_root)
-        if not (root / "meta" / "info.json").exists():
-            raise FileProblem(root, "not a LeRobot dataset (no meta/info.json)", "build one with `gift dataset build`")
+        check_dataset(root)                                  # damage named by file and field, before LeRobot reads it
         self.meta = LeRobotDatasetMetadata(cfg.repo_id, root=root)
         fps = self.meta.fps
         aug = cfg.image_augmentation if augment is None else augment
@@ -628,6 +627,6 @@ def loss_figure(runs: dict, path=None):
     ax.set_xlabel("step")
     ax.set_ylabel("loss (L1 + KL)")
     ax.legend()
-    if path: fig.savefig(path, dpi=120)
+    if path: write_figure(path, fig, 120)
     return fig
 

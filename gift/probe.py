@@ -6,7 +6,8 @@
 from __future__ import annotations
 import numpy as np
 from .checkpoints import flex_targets, load_policy
-from .files import FileProblem
+from .dataset import check_dataset
+from .files import FileProblem, write_figure
 from .spec import CONTACT_N
 from .policy import _lerobot, fsr_baselines, grip_frames, preprocess_state
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
@@ -23,6 +24,7 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     ("Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, "
      "frames' indices, images.")
     torch, LeRobotDataset, *_ = _lerobot()
+    check_dataset(dataset_root)
     ds = LeRobotDataset(repo_id, root=dataset_root, episodes=episodes, video_backend="pyav")
     states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
     episode = np.array(ds.hf_dataset["episode_index"])
@@ -132,7 +134,7 @@ def probe_figure(results: list, path=None):
     ax.set_ylabel("grip-pair target (flex)")
     ax.set_title("force reliance: next target vs force input", fontsize=9)
     ax.legend(fontsize=7)
-    if path: fig.savefig(path, dpi=120)
+    if path: write_figure(path, fig, 120)
     return fig
 
 # %% ../nbs/04c_force_probe.ipynb #583975cd

@@ -8,18 +8,27 @@ from .spec import CONTACT_N
 import dataclasses, datetime as dt, json, os, re, secrets
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
-from .files import FileProblem, atomic_write, canonical_json, read_json, sha256_bytes
+from .files import FileProblem, atomic_write, canonical_json, read_json, regular_file, sha256_bytes, write_output
 from .schemas import ProtocolFields, ProtocolFile, validate
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'Protocol', 'protocol_dict', 'protocol_hash', 'save_protocol',
-           'refuse_frozen', 'freeze_protocol', 'load_protocol', 'key_path', 'create_session_key', 'read_session_key',
+__all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'probe_path', 'Protocol', 'protocol_dict', 'protocol_hash',
+           'save_protocol', 'refuse_frozen', 'freeze_protocol', 'key_path', 'read_session_key', 'protocol_seal',
+           'load_protocol', 'create_session_key', 'seal_protocol', 'receipt', 'check_receipt', 'seal_registered',
            'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
 VERSION = 1
 PROBE_FILE = "force_probe.json"        # the registration's force-reliance probe, beside the protocol and hashed with it
+
+def probe_path(protocol_path, p: Protocol | None = None) -> Path:
+    ("The registration's force-reliance probe of the protocol at `protocol_path`: `NAME.force_probe.json` beside "
+     "`NAME.json`, so two protocols in one folder never share it (`p` frozen before the name carried it: its "
+     "`force_probe.json`).")
+    path = Path(protocol_path)
+    if p is not None and PROBE_FILE in p.artefacts: return path.with_name(PROBE_FILE)
+    return path.with_name(f"{path.stem}.{PROBE_FILE}")
 
 @dataclass
 class Protocol:
@@ -93,7 +102,7 @@ def protocol_hash(p: Protocol) -> str:
 # %% ../nbs/05a_protocol.ipynb #5a986ee1
 def save_protocol(p: Protocol, path) -> Path:
     d = {"schema": SCHEMA, "version": VERSION, "sha256": protocol_hash(p), **protocol_dict(p)}
-    return atomic_write(path, json.dumps(d, indent=2) + "\n")
+    return write_output(path, json.dumps(d, indent=2) + "\n", schema=SCHEMA)
 
 def refuse_frozen(path):
     "A frozen protocol is never replaced: refuse `path` if one is there."
@@ -111,6 +120,30 @@ def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
     frozen = dataclasses.replace(p, frozen_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))
     save_protocol(frozen, path)
     return frozen
+
+# %% ../nbs/05a_protocol.ipynb #c5fa878a
+import hashlib, hmac
+
+def key_path(protocol_path) -> Path:
+    "Where the session key of a protocol lives: `protocol.json` -> `protocol.key` (see *The session key*, below)."
+    return Path(protocol_path).with_suffix(".key")
+
+def read_session_key(protocol_path) -> bytes | None:
+    "The protocol's session key, or None when there is none (its logs then read as unverified)."
+    q = key_path(protocol_path)
+    if not q.exists(): return None
+    regular_file(q, "restore the key registration wrote; without it the logs are unverified")    # a FIFO blocks
+    mode = q.stat().st_mode & 0o777
+    if os.name == "posix" and mode & 0o077:
+        raise FileProblem(q, f"the session key is readable by others (mode {mode:o})", f"chmod 600 {q}")
+    txt = q.read_text(errors="replace").strip()
+    if not re.fullmatch("[0-9a-f]{64}", txt):
+        raise FileProblem(q, "not a session key (64 hex digits)",
+                          "restore the key registration wrote; without it the logs are unverified")
+    return bytes.fromhex(txt)
+def protocol_seal(key: bytes, sha256: str) -> str:
+    "The keyed seal of a protocol's content hash: an edit with a recomputed sha256 cannot recompute it without the key."
+    return hmac.new(key, b"gift.protocol-seal\0" + sha256.encode(), hashlib.sha256).hexdigest()
 
 # %% ../nbs/05a_protocol.ipynb #22309d63
 def _check_fields(d, path, model=ProtocolFile):
@@ -134,14 +167,14 @@ def _check_fields(d, path, model=ProtocolFile):
             "probe_roi",
         )
 
-def load_protocol(path) -> Protocol:
-    "Read and validate a protocol file; a stored `sha256` that does not match the content is an error."
+def _read_protocol(path) -> tuple:
+    "The protocol in `path`, its content hash checked, with its seal (None where it has none)."
     d = read_json(path, SCHEMA, (VERSION,), fix="write the protocol with gift.protocol.save_protocol")
     if "sha256" not in d:
         raise FileProblem(path, "no recorded sha256: the protocol was not written by the kit, or its hash was removed",
                           "restore the registered file, or register the protocol (gift rollout register)", "sha256")
     _check_fields(d, path)
-    stored = d.pop("sha256")
+    stored, seal = d.pop("sha256"), d.pop("seal", None)
     d.pop("schema")
     d.pop("version")
     for k in ("grip_fingers", "hold_phases", "probe_roi"):
@@ -152,15 +185,28 @@ def load_protocol(path) -> Protocol:
                           "content does not match its recorded sha256: the protocol was edited after it was written",
                           "restore the pre-registered file; a changed protocol must be registered again before scoring",
                           "sha256")
+    return p, seal
+
+def load_protocol(path) -> Protocol:
+    ("Read and validate a protocol file; a stored `sha256` that does not match the content is an error, and so is "
+     "a seal that does not match the session key beside it.")
+    p, seal = _read_protocol(path)
+    key = read_session_key(path)
+    if key is not None and seal is None:
+        raise FileProblem(path, "tampered: a registered protocol without its seal (or one registered by a kit "
+                          "before protocols were sealed)", "restore the registered file; a protocol registered before "
+                          "seals: `gift rollout seal --protocol FILE --expect-sha256 RECEIPT`", "seal")
+    if key is not None and not hmac.compare_digest(seal, protocol_seal(key, protocol_hash(p))):
+        raise FileProblem(path, "tampered: its seal does not match its session key (edited, and its sha256 "
+                          "recomputed, after registration)", "restore the registered file; a changed protocol is a "
+                          "new registration", "seal")
     return p
 
-# %% ../nbs/05a_protocol.ipynb #39f87d0b
-def key_path(protocol_path) -> Path:
-    "Where the session key of a protocol lives: `protocol.json` -> `protocol.key`."
-    return Path(protocol_path).with_suffix(".key")
 
+# %% ../nbs/05a_protocol.ipynb #39f87d0b
 def create_session_key(protocol_path) -> Path:
-    "A new secret beside the protocol, readable by its owner only (an existing valid key is kept)."
+    ("A new secret beside the protocol, readable by its owner only, and the protocol sealed with it (`seal_protocol`); "
+     "an existing valid key is kept, and a protocol is never sealed twice.")
     q = key_path(protocol_path)
     if q.exists():
         read_session_key(protocol_path)
@@ -170,21 +216,41 @@ def create_session_key(protocol_path) -> Path:
         f.write(secrets.token_hex(32) + "\n")
         f.flush()
         os.fsync(f.fileno())
+    if Path(protocol_path).is_file(): seal_protocol(protocol_path)
     return q
 
-# %% ../nbs/05a_protocol.ipynb #502d26ae
-def read_session_key(protocol_path) -> bytes | None:
-    "The protocol's session key, or None when there is none (its logs then read as unverified)."
-    q = key_path(protocol_path)
-    if not q.exists(): return None
-    mode = q.stat().st_mode & 0o777
-    if os.name == "posix" and mode & 0o077:
-        raise FileProblem(q, f"the session key is readable by others (mode {mode:o})", f"chmod 600 {q}")
-    txt = q.read_text(errors="replace").strip()
-    if not re.fullmatch("[0-9a-f]{64}", txt):
-        raise FileProblem(q, "not a session key (64 hex digits)",
-                          "restore the key registration wrote; without it the logs are unverified")
-    return bytes.fromhex(txt)
+def seal_protocol(path) -> Path:
+    "Write the protocol's keyed seal (`protocol_seal` of its content hash) into its file; the content is unchanged."
+    d = read_json(path, SCHEMA, (VERSION,), fix="write the protocol with gift.protocol.save_protocol")
+    d["seal"] = protocol_seal(read_session_key(path), d["sha256"])
+    return atomic_write(path, json.dumps(d, indent=2) + "\n")
+
+# %% ../nbs/05a_protocol.ipynb #fe8a743a
+def receipt(p: Protocol, path) -> str:
+    "The line a lab records outside the kit when it registers `p` at `path`: name, sha256, time."
+    return f"protocol receipt: {p.name!r} at {path}, sha256 {protocol_hash(p)}, frozen {p.frozen_at}"
+
+def check_receipt(p: Protocol, path, expected: str):
+    "Refuse `p` (loaded from `path`) unless its sha256 is the receipt's `expected` (12 to 64 leading hex digits)."
+    e = str(expected).strip().lower()
+    if not re.fullmatch("[0-9a-f]{12,64}", e):
+        raise FileProblem(path, f"--expect-sha256 {e[:80]!r} is not 12 to 64 hex digits",
+                          "copy the sha256 from the registration receipt", "sha256")
+    if not protocol_hash(p).startswith(e):
+        raise FileProblem(path, f"its sha256 {protocol_hash(p)[:16]}... is not the receipt's {e[:16]}...",
+                          "use the protocol the receipt names: this one was replaced or is another", "sha256")
+
+# %% ../nbs/05a_protocol.ipynb #2c27651c
+def seal_registered(path, expected_sha256: str) -> Path:
+    "Seal a protocol registered before protocols were sealed, once its sha256 is the lab's receipt's."
+    p, seal = _read_protocol(path)
+    if read_session_key(path) is None:
+        raise FileProblem(key_path(path), "no session key: nothing to seal with", "restore the key registration wrote")
+    if seal is not None:
+        load_protocol(path)                                                # sealed already: valid, or tampered
+        return Path(path)
+    check_receipt(p, path, expected_sha256)
+    return seal_protocol(path)
 
 # %% ../nbs/05a_protocol.ipynb #35783f8e
 @dataclass(frozen=True)

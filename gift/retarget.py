@@ -8,7 +8,7 @@ import bisect, json, math
 from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, atomic_write, dataset_columns, read_json
+from .files import FileProblem, dataset_columns, read_json, write_output
 from .schemas import RetargetFile, validate
 from .spec import (ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, GRIP_FINGERS, OUTPUTS_OF_FINGER,
                        THUMB_JOINT_HI, N_ACTUATORS, N_FINGERS, CONTACT_N)
@@ -185,7 +185,7 @@ SCHEMA = "gift.retarget"
 def save_retarget(rt: Retargeter, path, hold_source: str = "") -> Path:
     d = dict(schema=SCHEMA, version=1, anchors=[a.__dict__ for a in rt.anchors], hold_source=hold_source,
              validation=rt.report)
-    return atomic_write(path, json.dumps(d, indent=1) + "\n")
+    return write_output(path, json.dumps(d, indent=1) + "\n", schema=SCHEMA)
 
 def load_retarget(path) -> Retargeter:
     d = read_json(path, SCHEMA, (1,), fix="refit with 02_retarget_fit")

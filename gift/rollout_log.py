@@ -15,8 +15,8 @@ from .spec import ACTUATORS, FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'SEAL_PLAIN',
-           'SEAL_KEYED', 'is_success', 'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog', 'read_rollout_log',
-           'one_recording_once']
+           'SEAL_KEYED', 'MAX_STEP_GAP_S', 'is_success', 'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog',
+           'impossible_records', 'read_rollout_log', 'one_recording_once']
 
 # %% ../nbs/05b_rollout_log.ipynb #f77b908a
 SCHEMA, VERSION = "gift.rollout_log", 1
@@ -143,6 +143,7 @@ class RolloutLog:
     tampered: bool = False
     problems: list = field(default_factory=list)
     unverified: str | None = None       # why its seal could not be checked with a session key (None: verified)
+    impossible: str | None = None       # records no recording can have (time running backwards, ...)
     misfiled: str | None = None         # its header names another rollout than its file name
     content_sha256: str = ""            # hash of its step records: the same recording under two names is one rollout
 
@@ -158,8 +159,30 @@ class RolloutLog:
     def status(self) -> str | None: return self.end["status"] if self.end else None
     @property
     def n_steps(self) -> int: return len(self.steps["t"])
+    @property
+    def started(self) -> bool: return self.header.get("kind") == "header"     # False: stopped before its header
 
 _NAME = re.compile(r"^rollout-(\d+)\.jsonl(\.part)?$")
+
+# %% ../nbs/05b_rollout_log.ipynb #4a7cc75f
+MAX_STEP_GAP_S = 0.6     # the hand's watchdog (0.5 s) and a control period: a step that takes longer ends its rollout
+
+def impossible_records(steps: dict, status: str | None) -> str | None:
+    ("What no recording can hold, or None: step times that do not increase, negative frame ages or frames from after "
+     "their step, and a gap between steps over MAX_STEP_GAP_S (but before the last step of an interrupted rollout).")
+    t, age, ft = steps["t"], steps["frame_age"], steps["frame_t"]
+    if len(t) and t[0] < 0: return f"step 1 is at t = {t[0]:g} s, before the rollout started"
+    back = np.flatnonzero(np.diff(t) <= 0)
+    if len(back): return f"time does not increase at step {back[0] + 2} ({t[back[0]]:g} s then {t[back[0] + 1]:g} s)"
+    neg = np.flatnonzero(age < -1e-6)                            # a clock's rounding is not a negative age
+    if len(neg): return f"step {neg[0] + 1} used a frame of negative age ({age[neg[0]]:g} s)"
+    late = np.flatnonzero(ft > t + 1e-6)
+    if len(late): return f"step {late[0] + 1} used a frame from after it ({ft[late[0]]:g} s > {t[late[0]]:g} s)"
+    gaps = np.diff(t)[: None if status == "completed" else -1]
+    far = np.flatnonzero(gaps > MAX_STEP_GAP_S)
+    if len(far): return (f"{gaps[far[0]]:.2f} s between steps {far[0] + 1} and {far[0] + 2} (the watchdog ends a "
+                         "rollout whose step takes over 0.5 s)")
+    return None
 
 # %% ../nbs/05b_rollout_log.ipynb #21956e32
 def _empty_steps(): return dict(t=np.zeros(0), phase=np.array([], dtype=object), frame_t=np.zeros(0),
@@ -266,6 +289,8 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
         log.truncated = True
         log.problems.append("no end record: the rollout did not finish")
     log.steps, log.content_sha256 = _stack(recs), content.hexdigest()
+    log.impossible = impossible_records(log.steps, log.status)
+    if log.impossible: log.problems.append(log.impossible)
     return log
 
 # %% ../nbs/05b_rollout_log.ipynb #f538c7ab

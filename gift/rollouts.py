@@ -8,8 +8,9 @@ import dataclasses, hashlib, json, os, time
 from dataclasses import asdict
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, atomic_write, sha256_file
-from .protocol import (PROBE_FILE, Protocol, create_session_key, freeze_protocol, key_path, refuse_frozen,
+from .files import (MAX_JSON_BYTES, FileProblem, atomic_write, loads_strict, regular_file, safe_output,
+                         sha256_file, write_output)
+from .protocol import (Protocol, probe_path, create_session_key, freeze_protocol, key_path, refuse_frozen,
                            load_protocol, protocol_hash,
                            read_session_key, schedule)
 from .spec import FINGERS
@@ -18,9 +19,9 @@ from .panel import Panel, Ticker, progress, show_figure
 from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, run_probe, run_rollout
 
 # %% auto #0
-__all__ = ['artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path', 'verify_artefacts', 'force_preflight',
-           'preflight_warnings', 'SessionError', 'RolloutSession', 'run_protocol', 'checkpoint_image_shape',
-           'RolloutPanel']
+__all__ = ['PROBES_FILE', 'artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path', 'verify_artefacts',
+           'force_preflight', 'preflight_warnings', 'SessionError', 'RolloutSession', 'read_probes', 'append_probe',
+           'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -56,6 +57,10 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     ("Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, "
      "given a dataset), and freeze the protocol to `path`.")
     path = Path(path)
+    if path.suffix != ".json":                    # NAME.json, NAME.key, NAME.force_probe.json: its own, by name
+        raise FileProblem(path, "a protocol file is named NAME.json", "register it at a path ending in .json")
+    inputs = [retarget, deployment_calibration, reporting_calibration, *checkpoints.values()]
+    safe_output(path, inputs, "gift.protocol")            # a link, an input, a file of another kind: refused by name
     refuse_frozen(path)                                                # before the probe rewrites anything beside it
     base = path.parent
     base.mkdir(parents=True, exist_ok=True)
@@ -72,9 +77,9 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)
     files = [*ck.values(), *(v for v in named.values() if v)]
     if probe_dataset is not None:
-        force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, base / PROBE_FILE,
+        force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, probe_path(path),
                         p.n_action_steps)
-        files.append(PROBE_FILE)
+        files.append(probe_path(path).name)
     arts = {f: artefact_sha256(base / f) for f in files}
     frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
     create_session_key(path)                                           # seals the session's logs (05a: the session key)
@@ -114,7 +119,7 @@ def force_preflight(checkpoints: dict, dataset, out, served: int | None = None) 
         probes=results,
         warnings=preflight_warnings(results, first),
     )
-    atomic_write(out, json.dumps(res, indent=1) + "\n")
+    write_output(out, json.dumps(res, indent=1) + "\n", schema="gift.force_probe_set")
     return res
 
 def preflight_warnings(results: dict, policy_a: str) -> list[str]:
@@ -192,6 +197,39 @@ class RolloutSession:
                 + (f", slot {nxt.slot} {nxt.policy}" if nxt else ", none (the protocol is complete)")
                 + (f", PAUSED: {self.paused}" if self.paused else "") + ")")
 
+# %% ../nbs/05_rollouts.ipynb #e26e7523
+PROBES_FILE = "probes.jsonl"            # the session's camera-and-pose probes, one JSON record a line
+
+def _probes_path(folder) -> Path:
+    q = Path(folder) / PROBES_FILE
+    if q.is_symlink(): raise FileProblem(q, "is a symbolic link: the kit never reads or writes a log through one",
+                                         "put the session's own probes.jsonl back (a backup), or move the link out")
+    return q
+
+def read_probes(folder) -> list[dict]:
+    "The session's probe records, each checked (a line that is not one is named, with its file)."
+    q = _probes_path(folder)
+    if not q.exists(): return []
+    fix = "restore the session's probes.jsonl as it was recorded (a backup), or move it out and report it"
+    out = []
+    for i, line in enumerate(regular_file(q, fix, MAX_JSON_BYTES).read_bytes().splitlines(), start=1):
+        if not line.strip(): continue
+        r = loads_strict(line, q, fix, i)
+        if not (isinstance(r, dict) and isinstance(r.get("passed"), bool) and isinstance(r.get("before_rollout"), int)
+                and isinstance(r.get("reasons", []), list)):
+            raise FileProblem(q, f"line {i} is not a probe record (passed, before_rollout, reasons)", fix)
+        out.append(r)
+    return out
+
+def append_probe(folder, record: dict):
+    "Append one probe record to the session's probes.jsonl, on disk before it returns (never through a link)."
+    q = _probes_path(folder)
+    fd = os.open(q, os.O_WRONLY | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)
+    with os.fdopen(fd, "a") as f:
+        f.write(json.dumps(record) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
 # %% ../nbs/05_rollouts.ipynb #60076027
 from fastcore.basics import patch
 
@@ -201,6 +239,7 @@ def _check_identity(log, verify: bool):
     fix = "restore the log as it was recorded (a backup), or move it out and report it"
     if log.tampered: raise FileProblem(log.path, "; ".join(log.problems), fix)
     if log.misfiled: raise FileProblem(log.path, log.misfiled, fix, "rollout")
+    if log.impossible: raise FileProblem(log.path, f"impossible records: {log.impossible}", fix)
     if verify and log.unverified:
         raise FileProblem(log.path, f"{log.unverified}: not sealed by this session", fix, "seal")
 
@@ -212,6 +251,9 @@ def scan(self: RolloutSession):
     done, interrupted, numbers = {}, [], []
     for log in logs:
         numbers.append(log.rollout)
+        if not log.started and log.path.name.endswith(".part") and not log.n_steps:
+            interrupted.append(log.rollout)                 # stopped (a power cut) before its first record
+            continue
         if log.header.get("protocol_sha256") != self.hash:
             raise FileProblem(log.path,
                               f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this "
@@ -250,11 +292,7 @@ def scan(self: RolloutSession):
     self.next_rollout = max(numbers, default=0) + 1
     self.n_done = len(done)
     self.next_slot = self.slots[self.n_done] if self.n_done < len(self.slots) else None
-    self.probes = (
-        [json.loads(l) for l in (self.folder / "probes.jsonl").read_text().splitlines() if l.strip()]
-        if (self.folder / "probes.jsonl").exists()
-        else []
-    )
+    self.probes = read_probes(self.folder)
     return self
 
 # %% ../nbs/05_rollouts.ipynb #1c1b8527
@@ -288,11 +326,9 @@ def probe(self: RolloutSession) -> ProbeResult:
     ref_path = self.folder / "probe-reference.npz"
     ref = np.load(ref_path)["image"] if ref_path.exists() else None
     res, image = run_probe(self.rig, self.trajectory, self.p, self.next_rollout, ref)
-    if ref is None and res.passed: np.savez_compressed(ref_path, image=image, pose=self.trajectory.start)
-    with open(self.folder / "probes.jsonl", "a") as f:
-        f.write(json.dumps(asdict(res)) + "\n")
-        f.flush()
-        os.fsync(f.fileno())
+    if ref is None and res.passed:
+        with open(safe_output(ref_path), "xb") as f: np.savez_compressed(f, image=image, pose=self.trajectory.start)
+    append_probe(self.folder, asdict(res))
     self.probes.append(asdict(res))
     self.paused = None if res.passed else "probe failed: " + "; ".join(res.reasons)
     return res

@@ -201,6 +201,7 @@ class ProtocolFile(ProtocolFields):
     schema_: Literal["gift.protocol"] = Field(alias="schema")
     version: Literal[1]
     sha256: Sha256
+    seal: Sha256 | None = None                  # the session key's HMAC of sha256 (05a: the protocol's seal)
 
 # %% ../nbs/000a_schemas.ipynb #7c7514e8
 Outcome = Literal[

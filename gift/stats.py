@@ -4,15 +4,15 @@
 
 # %% ../nbs/06_stats.ipynb #68b3b88c
 from __future__ import annotations
-import json, math
+import json, math, re
 from pathlib import Path
 import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .dose import dose_response
-from .files import FileProblem, atomic_write, printable, safe_output
+from .files import FileProblem, atomic_write, printable, safe_output, write_output
 from .schemas import SummaryRowFile, validate
-from .protocol import PROBE_FILE, Protocol, load_protocol, protocol_hash, read_session_key, schedule
+from .protocol import Protocol, check_receipt, load_protocol, probe_path, protocol_hash, read_session_key, schedule
 from .spec import FINGERS, N_ACTUATORS, N_FINGERS, CONTROL_HZ
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
@@ -106,6 +106,7 @@ def exclusion_reason(log: RolloutLog, p: Protocol, count_unverified: bool = Fals
     if log.truncated: return "truncated log: " + "; ".join(log.problems)
     if log.tampered: return "log edited after recording: " + "; ".join(log.problems)
     if log.misfiled: return "misfiled: " + log.misfiled
+    if log.impossible: return "impossible records: " + log.impossible
     if log.unverified and not count_unverified: return log.unverified + " (counted only with --count-unverified)"
     if log.status != "completed": return f"interrupted ({log.status}): {log.end.get('note', '')}".rstrip(": ")
     if log.label is None: return "unlabelled: no operator label"
@@ -197,15 +198,20 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
 # %% ../nbs/06_stats.ipynb #ed6ce10a
 SUMMARY_COLUMNS = ("rollout", "session", "policy", "outcome", "hold_median_n")
 
+# a number as a person writes it: Python's float() also takes '2_5_9' (259), 'nan' and 'infinity'
+_NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
+_CELL_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
 def _num(v, path, line, col, fix):
     if v.strip() == "": return None
-    try: x = float(v)
-    except ValueError: raise FileProblem(path, f"line {line}: {v!r} is not a number", fix, col) from None
+    if not _NUMBER.fullmatch(v.strip()): raise FileProblem(path, f"line {line}: {v!r} is not a number", fix, col)
+    x = float(v)
     if not math.isfinite(x) or x < 0:
         raise FileProblem(path, f"line {line}: {v!r} is not a finite non-negative number", fix, col)
     return x
 
-EXCLUSION_RULES = ("truncated log", "log edited after recording", "misfiled", "unverified", "interrupted", "unlabelled",
+EXCLUSION_RULES = ("truncated log", "log edited after recording", "misfiled", "impossible records", "unverified",
+                   "interrupted", "unlabelled",
                    # the declared rules (exclusion_reason); a CSV may name only these
                    "stale frames", "out of run order")
 
@@ -227,6 +233,20 @@ def _csv_condition(r: dict, p: Protocol | None, path, line) -> str | None:
                           "condition")
     return v
 
+def _check_cells(path):
+    "Each column named once (pandas would rename a second `hold_median_n`), and no control characters in any cell."
+    import csv
+    with open(path, newline="", encoding="utf-8") as f: rows = list(csv.reader(f))
+    head = [c.strip() for c in rows[0]] if rows else []
+    dup = sorted({c for c in head if head.count(c) > 1})
+    if dup: raise FileProblem(path, f"column(s) {dup} appear more than once in the header", "name each column once",
+                              dup[0])
+    for i, row in enumerate(rows, start=1):
+        for c, v in zip(head + [""] * len(row), row):
+            if _CELL_CONTROL.search(v.replace("\t", "")):
+                raise FileProblem(path, f"line {i}: a cell holds control characters (terminal escapes)",
+                                  "write plain text in every cell", c or None)
+
 def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
     "Validated per-rollout rows from a summary CSV (its policies must be the protocol's, if one is given)."
     path = Path(path)
@@ -238,6 +258,7 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
     try: df = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
     except (pd.errors.ParserError, UnicodeDecodeError) as e:
         raise FileProblem(path, f"not a readable CSV ({e})", "save it as comma-separated UTF-8 text") from None
+    _check_cells(path)
     missing = [c for c in SUMMARY_COLUMNS if c not in df.columns]
     if missing:
         raise FileProblem(
@@ -249,9 +270,10 @@ def read_summary_csv(path, p: Protocol | None = None) -> pd.DataFrame:
     if df.empty: raise FileProblem(path, "no rollouts (header only)", "add one line per rollout")
     rows = []
     for i, r in enumerate(df.to_dict("records"), start=2):
-        try: k = int(r["rollout"])
-        except ValueError: raise FileProblem(path, f"line {i}: rollout {r['rollout']!r} is not a whole number",
-                                             "number rollouts 1, 2, ... in run order", "rollout") from None
+        if not re.fullmatch(r"\d+", r["rollout"].strip()):
+            raise FileProblem(path, f"line {i}: rollout {r['rollout']!r} is not a whole number",
+                              "number rollouts 1, 2, ... in run order", "rollout")
+        k = int(r["rollout"])
         if r["outcome"] not in OUTCOMES: raise FileProblem(path, f"line {i}: unknown outcome {r['outcome']!r}",
                                                            f"use one of {list(OUTCOMES)}", "outcome")
         if not r["policy"]:
@@ -569,10 +591,11 @@ def reporting_calibration(p: Protocol, protocol_path) -> Path | None:
     return q
 
 def analyse_input(path, protocol_path=None, count_unverified: bool = False,
-                  allow_other_protocol: bool = False) -> dict:
+                  allow_other_protocol: bool = False, expect_sha256: str | None = None) -> dict:
     ("Load `path` (logs folder or summary CSV) under the protocol file, if given; its session key verifies the logs. "
      "Logs recorded under another protocol are refused unless `allow_other_protocol` (then listed in the report).")
     p = load_protocol(protocol_path) if protocol_path else Protocol()
+    if expect_sha256 is not None: check_receipt(p, protocol_path or "the default protocol", expect_sha256)
     key = read_session_key(protocol_path) if protocol_path else None
     rep = reporting_calibration(p, protocol_path) if protocol_path else None
     if not Path(path).is_dir(): src = "per-rollout summary values (as given)"
@@ -603,9 +626,9 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
     ("The registration's force-reliance probe (its file checked against the frozen hash), summarised; "
      "None if none was run.")
     from gift.files import sha256_file
-    if PROBE_FILE not in p.artefacts: return None
-    q = Path(protocol_path).parent / PROBE_FILE
-    if not q.exists() or sha256_file(q) != p.artefacts[PROBE_FILE]:
+    q = probe_path(protocol_path, p)
+    if q.name not in p.artefacts: return None
+    if not q.exists() or sha256_file(q) != p.artefacts[q.name]:
         raise FileProblem(
             q,
             "the force-reliance probe is missing or changed after the protocol was frozen",
@@ -619,5 +642,4 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
 
 def write_report(report: dict, path, inputs=()) -> Path:
     "Write the report as JSON at `path`: a new file, or a report written before; never one of `inputs` or a link."
-    path = safe_output(path, inputs, "gift.stats_report")
-    return atomic_write(path, json.dumps(report, indent=2, allow_nan=False) + "\n")
+    return write_output(path, json.dumps(report, indent=2, allow_nan=False) + "\n", inputs, "gift.stats_report")

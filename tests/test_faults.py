@@ -82,6 +82,24 @@ def test_disk_full_during_capture_keeps_what_was_written(tmp_path):
     n = len(s.glove["seq"])
     assert s.recovered and n > 500 and (np.diff(s.glove["seq"]) == 1).all()
     record("process", "disk full during capture (file size limit)", 1, 1, 0, f"clear OSError; {n} samples before it readable, recovered")
+    # recovery itself on a full disk, then retried: the recording is never lost
+    stream = tmp_path / "s" / "streams.mcap"
+    recording = stream.read_bytes()
+    full = textwrap.dedent("""
+        import resource, signal, sys
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (50_000, 50_000))
+        from gift.cli import main
+        sys.exit(main(["capture", "recover", sys.argv[1]]))
+    """)
+    r = subprocess.run([sys.executable, "-c", full, str(tmp_path / "s")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "File too large" in r.stderr and "Traceback" not in r.stderr, r.stderr[-800:]
+    assert (tmp_path / "s" / "streams.mcap.interrupted").read_bytes() == recording
+    for _ in range(2): run_gift("capture", "recover", tmp_path / "s")                 # retried, then once more
+    assert (tmp_path / "s" / "streams.mcap.interrupted").read_bytes() == recording
+    assert len(load_session(tmp_path / "s").glove["seq"]) == n
+    record("process", "disk full during `gift capture recover`, then retried twice", 1, 1, 0,
+           f"the recording kept byte for byte as streams.mcap.interrupted; the retry recovers all {n} samples")
 
 # ---------------------------------------------------------------- the hand link
 @pytest.fixture
@@ -186,12 +204,12 @@ def test_sigkill_during_dataset_build_then_rebuild(tiny_kit, tmp_path):
     out = tmp_path / "ds"
     p = subprocess.Popen([sys.executable, "-m", "gift.cli", "dataset", "build", *map(str, sessions), "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    building = out.with_name("ds.building")
-    _kill_when(p, lambda: len(list(building.glob("videos/*/*/*.mp4"))) >= 1 or len(list(building.glob("data/*/*.parquet"))) >= 1)
-    assert building.exists() and not out.exists()                                  # the half-built dataset is never at --out
+    scratch = lambda: [d / "dataset" for d in tmp_path.glob(".ds.building-*")]       # the build's own, beside --out
+    _kill_when(p, lambda: any(len(list(b.glob("videos/*/*/*.mp4"))) or len(list(b.glob("data/*/*.parquet"))) for b in scratch()))
+    assert scratch() and not out.exists()                                          # the half-built dataset is never at --out
     assert _helpers_gone("serve_prepare"), "the build's prefetch helper outlived the killed build"
     run_gift("dataset", "build", *sessions, "--out", out)
-    assert not building.exists()
+    assert not list(tmp_path.glob(".ds.building-*"))                               # the killed build's scratch cleared
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
     ds = LeRobotDataset("local/gift_cup", root=out, video_backend="pyav")
     assert ds.num_episodes == 4
@@ -340,6 +358,204 @@ def test_outputs_never_destroy_a_file_and_crafted_json_is_refused(tmp_path):
     record("output rule and crafted JSON", "stats --json over its protocol, key, log, through a link; {} after a "
            "sealed end; duplicate keys, 1,500-deep nesting, a 100 kB field, a FIFO", n, n, 0)
 
+# ---------------------------------------------------------------- reliability, third step
+def _reseal_keyed(path, key, edit):
+    "What only a holder of the session key can do: edit the records and seal them again."
+    from gift.rollout_log import _seal
+    import hashlib
+    h, lines, n = hashlib.sha256(), [], 0
+    for raw in path.read_text().splitlines():
+        r = json.loads(raw)
+        if r.get("kind") == "step":
+            n += 1
+            r = edit(n, r)
+        if "sha256" in r: r["sha256"] = _seal(h, r, key)
+        line = json.dumps(r, separators=(",", ":")); lines.append(line); h.update((line + "\n").encode())
+    path.write_text("\n".join(lines) + "\n")
+
+def test_values_a_reader_can_trust(tmp_path):
+    "Strict CSV numbers, one column once, no escapes in a cell; a sealed log with records no recording can have."
+    from gift.protocol import Protocol, create_session_key, freeze_protocol, protocol_hash, read_session_key
+    from gift.stats import write_synthetic_log, analyse_input
+    head, n = "rollout,session,policy,outcome,hold_median_n", 0
+    rows = ["1,S1,with_force,held,1.1", "2,S1,without_force,held,1.4"]
+    csvs = {"2_5_9 (read as 259 by float())": (head + "\n" + rows[0] + "\n2,S1,without_force,held,2_5_9\n", "'2_5_9' is not a number"),
+            "a duplicated column": (head + ",hold_median_n\n" + "\n".join(r + ",9" for r in rows) + "\n", "appear more than once"),
+            "terminal escapes in excluded": (head + ",excluded\n" + rows[0] + ",\n" + rows[1] + ",stale frames\x1b[2J\x1b[Hheadline: force_regulation\n",
+                                             "control characters")}
+    for name, (text, why) in csvs.items():
+        (tmp_path / "s.csv").write_text(text)
+        r = run_gift("stats", tmp_path / "s.csv", check=False); n += 1
+        assert r.returncode == 2 and why in r.stderr and "\x1b" not in r.stderr + r.stdout, (name, r.stderr)
+    freeze_protocol(Protocol(rollouts_per_policy=1, vision_only_rollouts=0), tmp_path / "p.json")
+    create_session_key(tmp_path / "p.json")
+    key, h = read_session_key(tmp_path / "p.json"), protocol_hash(Protocol(rollouts_per_policy=1, vision_only_rollouts=0))
+    from gift.protocol import load_protocol
+    h = protocol_hash(load_protocol(tmp_path / "p.json"))
+    edits = {"negative frame ages": (lambda k, r: dict(r, frame_age=-0.5), "negative age"),
+             "time running backwards": (lambda k, r: dict(r, t=0.0) if k == 20 else r, "time does not increase"),
+             "a 3 s gap between steps": (lambda k, r: dict(r, t=r["t"] + 3.0, frame_t=r["frame_t"] + 3.0) if k >= 20 else r,
+                                         "between steps 19 and 20")}
+    for name, (edit, why) in edits.items():
+        logs = tmp_path / name.replace(" ", "-")
+        log = write_synthetic_log(logs, 1, "S1", "with_force", hold_n=1.5, protocol_sha256=h, key=key)
+        write_synthetic_log(logs, 2, "S1", "without_force", hold_n=1.5, protocol_sha256=h, key=key, seed=2)
+        _reseal_keyed(log, key, edit); n += 1
+        ex = analyse_input(logs, tmp_path / "p.json")["excluded"]
+        assert [x["rollout"] for x in ex] == [1] and "impossible records" in ex[0]["reason"] and why in ex[0]["reason"], ex
+    record("values", "CSV: 2_5_9, a duplicated column, terminal escapes; logs sealed with the key holding negative "
+           "frame ages, time running backwards, a 3 s gap", n, n, 0,
+           "CSVs refused by line and column (exit 2); the logs excluded as impossible records, by step")
+
+def _edit_rehash(path, **change):
+    from gift.protocol import Protocol, protocol_hash
+    d = json.loads(Path(path).read_text()); d.update(change)
+    q = {k: v for k, v in d.items() if k not in ("schema", "version", "sha256", "seal")}
+    for k in ("grip_fingers", "hold_phases", "probe_roi"): q[k] = tuple(q[k])
+    d["sha256"] = protocol_hash(Protocol(**q))
+    Path(path).write_text(json.dumps(d, indent=2))
+
+def test_a_frozen_protocol_is_final(tiny_kit, tmp_path, capsys):
+    "The keyed seal, a probe and a key per protocol, the receipt."
+    from conftest import register_args
+    from types import SimpleNamespace
+    from gift.cli import main
+    def run_gift(*args, check=True):                          # in this process: the same command line, imported once
+        rc = main([str(a) for a in args])
+        out, err = capsys.readouterr()
+        assert not check or rc == 0, err
+        return SimpleNamespace(returncode=rc, stdout=out, stderr=err)
+    from gift.protocol import load_protocol, probe_path, protocol_hash
+    from gift.rollouts import verify_artefacts
+    ev, n = tmp_path / "ev", 0
+    r = run_gift(*register_args(tiny_kit, ev / "protocol.json", "rollouts_per_policy=1", "vision_only_rollouts=0", probe=True))
+    receipt = next(l for l in r.stdout.splitlines() if l.startswith("protocol receipt:"))
+    sha = receipt.split("sha256 ")[1].split(",")[0]
+    assert sha == protocol_hash(load_protocol(ev / "protocol.json"))
+    first = probe_path(ev / "protocol.json").read_bytes()
+    run_gift(*register_args(tiny_kit, ev / "second.json", "rollouts_per_policy=2", probe=True)); n += 1
+    assert probe_path(ev / "protocol.json").read_bytes() == first and probe_path(ev / "second.json").exists()
+    assert verify_artefacts(load_protocol(ev / "protocol.json"), ev / "protocol.json") == []
+    r = run_gift(*register_args(tiny_kit, ev / "protocol"), check=False); n += 1               # beside protocol.json
+    assert r.returncode == 2 and "NAME.json" in r.stderr and len(list(ev.glob("*.key"))) == 2, r.stderr
+    (ev / "logs").mkdir()
+    (ev / "logs" / "rollout-0001.jsonl.part").write_bytes(b"")                  # a power cut in its first second
+    r = run_gift("rollout", "status", "--protocol", ev / "protocol.json", "--logs", ev / "logs", check=False); n += 1
+    assert r.returncode == 0 and "another protocol" not in r.stdout + r.stderr, r.stdout + r.stderr
+    sealed = (ev / "protocol.json").read_bytes()
+    _edit_rehash(ev / "protocol.json", alpha=0.5)                                # before any log
+    for cmd in (["rollout", "status", "--protocol", ev / "protocol.json", "--logs", ev / "logs"],
+                ["stats", ev / "logs", "--protocol", ev / "protocol.json"]):
+        r = run_gift(*cmd, check=False); n += 1
+        assert r.returncode == 2 and "tampered" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    d = json.loads(sealed); d.pop("seal"); (ev / "protocol.json").write_text(json.dumps(d)); n += 1
+    r = run_gift("rollout", "status", "--protocol", ev / "protocol.json", "--logs", ev / "logs", check=False)
+    assert r.returncode == 2 and "without its seal" in r.stderr, r.stderr
+    (ev / "protocol.json").write_bytes(sealed)
+    from gift.stats import write_synthetic_log
+    from gift.protocol import read_session_key
+    logs = tmp_path / "logs"
+    for k, pol in ((1, "with_force"), (2, "without_force")):
+        write_synthetic_log(logs, k, "S1", pol, hold_n=1.5, protocol_sha256=sha, seed=k, key=read_session_key(ev / "protocol.json"))
+    assert run_gift("stats", logs, "--protocol", ev / "protocol.json", "--expect-sha256", sha[:12]).returncode == 0
+    r = run_gift("stats", logs, "--protocol", ev / "second.json", "--expect-sha256", sha, check=False); n += 1
+    assert r.returncode == 2 and "is not the receipt's" in r.stderr, r.stderr
+    record("protocol integrity", "a registered protocol edited and re-hashed (status and stats), its seal removed; a second "
+           "protocol in the same folder; `protocol` beside `protocol.json`; another protocol than the receipt's; an empty "
+           ".part from a power cut", n, n, 0, "keyed seal (`tampered`), NAME.force_probe.json and NAME.key per protocol, "
+           "`--expect-sha256`; the empty .part is an interrupted rollout")
+
+def test_no_traceback_on_damaged_recordings_and_datasets(tiny_kit, tmp_path, capsys):
+    "MCAP messages the recorder cannot write, datasets LeRobot would misreport, a probe record that is not one."
+    import shutil, pandas as pd
+    from gift.cli import main
+    def gift(*args):                                          # in this process: the same command line, imported once
+        rc = main([str(a) for a in args])
+        err = capsys.readouterr().err
+        assert "Traceback" not in err and len([l for l in err.splitlines() if l.startswith("gift ")]) <= 1, err
+        return rc, err
+    from gift.sim.operator import capture_emulated
+    from mcap.reader import make_reader
+    from mcap.writer import Writer
+    n = 0
+    src = capture_emulated(tmp_path / "s0", seed=3, seconds=2.0, calibration_path=tiny_kit["dir"] / "glove.json", camera_size=(48, 64))
+    def damaged(name, change):
+        s = tmp_path / name
+        shutil.copytree(src, s)
+        with open(s / "streams.mcap", "rb") as f: msgs = [(c.topic, m.log_time, m.data, sc.name, sc.data) for sc, c, m in make_reader(f).iter_messages()]
+        with open(s / "streams.mcap", "wb") as f:
+            w, ids, done = Writer(f), {}, False
+            w.start()
+            for topic, t, data, sname, sdata in msgs:
+                if topic not in ids: ids[topic] = w.register_channel(topic, "json", w.register_schema(sname, "jsonschema", sdata))
+                if topic == "/glove/samples" and not done: data, done = json.dumps(change(json.loads(data))).encode(), True
+                w.add_message(ids[topic], log_time=t, data=data, publish_time=t)
+            w.finish()
+        return s
+    def neg(m): m["adc"][0][0] = -5; return m
+    for name, change in (("missing-key", lambda m: {k: v for k, v in m.items() if k != "seq"}), ("negative-adc", neg),
+                         ("wrong-type", lambda m: [1, 2, 3])):
+        s = damaged(name, change)
+        before = (s / "streams.mcap").read_bytes()
+        for cmd in (["capture", "qa", s], ["dataset", "build", s, "--out", tmp_path / f"ds-{name}"]):
+            rc, err = gift(*cmd); n += 1
+            assert rc == 2 and " on /glove/samples: " in err, err[-600:]
+        assert gift("capture", "recover", s)[0] == 0
+        assert (s / "streams.mcap.interrupted").read_bytes() == before
+        assert gift("capture", "qa", s)[0] in (0, 1)                               # readable again (flagged: recovered)
+    def dataset(name, edit):
+        q = tmp_path / name
+        shutil.copytree(tiny_kit["dataset"], q)
+        edit(q)
+        return q
+    def info(change):
+        def f(q):
+            i = json.loads((q / "meta" / "info.json").read_text()); change(i); (q / "meta" / "info.json").write_text(json.dumps(i))
+        return f
+    def nan_state(q):
+        f = next(q.glob("data/*/*.parquet")); df = pd.read_parquet(f)
+        df.at[3, "observation.state"] = np.full(13, np.nan, np.float32); df.to_parquet(f)
+    broken = {"NaN states": (nan_state, "NaN"), "a wrong state shape": (info(lambda i: i["features"]["observation.state"].update(shape=[12])), "expected [13]"),
+              "info.json's fps": (info(lambda i: i.update(fps=15)), "field 'fps'"),
+              "wrong frame counts": (info(lambda i: i.update(total_frames=i["total_frames"] + 100)), "field 'total_frames'"),
+              "a missing data file": (lambda q: next(q.glob("data/*/*.parquet")).unlink(), "no data files"),
+              "a missing video": (lambda q: next(q.glob("videos/*/*/*.mp4")).unlink(), "video")}
+    for name, (edit, why) in broken.items():
+        q = dataset(name.replace(" ", "-").replace("'", ""), edit)
+        rc, err = gift("train", "run", "--dataset", q, "--out", tmp_path / f"t-{q.name}", "--small", "--steps", "1"); n += 1
+        assert rc == 2 and why in err and "Hub" not in err, (name, err[-600:])
+    record("bad files", "MCAP glove messages missing a key, with a negative ADC reading, of the wrong JSON type (qa, build); "
+           "datasets with NaN states, a wrong shape, a wrong fps, wrong counts, a missing data file or video", n, n, 0,
+           "one line naming the message or the dataset's file and field; `capture recover` keeps every valid message "
+           "and the recording as it was")
+
+def test_dataset_build_owns_only_its_scratch(tiny_kit, tmp_path):
+    "A user's X.building kept, a second build to the same --out refused while the first runs, one session once."
+    from gift.sim.operator import capture_emulated
+    import shutil
+    n = 0
+    sessions = [capture_emulated(tmp_path / f"s{k}", seed=20 + k, seconds=2.0, calibration_path=tiny_kit["dir"] / "glove.json",
+                                 camera_size=(48, 64)) for k in range(3)]
+    (tmp_path / "X.building").mkdir(); (tmp_path / "X.building" / "mine.txt").write_text("mine")
+    p = subprocess.Popen([sys.executable, "-m", "gift.cli", "dataset", "build", *map(str, sessions), "--out", str(tmp_path / "X")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not list(tmp_path.glob(".X.building-*")) and p.poll() is None and time.monotonic() < deadline: time.sleep(0.05)
+    r = run_gift("dataset", "build", sessions[0], "--out", tmp_path / "X", check=False); n += 1
+    p.communicate(timeout=300)
+    assert p.returncode == 0 and r.returncode == 2 and ("another gift command" in r.stderr or "exists" in r.stderr), r.stderr
+    import pandas as pd
+    frames = sum(len(pd.read_parquet(f)) for f in (tmp_path / "X").glob("data/*/*.parquet"))
+    assert json.loads((tmp_path / "X" / "meta" / "info.json").read_text())["total_frames"] == frames
+    assert (tmp_path / "X.building" / "mine.txt").read_text() == "mine" and not list(tmp_path.glob(".X.building-*")); n += 1
+    shutil.copytree(sessions[1], tmp_path / "copy")
+    for twice in ([sessions[0], sessions[0]], [sessions[1], tmp_path / "copy"]):
+        r = run_gift("dataset", "build", *twice, "--out", tmp_path / "Y", check=False); n += 1
+        assert r.returncode == 2 and "the same session" in r.stderr and not (tmp_path / "Y").exists(), r.stderr
+    record("process", "a second dataset build to the same --out while the first runs; a user's X.building/; one "
+           "session twice, and a copy of it", n, n, 0, "the second build refused (a lock per output); the build's "
+           "scratch is its own; the dataset's counts match its data files")
+
 def test_out_of_order_slot_is_a_schedule_deviation():
     import pandas as pd
     from gift.protocol import Protocol
@@ -383,6 +599,39 @@ def test_fuzz_feetech_packet_parser(chunks):
 
 FUZZED = []
 
+_json_values = st.recursive(st.none() | st.booleans() | st.integers(-2 ** 70, 2 ** 70) | st.floats(allow_nan=False)
+                            | st.text(max_size=8),
+                            lambda kids: st.lists(kids, max_size=4) | st.dictionaries(st.text(max_size=8), kids, max_size=4),
+                            max_leaves=20)
+_glove_keys = ("seq", "t_device", "t_rx", "t_host", "adc", "imu_deg", "flags")
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from(["/glove/samples", "/camera/frames", "/events", "?"]),
+       st.one_of(_json_values, st.fixed_dictionaries({k: _json_values for k in _glove_keys})))
+def test_fuzz_recorded_messages(topic, value):
+    "Any JSON on any topic: a message the recorder could write, or a FileProblem naming it; recovery sets it aside."
+    from gift.capture import valid_messages, _session
+    from gift.files import FileProblem
+    msgs = [(topic, 1, json.dumps(value).encode())]
+    kept = valid_messages(msgs, "fuzz.mcap", strict=False)
+    try: assert valid_messages(msgs, "fuzz.mcap") == kept
+    except FileProblem as e: assert not kept and "fuzz.mcap" in str(e)
+    _session(Path("."), {}, kept, True)                                      # what is kept always makes a session
+    FUZZED.append(len(msgs[0][2]))
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.one_of(_json_values.map(json.dumps), st.binary(max_size=30).map(lambda b: b.decode("latin-1"))),
+                max_size=5))
+def test_fuzz_probe_records(tmp_path, lines):
+    "Any probes.jsonl: its records, or a FileProblem naming the file and the line."
+    from gift.rollouts import read_probes
+    from gift.files import FileProblem
+    (tmp_path / "probes.jsonl").write_text("\n".join(l.replace("\n", " ") for l in lines) + "\n", errors="replace")
+    try: assert all(isinstance(r["passed"], bool) for r in read_probes(tmp_path))
+    except FileProblem as e: assert "probes.jsonl" in str(e)
+    FUZZED.append(sum(map(len, lines)))
+
 def test_fuzz_summary():
-    record("decoders", "hypothesis fuzz: glove frames, hand firmware frames, Feetech packets", len(FUZZED), len(FUZZED), 0,
+    record("decoders", "hypothesis fuzz: glove frames, hand firmware frames, Feetech packets, recorded MCAP messages, "
+           "probe records", len(FUZZED), len(FUZZED), 0,
            f"{sum(FUZZED):,} random bytes: no crash, no hang, bounded buffers")
