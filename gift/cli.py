@@ -172,11 +172,15 @@ def cmd_stats(args) -> int:
         proto = proto or example_dir() / "protocol.json"
         out = out or "runs/example"
     if inp is None: raise SystemExit("gift stats: give INPUT (a folder of rollout logs or a summary CSV), or --example")
-    from gift.files import safe_output
+    from gift.files import check_outputs, refuse_link, safe_output
+    from gift.figures import figure_paths
     from gift.protocol import key_path
     inputs = [inp, proto, *([key_path(proto)] if proto else [])]
+    if out: refuse_link(out, "give the figures' folder by its real path, or a new one")
     json_out = args.json_out or (Path(out) / "report.json" if out else None)
-    if json_out: safe_output(json_out, inputs, "gift.stats_report")          # a slip of --json: refused before the work
+    # every output checked before the work: a slip of --json, a user's file among the figures' names
+    if json_out: safe_output(json_out, inputs, "gift.stats_report")
+    if out: check_outputs(figure_paths(out, Path(inp).is_dir()).values(), inputs)
     report = analyse_input(inp, proto, count_unverified=args.count_unverified,
                           allow_other_protocol=args.allow_other_protocol, expect_sha256=args.expect_sha256)
     written = []
@@ -297,9 +301,9 @@ def cmd_train_run(args) -> int:
 def claim_train_folder(out, resume: bool) -> Path:
     ("`out` if `train run` may write there: new or empty, or (with --resume) a training run's folder; never through "
      "a link, never a folder of the user's.")
-    from gift.files import FileProblem
+    from gift.files import FileProblem, refuse_link
     out, fix = Path(out), "choose a new --out, or pass --resume to continue the training run there"
-    if out.is_symlink(): raise FileProblem(out, "is a symbolic link: the kit never writes through one", fix)
+    refuse_link(out, fix)
     if out.exists() and not out.is_dir(): raise FileProblem(out, "exists and is not a folder", fix)
     if out.exists() and any(out.iterdir()) and not resume:
         raise FileProblem(out, "is a folder with files in it: training would mix its checkpoints with them", fix)

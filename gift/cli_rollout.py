@@ -165,10 +165,8 @@ def cmd_rollout_run(args) -> int:
     import contextlib, signal
     from gift.protocol import load_protocol
     from gift.rollouts import RolloutSession, run_protocol
-    if Path(args.logs).is_symlink():
-        from gift.files import FileProblem
-        raise FileProblem(args.logs, "is a symbolic link: the kit never writes logs through one",
-                          "give the log folder's real path")
+    from gift.files import refuse_link
+    refuse_link(args.logs, "give the log folder's real path")
     p = load_protocol(args.protocol)
     if args.expect_sha256:
         from gift.protocol import check_receipt

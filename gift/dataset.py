@@ -7,7 +7,7 @@ from __future__ import annotations
 import math, os, shutil, tempfile
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, output_lock, read_json_object, require_number, sha256_file
+from .files import FileProblem, output_lock, refuse_link, read_json_object, require_number, sha256_file
 from .capture import Session, glove_cue_times, load_session, read_session_json, session_images, session_qa
 from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_NAMES
 
@@ -232,7 +232,7 @@ def build_dataset(session_dirs, out, repo_id: str = "local/gift_cup", calibratio
     "Write the LeRobot dataset; returns a report (episodes, frames, excluded sessions with reasons)."
     final = Path(out)
     fix = "choose a new --out (a dataset is never built over anything)"
-    if final.is_symlink(): raise FileProblem(final, "is a symbolic link: the kit never writes through one", fix)
+    refuse_link(final, fix)
     if final.exists():
         what = "a dataset" if (final / "meta" / "info.json").exists() else "something that is not a dataset"
         raise FileProblem(final, f"exists ({what}); nothing there was touched", fix)

@@ -7,13 +7,13 @@ from __future__ import annotations
 import math
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, check_outputs, write_figure, write_output
+from .files import check_outputs, refuse_link, write_figure, write_output
 from .protocol import Protocol
 from .rollout_log import RolloutLog, is_grasp, is_success
 
 # %% auto #0
 __all__ = ['LADDER_LABELS', 'TABLE_LABELS', 'ladder_order', 'ablation_chart', 'force_traces', 'ablation_table_latex',
-           'ablation_table_markdown', 'write_figures']
+           'ablation_table_markdown', 'figure_paths', 'write_figures']
 
 # %% ../nbs/06a_figures.ipynb #bdcefeda
 LADDER_LABELS = {
@@ -130,19 +130,23 @@ def ablation_table_markdown(report: dict, p: Protocol | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 # %% ../nbs/06a_figures.ipynb #8359505d
+def figure_paths(out, traces: bool = True) -> dict:
+    "The files `write_figures` writes into `out` (the force traces only from logs)."
+    out = Path(out)
+    paths = dict(ablation_png=out / "ablation.png", ablation_pdf=out / "ablation.pdf",
+                 table_tex=out / "ablation_table.tex", table_md=out / "ablation_table.md")
+    return paths | (dict(traces_png=out / "force_traces.png") if traces else {})
+
 def write_figures(report: dict, out, p: Protocol | None = None, logs_folder=None, reporting=None, inputs=()) -> dict:
     ("Write ablation.png/.pdf, ablation_table.tex/.md and (from logs) force_traces.png into `out` (forces recomputed "
      "with `reporting`, if given).")
     from gift.rollout_log import read_rollout_log, log_name
     out = Path(out)
-    if out.is_symlink(): raise FileProblem(out, "is a symbolic link: the kit never writes through one",
-                                           "give the figures' folder by its real path, or a new one")
+    refuse_link(out, "give the figures' folder by its real path, or a new one")
     out.mkdir(parents=True, exist_ok=True)
     p = p or Protocol()
-    paths = dict(ablation_png=out / "ablation.png", ablation_pdf=out / "ablation.pdf",
-                 table_tex=out / "ablation_table.tex", table_md=out / "ablation_table.md")
-    traces = logs_folder is not None and report.get("representative")
-    if traces: paths["traces_png"] = out / "force_traces.png"
+    traces = logs_folder is not None and bool(report.get("representative"))
+    paths = figure_paths(out, traces)
     check_outputs(paths.values(), inputs)                                 # a user's file among them: none written
     fig = ablation_chart(report, None, p)
     for k in ("ablation_png", "ablation_pdf"): write_figure(paths[k], fig, 150, inputs)

@@ -10,8 +10,8 @@ from pathlib import Path
 # %% auto #0
 __all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'OUTPUTS_FILE', 'printable', 'FileProblem', 'fsync_dir', 'atomic_write',
            'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file', 'read_json_object',
-           'read_json', 'require_number', 'owned_files', 'safe_output', 'write_output', 'check_outputs', 'write_figure',
-           'output_lock', 'dataset_columns']
+           'read_json', 'require_number', 'owned_files', 'refuse_link', 'safe_output', 'write_output', 'check_outputs',
+           'write_figure', 'output_lock', 'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
 import re
@@ -174,13 +174,18 @@ def _owned(path: Path) -> bool:
     "The kit wrote `path` and nobody has changed it since (its bytes still hash to what was recorded)."
     return owned_files(path.parent).get(path.name) == sha256_file(path)
 
+def refuse_link(path, fix: str = "choose a new output path") -> Path:
+    "`path` unless it is a symbolic link (an output given as a link would be written elsewhere, unseen)."
+    if Path(path).is_symlink(): raise FileProblem(path, "is a symbolic link: the kit never writes through one", fix)
+    return Path(path)
+
 def safe_output(path, inputs=(), schema: str | None = None) -> Path:
     ("`path` if a command may write it: not a symbolic link, none of the command's `inputs`, and, where it exists, "
      "a file the kit owns: a JSON file of `schema` (the kind the command writes) or, with no schema, one the kit "
      "wrote there itself (`owned_files`) and nobody changed; else a FileProblem, before anything is written.")
     path = Path(path)
     fix = "choose a new output path"
-    if path.is_symlink(): raise FileProblem(path, "is a symbolic link: the kit never writes through one", fix)
+    refuse_link(path, fix)
     for q in inputs:
         if q is not None and _same(path, Path(q)): raise FileProblem(path, "is one of this command's inputs", fix)
     if not path.exists(): return path

@@ -77,10 +77,12 @@ def test_outputs_never_replace_a_users_file(case, evaluation, tmp_path, capsys):
     kind, line = CASES[case]
     for what, (target, victim) in _user_targets(tmp_path, kind).items():
         if case == ("rollout run", "logs") and "link" not in what: continue    # a log folder may hold other files
+        around = sorted(victim.parent.iterdir())
         rc, err = _run(capsys, line, evaluation, target)
         assert rc == 2, (case, what, rc, err)
         assert len(err.splitlines()) == 1 and str(target) in err, (case, what, err)
         assert victim.read_bytes() == MINE, (case, what)
+        assert sorted(victim.parent.iterdir()) == around, (case, what, "wrote beside the user's file")
 
 def test_outputs_never_replace_their_inputs(evaluation, capsys):
     ev = evaluation
