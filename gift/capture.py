@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
-from .files import FileProblem, atomic_write, fsync_dir, read_json, sha256_file, write_figure
+from .files import FileProblem, atomic_write, fsync_dir, read_json, regular_file, sha256_file, write_figure
 from .schemas import SessionFile, validate
 from .spec import ADC_CHANNELS, ADC_MAX, CAMERA_FPS, IMU_AXES
 from .glove_protocol import FLAG_CUE
@@ -66,9 +66,10 @@ class VideoSegments:
             self.container = None
 
 def read_segment(path) -> list:
-    "Decode a video segment to RGB frames (a cut-off segment: the frames before the cut)."
+    "Decode a video segment to RGB frames (a cut-off segment: the frames before the cut; not a regular file: none)."
     import av
     out = []
+    if not Path(path).is_file(): return out                     # a FIFO or device would block the decoder
     try:
         with av.open(str(path)) as c:
             for fr in c.decode(video=0): out.append(fr.to_ndarray(format="rgb24"))
@@ -289,7 +290,7 @@ def load_session(folder) -> Session:
     meta = read_session_json(folder)
     if not (folder / "streams.mcap").exists():
         raise FileProblem(folder / "streams.mcap", "missing", "the session never started recording; record it again")
-    msgs, complete = _messages(folder / "streams.mcap")
+    msgs, complete = _messages(regular_file(folder / "streams.mcap", "point at a folder written by gift capture"))
     return _session(folder, meta, valid_messages(msgs, folder / "streams.mcap"), complete)
 
 def _session(folder: Path, meta: dict, msgs: list, complete: bool) -> Session:
@@ -360,7 +361,7 @@ def recover_session(folder) -> dict:
     meta = read_session_json(folder)
     stream, original = folder / "streams.mcap", folder / "streams.mcap.interrupted"
     if meta.get("complete"):
-        msgs, whole = _messages(stream) if stream.exists() else ([], False)
+        msgs, whole = _messages(regular_file(stream)) if stream.exists() else ([], False)
         if not whole:
             raise FileProblem(stream, "missing or unreadable although session.json says the session is complete",
                               "restore streams.mcap from a backup; recover repairs only sessions that were interrupted")
@@ -369,7 +370,7 @@ def recover_session(folder) -> dict:
     if not original.exists():                        # the first try: the recording is set aside, never written again
         if not stream.exists(): raise FileProblem(stream, "missing", "the session never started recording")
         _set_aside(stream, original)
-    raw, _ = _messages(original)
+    raw, _ = _messages(regular_file(original, "restore the recording from a backup"))
     msgs = valid_messages(raw, original, strict=False)
     s = _session(folder, meta, msgs, False)
     n_img = len(session_images(s))

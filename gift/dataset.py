@@ -7,7 +7,8 @@ from __future__ import annotations
 import math, os, shutil, tempfile
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, output_lock, refuse_link, read_json_object, require_number, sha256_file
+from .files import (FileProblem, output_lock, refuse_link, read_json_object, regular_file, require_number,
+                        sha256_file)
 from .capture import Session, glove_cue_times, load_session, read_session_json, session_images, session_qa
 from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, STATE_NAMES
 
@@ -323,6 +324,8 @@ def check_dataset(root) -> dict:
     fps = require_number(info, "fps", info_path, 1, 1000, "rebuild it with `gift dataset build`")
     data = sorted(root.glob("data/*/*.parquet"))
     if not data: raise _dataset_problem(root, "no data files (data/*/*.parquet)")
+    for f in data + sorted(root.glob("meta/episodes/*/*.parquet")):
+        regular_file(f, "rebuild it with `gift dataset build`")                # a FIFO would block the reader
     try: df = pd.concat([pd.read_parquet(f, columns=["observation.state", "action", "timestamp", "episode_index"])
                          for f in data])
     except Exception as e:

@@ -529,6 +529,70 @@ def test_no_traceback_on_damaged_recordings_and_datasets(tiny_kit, tmp_path, cap
            "one line naming the message or the dataset's file and field; `capture recover` keeps every valid message "
            "and the recording as it was")
 
+def test_no_reader_blocks_on_a_fifo(tiny_kit, tmp_path):
+    "Every file the kit reads, replaced by a FIFO (a read would block for ever): a FileProblem, at once."
+    import shutil
+    sess = tmp_path / "session"
+    shutil.copytree(tiny_kit["dir"] / "s0", sess)
+    ds = tmp_path / "ds"
+    shutil.copytree(tiny_kit["dataset"], ds)
+    (tmp_path / "logs").mkdir()
+    targets = {"glove calibration": "load_glove_calibration(F)", "retargeting fit": "load_retarget(F)",
+               "force calibration": "load_force_calibration(F)", "protocol": "load_protocol(F)",
+               "session key": "read_session_key(F.with_suffix('.json'))", "rollout log": "read_rollout_log(F)",
+               "summary CSV": "read_summary_csv(F)", "probes.jsonl": "read_probes(F.parent)",
+               "session.json": "load_session(F.parent)", "streams.mcap": "load_session(F.parent)",
+               "a dataset's data file": "check_dataset(F.parent.parent.parent)", "wrist trajectory": "load_trajectory(F)"}
+    paths = {"glove calibration": tmp_path / "glove.json", "retargeting fit": tmp_path / "rt.json",
+             "force calibration": tmp_path / "force.json", "protocol": tmp_path / "p.json", "session key": tmp_path / "p.key",
+             "rollout log": tmp_path / "logs" / "rollout-0001.jsonl", "summary CSV": tmp_path / "s.csv",
+             "probes.jsonl": tmp_path / "logs" / "probes.jsonl", "session.json": sess / "session.json",
+             "streams.mcap": None, "a dataset's data file": next(ds.glob("data/*/*.parquet")),
+             "wrist trajectory": tmp_path / "traj.json"}
+    code = textwrap.dedent("""
+        import signal, sys, json
+        from pathlib import Path
+        from gift.files import FileProblem
+        from gift.glove_calibration import load_glove_calibration
+        from gift.retarget import load_retarget
+        from gift.force import load_force_calibration
+        from gift.protocol import load_protocol, read_session_key
+        from gift.rollout_log import read_rollout_log
+        from gift.stats import read_summary_csv
+        from gift.rollouts import read_probes
+        from gift.capture import load_session
+        from gift.dataset import check_dataset
+        from gift.arm import load_trajectory
+        def stuck(*a): raise TimeoutError("blocked")
+        signal.signal(signal.SIGALRM, stuck)
+        out = {}
+        for name, (call, path) in json.loads(sys.argv[1]).items():
+            F = Path(path)
+            signal.alarm(5)
+            try: eval(call); out[name] = "read"
+            except FileProblem as e: out[name] = "FileProblem" if str(F) in str(e) or str(F.parent) in str(e) else str(e)
+            except TimeoutError: out[name] = "BLOCKED"
+            except Exception as e: out[name] = f"{type(e).__name__}: {e}"
+            signal.alarm(0)
+        print(json.dumps(out))
+    """)
+    jobs = {}
+    for name, call in targets.items():
+        q = paths[name] or sess / "streams.mcap"
+        if name == "streams.mcap":                                    # a session whose recording is a FIFO
+            q = tmp_path / "session2" / "streams.mcap"
+            shutil.copytree(sess, q.parent)
+        elif name == "session.json": q = (tmp_path / "session3" / "session.json"); shutil.copytree(sess, q.parent)
+        if q.exists() or q.is_symlink(): q.unlink()
+        os.mkfifo(q)
+        jobs[name] = (call, str(q))
+    r = subprocess.run([sys.executable, "-c", code, json.dumps(jobs)], capture_output=True, text=True, timeout=300)
+    got = json.loads(r.stdout.strip().splitlines()[-1])
+    assert got == {k: "FileProblem" for k in targets}, got
+    record("bad files", "a FIFO in place of each of 12 files the kit reads (calibrations, protocol, key, log, CSV, "
+           "probes, session.json, streams.mcap, a dataset's data file, trajectory)", len(got), len(got), 0,
+           "a FileProblem naming the file, at once: no read blocks")
+
 def test_dataset_build_owns_only_its_scratch(tiny_kit, tmp_path):
     "A user's X.building kept, a second build to the same --out refused while the first runs, one session once."
     from gift.sim.operator import capture_emulated
