@@ -372,6 +372,7 @@ def recover_session(folder) -> dict:
         _set_aside(stream, original)
     raw, _ = _messages(regular_file(original, "restore the recording from a backup"))
     msgs = valid_messages(raw, original, strict=False)
+    set_aside = len(raw) - len(msgs)
     s = _session(folder, meta, msgs, False)
     n_img = len(session_images(s))
     kept_frames = set(s.frames["index"].tolist())
@@ -384,7 +385,7 @@ def recover_session(folder) -> dict:
     os.replace(tmp, stream)
     fsync_dir(folder)
     info = dict(recovered=True, glove_samples=int(len(s.glove["seq"])), frames=int(n_img),
-                set_aside=len(raw) - len(valid_messages(raw, original, strict=False)),
+                set_aside=set_aside,
                 last_t=float(s.glove["t_host"][-1]) if len(s.glove["t_host"]) else None)
     meta.update(recovered=info, complete=True, counts=dict(glove_samples=info["glove_samples"], frames=info["frames"]))
     atomic_write(folder / "session.json", json.dumps(meta, indent=1) + "\n")

@@ -301,13 +301,9 @@ def cmd_train_run(args) -> int:
 def claim_train_folder(out, resume: bool) -> Path:
     ("`out` if `train run` may write there: new or empty, or (with --resume) a training run's folder; never through "
      "a link, never a folder of the user's.")
-    from gift.files import FileProblem, refuse_link
-    out, fix = Path(out), "choose a new --out, or pass --resume to continue the training run there"
-    refuse_link(out, fix)
-    if out.exists() and not out.is_dir(): raise FileProblem(out, "exists and is not a folder", fix)
-    if out.exists() and any(out.iterdir()) and not resume:
-        raise FileProblem(out, "is a folder with files in it: training would mix its checkpoints with them", fix)
-    return out
+    from gift.files import claim_folder
+    return claim_folder(out, resume, "choose a new --out, or pass --resume to continue the training run there",
+                        "training would mix its checkpoints with them")
 
 def _train_run(args, cfg) -> int:
     from gift.policy import VARIANTS, train, train_together

@@ -322,9 +322,10 @@ def check_dataset(root) -> dict:
                                                 f"features.{key}.shape")
     if IMAGE_KEY not in feats: raise _dataset_problem(info_path, f"no {IMAGE_KEY} feature", "features")
     fps = require_number(info, "fps", info_path, 1, 1000, "rebuild it with `gift dataset build`")
-    data = sorted(root.glob("data/*/*.parquet"))
+    data, episodes = sorted(root.glob("data/*/*.parquet")), sorted(root.glob("meta/episodes/*/*.parquet"))
     if not data: raise _dataset_problem(root, "no data files (data/*/*.parquet)")
-    for f in data + sorted(root.glob("meta/episodes/*/*.parquet")):
+    if not episodes: raise _dataset_problem(root, "no episode index (meta/episodes/*/*.parquet)")
+    for f in data + episodes:
         regular_file(f, "rebuild it with `gift dataset build`")                # a FIFO would block the reader
     try: df = pd.concat([pd.read_parquet(f, columns=["observation.state", "action", "timestamp", "episode_index"])
                          for f in data])
@@ -348,8 +349,6 @@ def check_dataset(root) -> dict:
     if seen is not None and abs(seen - fps) > 0.01 * fps:
         raise _dataset_problem(info_path, f"says {fps:g} frames per second, its timestamps are {seen:.3g} per second",
                                "fps")
-    episodes = sorted(root.glob("meta/episodes/*/*.parquet"))
-    if not episodes: raise _dataset_problem(root, "no episode index (meta/episodes/*/*.parquet)")
     ep = pd.concat([pd.read_parquet(f) for f in episodes])
     template = info.get("video_path") or ""
     for _, r in ep.iterrows():

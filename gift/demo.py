@@ -9,7 +9,7 @@ from dataclasses import dataclass, asdict
 from pathlib import Path
 from typing import NamedTuple
 import numpy as np
-from .files import FileProblem, atomic_write, output_lock, read_json_object, refuse_link, write_figure, write_output
+from .files import atomic_write, claim_folder, output_lock, read_json_object, write_figure, write_output
 from .schemas import DemoConfigFile, validate
 from .spec import FINGERS
 from .protocol import probe_path
@@ -592,12 +592,9 @@ def _read_config(path) -> dict:
 def claim_run_folder(out) -> Path:
     ("`out` if a demo may write there: new, empty, or an earlier demo run (resumed); never through a link, never "
      "a folder of the user's, whose files a run would mix with or replace.")
-    out = Path(out)
-    fix = "choose a new --out (a demo run gets a folder of its own)"
-    refuse_link(out, fix)
-    if out.exists() and not out.is_dir(): raise FileProblem(out, "exists and is not a folder", fix)
-    if out.exists() and any(out.iterdir()) and not (out / "demo_config.json").is_file():
-        raise FileProblem(out, "is a folder with files in it and no demo run (no demo_config.json)", fix)
+    out = claim_folder(out, (Path(out) / "demo_config.json").is_file(),
+                       "choose a new --out (a demo run gets a folder of its own)",
+                       "no demo run (no demo_config.json), and a run would mix its files with them")
     out.mkdir(parents=True, exist_ok=True)
     return out
 

@@ -10,8 +10,8 @@ from pathlib import Path
 # %% auto #0
 __all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'OUTPUTS_FILE', 'printable', 'FileProblem', 'fsync_dir', 'atomic_write',
            'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file', 'read_json_object',
-           'read_json', 'require_number', 'owned_files', 'refuse_link', 'safe_output', 'write_output', 'check_outputs',
-           'write_figure', 'output_lock', 'dataset_columns']
+           'read_json', 'require_number', 'owned_files', 'refuse_link', 'safe_output', 'write_output', 'claim_folder',
+           'check_outputs', 'write_figure', 'output_lock', 'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
 import re
@@ -210,11 +210,24 @@ def _record_owned(paths):
         files = {**owned_files(folder), **{p.name: sha256_file(p) for p in ps}}
         atomic_write(folder / OUTPUTS_FILE, json.dumps(dict(schema="gift.outputs", version=1, files=files), indent=1))
 
+def _write_checked(path: Path, data: str | bytes, schema: str | None) -> Path:
+    "Write a path `safe_output` has passed: atomically, and recorded as the kit's where it has no schema."
+    path = atomic_write(path, data)
+    if schema is None: _record_owned([path])
+    return path
+
 def write_output(path, data: str | bytes, inputs=(), schema: str | None = None) -> Path:
     ("The one way a command writes a file: checked by `safe_output` (no link, no input, nothing it does not own), "
      "written atomically; a file without a schema is recorded as the kit's in its folder's `OUTPUTS_FILE`.")
-    path = atomic_write(safe_output(path, inputs, schema), data)
-    if schema is None: _record_owned([path])
+    return _write_checked(safe_output(path, inputs, schema), data, schema)
+
+def claim_folder(path, reusable: bool, fix: str, why: str) -> Path:
+    ("`path` if a command may write a run into it: new, empty, or (`reusable`) a run of its own kind; never a link, "
+     "never a folder of the user's (`why`: what writing there would do).")
+    path = refuse_link(path, fix)
+    if path.exists() and not path.is_dir(): raise FileProblem(path, "exists and is not a folder", fix)
+    if path.exists() and not reusable and any(path.iterdir()):
+        raise FileProblem(path, f"is a folder with files in it: {why}", fix)
     return path
 
 def check_outputs(paths, inputs=(), schema: str | None = None) -> list[Path]:
@@ -226,10 +239,10 @@ def check_outputs(paths, inputs=(), schema: str | None = None) -> list[Path]:
 def write_figure(path, fig, dpi: int = 150, inputs=()) -> Path:
     "Save a matplotlib figure through `write_output` (the format from the suffix: png, pdf, svg)."
     import io
-    safe_output(path, inputs)                                            # refused before anything is drawn
+    path = safe_output(path, inputs)                                     # refused before anything is drawn
     buf = io.BytesIO()
-    fig.savefig(buf, format=Path(path).suffix.lstrip(".").lower() or "png", dpi=dpi)
-    return write_output(path, buf.getvalue(), inputs)
+    fig.savefig(buf, format=path.suffix.lstrip(".").lower() or "png", dpi=dpi)
+    return _write_checked(path, buf.getvalue(), None)
 
 
 # %% ../nbs/000_files.ipynb #43c28fc5

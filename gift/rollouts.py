@@ -8,7 +8,7 @@ import dataclasses, hashlib, json, os, time
 from dataclasses import asdict
 from pathlib import Path
 import numpy as np
-from .files import (MAX_JSON_BYTES, FileProblem, atomic_write, loads_strict, regular_file, safe_output,
+from .files import (MAX_JSON_BYTES, FileProblem, loads_strict, refuse_link, regular_file, safe_output,
                          sha256_file, write_output)
 from .protocol import (Protocol, probe_path, create_session_key, freeze_protocol, key_path, refuse_frozen,
                            load_protocol, protocol_hash,
@@ -201,10 +201,8 @@ class RolloutSession:
 PROBES_FILE = "probes.jsonl"            # the session's camera-and-pose probes, one JSON record a line
 
 def _probes_path(folder) -> Path:
-    q = Path(folder) / PROBES_FILE
-    if q.is_symlink(): raise FileProblem(q, "is a symbolic link: the kit never reads or writes a log through one",
-                                         "put the session's own probes.jsonl back (a backup), or move the link out")
-    return q
+    return refuse_link(Path(folder) / PROBES_FILE,
+                       "put the session's own probes.jsonl back (a backup), or move the link out")
 
 def read_probes(folder) -> list[dict]:
     "The session's probe records, each checked (a line that is not one is named, with its file)."

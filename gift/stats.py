@@ -10,7 +10,7 @@ import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .dose import dose_response
-from .files import FileProblem, atomic_write, printable, safe_output, write_output
+from .files import FileProblem, printable, write_output
 from .schemas import SummaryRowFile, validate
 from .protocol import Protocol, check_receipt, load_protocol, probe_path, protocol_hash, read_session_key, schedule
 from .spec import FINGERS, N_ACTUATORS, N_FINGERS, CONTROL_HZ

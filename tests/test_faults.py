@@ -1,7 +1,7 @@
 """The fault-injection suite: the emulators' fault hooks, real process kills, a full disk, bad files, tampering and
 fuzzed decoders. Each test records what it injected, what the kit recovered and what was lost in FAULTS; the
 session's summary prints the table (the README's is a copy of it)."""
-import json, math, os, resource, signal, subprocess, sys, textwrap, time
+import itertools, json, math, os, resource, signal, subprocess, sys, textwrap, time
 from pathlib import Path
 import numpy as np
 import pytest
@@ -261,14 +261,15 @@ def test_bad_files_name_the_file_field_and_fix(tiny_kit, tmp_path):
            "every one a FileProblem naming the file, the field and the fix")
 
 # ---------------------------------------------------------------- protocol integrity
-def _reseal(path, edit, out=None):
-    "What a forger without the session key does: edit the records, then recompute the plain hash chain."
+def _reseal(path, edit, out=None, key=None):
+    ("What a forger without the session key does: edit the records, then recompute the plain hash chain (with `key`: "
+     "what only a holder of the key can do, seal them again).")
     from gift.rollout_log import _seal
     import hashlib
     h, lines = hashlib.sha256(), []
     for raw in path.read_text().splitlines():
         r = edit(json.loads(raw))
-        if "sha256" in r: r["sha256"] = _seal(h, r)
+        if "sha256" in r: r["sha256"] = _seal(h, r, key)
         line = json.dumps(r, separators=(",", ":")); lines.append(line); h.update((line + "\n").encode())
     (out or path).write_text("\n".join(lines) + "\n")
     return out or path
@@ -359,20 +360,6 @@ def test_outputs_never_destroy_a_file_and_crafted_json_is_refused(tmp_path):
            "sealed end; duplicate keys, 1,500-deep nesting, a 100 kB field, a FIFO", n, n, 0)
 
 # ---------------------------------------------------------------- reliability, third step
-def _reseal_keyed(path, key, edit):
-    "What only a holder of the session key can do: edit the records and seal them again."
-    from gift.rollout_log import _seal
-    import hashlib
-    h, lines, n = hashlib.sha256(), [], 0
-    for raw in path.read_text().splitlines():
-        r = json.loads(raw)
-        if r.get("kind") == "step":
-            n += 1
-            r = edit(n, r)
-        if "sha256" in r: r["sha256"] = _seal(h, r, key)
-        line = json.dumps(r, separators=(",", ":")); lines.append(line); h.update((line + "\n").encode())
-    path.write_text("\n".join(lines) + "\n")
-
 def test_values_a_reader_can_trust(tmp_path):
     "Strict CSV numbers, one column once, no escapes in a cell; a sealed log with records no recording can have."
     from gift.protocol import Protocol, create_session_key, freeze_protocol, protocol_hash, read_session_key
@@ -389,9 +376,8 @@ def test_values_a_reader_can_trust(tmp_path):
         assert r.returncode == 2 and why in r.stderr and "\x1b" not in r.stderr + r.stdout, (name, r.stderr)
     freeze_protocol(Protocol(rollouts_per_policy=1, vision_only_rollouts=0), tmp_path / "p.json")
     create_session_key(tmp_path / "p.json")
-    key, h = read_session_key(tmp_path / "p.json"), protocol_hash(Protocol(rollouts_per_policy=1, vision_only_rollouts=0))
     from gift.protocol import load_protocol
-    h = protocol_hash(load_protocol(tmp_path / "p.json"))
+    key, h = read_session_key(tmp_path / "p.json"), protocol_hash(load_protocol(tmp_path / "p.json"))
     edits = {"negative frame ages": (lambda k, r: dict(r, frame_age=-0.5), "negative age"),
              "time running backwards": (lambda k, r: dict(r, t=0.0) if k == 20 else r, "time does not increase"),
              "a 3 s gap between steps": (lambda k, r: dict(r, t=r["t"] + 3.0, frame_t=r["frame_t"] + 3.0) if k >= 20 else r,
@@ -400,7 +386,8 @@ def test_values_a_reader_can_trust(tmp_path):
         logs = tmp_path / name.replace(" ", "-")
         log = write_synthetic_log(logs, 1, "S1", "with_force", hold_n=1.5, protocol_sha256=h, key=key)
         write_synthetic_log(logs, 2, "S1", "without_force", hold_n=1.5, protocol_sha256=h, key=key, seed=2)
-        _reseal_keyed(log, key, edit); n += 1
+        steps = itertools.count(1)                          # the edits name steps by their number, from 1
+        _reseal(log, lambda r, edit=edit: edit(next(steps), r) if r.get("kind") == "step" else r, key=key); n += 1
         ex = analyse_input(logs, tmp_path / "p.json")["excluded"]
         assert [x["rollout"] for x in ex] == [1] and "impossible records" in ex[0]["reason"] and why in ex[0]["reason"], ex
     record("values", "CSV: 2_5_9, a duplicated column, terminal escapes; logs sealed with the key holding negative "
