@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 from .dataset import check_dataset
 from .files import FileProblem, read_json, read_json_object, write_figure
-from .policy import VARIANTS, _lerobot
-from .spec import FLEX_DIMS, STATE_NAMES
+from .policy import _lerobot, force_target_series, fsr_baselines, preprocess_state
+from .spec import FLEX_DIMS, FINGERS, POLICY_KINDS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROCESSOR_STEPS', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
-           'flex_targets', 'heldout_actions', 'heldout_figure']
+           'flex_targets', 'predicts_force', 'heldout_actions', 'heldout_figure']
 
 # %% ../nbs/04b_checkpoints.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:
@@ -32,8 +32,8 @@ def read_train_meta(ckpt) -> dict:
      "masked and constant dims.")
     q, fix = pretrained_dir(ckpt) / "gift_train.json", "train the policy with gift (04_train_act)"
     d = read_json(q, "gift.train", (1,), fix=fix)
-    if not isinstance(d.get("config"), dict) or d["config"].get("variant") not in VARIANTS:
-        raise FileProblem(q, f"no training config naming one of the variants {list(VARIANTS)}", fix, "config")
+    if not isinstance(d.get("config"), dict) or d["config"].get("variant") not in POLICY_KINDS:
+        raise FileProblem(q, f"no training config naming one of the variants {list(POLICY_KINDS)}", fix, "config")
     if not isinstance(d.get("step"), int): raise FileProblem(q, "no whole-number training step", fix, "step")
     return d
 
@@ -131,19 +131,29 @@ def compare_checkpoints(a, b) -> dict:
 # %% ../nbs/04b_checkpoints.ipynb #127fcf6b
 def flex_targets(meta: dict, actions, flex):
     ("Finger targets from a policy's output `actions` (..., chunk, 5): as they are, or, for a checkpoint trained with "
-     "relative actions, added to the observation's flex (..., 5).")
+     "relative actions, added to the observation's flex (..., 5); a force-target policy's force dims after them are "
+     "kept as they are (newtons).")
     if not meta["config"].get("relative_actions", False): return actions
-    return actions + flex[..., None, :]
+    out = np.array(actions, copy=True)
+    out[..., :len(FINGERS)] += flex[..., None, :]
+    return out
+
+def predicts_force(meta: dict) -> bool:
+    "Does the checkpoint's action end with the grip fingers' force targets (a `force_target` policy)?"
+    return meta["config"].get("variant") == "force_target"
+
 
 # %% ../nbs/04b_checkpoints.ipynb #16598f15
 def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift_cup", every: int = 1) -> dict:
-    "Predicted vs demonstrated actions on one episode of a dataset (its recorded states and frames as observations)."
+    ("Predicted vs demonstrated actions on one episode of a dataset (its recorded states and frames as observations); "
+     "for a force-target policy also its predicted grip force against its training target at each action's frame "
+     "(`force_target_series` of the episode, preprocessed as trained).")
     torch, LeRobotDataset, *_ = _lerobot()
     policy, pre, post, meta = load_policy(ckpt)
     check_dataset(dataset_root)
     ds = LeRobotDataset(repo_id, root=dataset_root, episodes=[episode], video_backend="pyav")
-    pred, demo = [], []
-    for i in range(0, len(ds), every):
+    pred, demo, rows = [], [], list(range(0, len(ds), every))
+    for i in rows:
         it = ds[i]
         obs = {
             "observation.images.head": it["observation.images.head"],
@@ -153,17 +163,34 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
         with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))
         pred.append(flex_targets(meta, a.numpy(), it["observation.state"][FLEX_DIMS].numpy())[0, 0])
         demo.append(it["action"].numpy())
-    return dict(predicted=np.array(pred), demonstrated=np.array(demo), variant=meta["config"]["variant"])
+    pred = np.array(pred)
+    out = dict(predicted=pred[:, :len(FINGERS)], demonstrated=np.array(demo), variant=meta["config"]["variant"],
+               frames=np.array(rows))
+    if predicts_force(meta):
+        states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
+        c = meta["config"]
+        base = fsr_baselines(states, np.zeros(len(states), int))[0] if c.get("fsr_baseline_shift", True) else None
+        s = preprocess_state(states, base, c.get("fsr_baseline_shift", True), c.get("pinch_imputation", True))
+        ahead = np.minimum(np.array(rows) + 1, len(states) - 1)
+        target = force_target_series(s, np.zeros(len(s), int), c.get("force_target", "future"))
+        out |= dict(predicted_force=pred[:, len(FINGERS):], demonstrated_force=target[ahead])
+    return out
 
 def heldout_figure(result: dict, path=None):
+    "Thumb and index: predicted against demonstrated flex targets (and force targets, for a force-target policy)."
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(8, 3), layout="constrained")
-    axs = fig.subplots(1, 2, sharey=True)
-    for ax, k, name in ((axs[0], 0, "thumb"), (axs[1], 1, "index")):
-        ax.plot(result["demonstrated"][:, k], "k-", lw=1, label="demonstrated")
-        ax.plot(result["predicted"][:, k], "C1-", lw=1, label=result["variant"])
-        ax.set_title(f"target flex, {name}", fontsize=9)
-        ax.set_xlabel("frame")
-    axs[0].legend(fontsize=8)
+    rows = [("flex", "predicted", "demonstrated", "target flex")]
+    if "predicted_force" in result: rows.append(("force", "predicted_force", "demonstrated_force", "force (N)"))
+    fig = Figure(figsize=(8, 3 * len(rows)), layout="constrained")
+    axs = fig.subplots(len(rows), 2, squeeze=False)
+    for row, (kind, p, d, label) in zip(axs, rows):
+        for ax, k, name in ((row[0], 0, "thumb"), (row[1], 1, "index")):
+            x = result.get("frames", np.arange(len(result[d])))
+            ax.plot(x, result[d][:, k], "k-", lw=1, label="demonstrated")
+            ax.plot(x, result[p][:, k], "C1-", lw=1, label=result["variant"])
+            ax.set_title(f"{label}, {name}", fontsize=9)
+            ax.set_xlabel("frame")
+        row[0].legend(fontsize=8)
     if path: write_figure(path, fig, 120)
     return fig
+

@@ -8,7 +8,7 @@ import argparse, json, sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from . import __version__
-from .spec import BACKBONES, NORMALISATIONS, VARIANTS, WORLD_NAMES
+from .spec import BACKBONES, NORMALISATIONS, POLICY_KINDS, VARIANTS, WORLD_NAMES
 
 
 # %% auto #0
@@ -272,8 +272,9 @@ group("train",
 def _train_run_arguments(p):
     p.add_argument("--dataset", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--variant", default="with_force", choices=[*VARIANTS, "all"],
-                    help="one variant, or all three trained together into OUT/<variant>")
+    p.add_argument("--variant", default="with_force", choices=[*POLICY_KINDS, "all"],
+                    help="one variant (force_target: beyond the paper, it predicts its grip force too), or the "
+                         "paper's three trained together into OUT/<variant>")
     p.add_argument("--small", action="store_true", help="the CPU configuration (default: the paper's)")
     p.add_argument("--steps", type=_at_least(1))
     p.add_argument("--backbone", choices=BACKBONES,
@@ -378,6 +379,14 @@ def train_overrides(pairs: list) -> dict:
     return out
 
 # %% ../nbs/09_cli.ipynb #da60e412
+def _policy_pair(text: str) -> tuple:
+    "`A,B`: two different policy variants, neither of them vision_only (the floor every demo runs)."
+    pair = tuple(x.strip() for x in text.split(","))
+    if len(pair) != 2 or pair[0] == pair[1] or set(pair) - set(POLICY_KINDS) or "vision_only" in pair:
+        named = ", ".join(v for v in POLICY_KINDS if v != "vision_only")
+        raise argparse.ArgumentTypeError(f"{text!r}: two different ones of {named}, e.g. force_target,with_force")
+    return pair
+
 def _demo_arguments(p):
     p.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")
     p.add_argument(
@@ -397,6 +406,9 @@ def _demo_arguments(p):
     p.add_argument("--train", action="append", default=[], metavar="FIELD=VALUE",
                     help="a TrainConfig field the three variants' training takes instead of the recipe's (repeat "
                          "for several; e.g. relative_actions=true): a declared recipe change, in the report")
+    p.add_argument("--policies", type=_policy_pair, default=("with_force", "without_force"), metavar="A,B",
+                    help="the compared pair, policy_a,policy_b (default: the paper's with_force,without_force); "
+                         "force_target,with_force runs the force-target policy under its grip loop (04f_grip_loop)")
     p.add_argument("--out", help="output folder (default: a new folder under runs/)")
     p.add_argument("--seed", type=_at_least(0), default=0)
     p.add_argument("--device", default="cpu", help="cpu or cuda")
@@ -414,7 +426,8 @@ def cmd_demo(args) -> int:
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
     res = run_demo(make(seed=args.seed, device=args.device, world=args.world,
                         force_normalisation=args.force_normalisation,
-                        deploy_action_steps=args.deploy_action_steps, train=train_overrides(args.train)), args.out)
+                        deploy_action_steps=args.deploy_action_steps, train=train_overrides(args.train),
+                        policies=args.policies), args.out)
     print(f"wrote {res['out']}; report: {res['report_md']}")
     return 0
 

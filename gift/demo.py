@@ -90,6 +90,9 @@ class DemoConfig:
     # TrainConfig fields that override the recipe's for the three variants alike (a declared recipe change; the
     # report's settings show it), e.g. {"relative_actions": True}
     train: dict = dataclasses.field(default_factory=dict)
+    # the compared policies (policy_a, policy_b): the paper's pair, or beyond it ("force_target", "with_force"): the
+    # force-target policy under its declared grip loop (04f_grip_loop) against the with-force policy
+    policies: tuple = ("with_force", "without_force")
 
     def __post_init__(self):
         from gift.sim.world import WORLDS
@@ -101,6 +104,11 @@ class DemoConfig:
         known = {f.name for f in dataclasses.fields(TrainConfig)} - own
         bad = sorted(set(self.train) - known)
         if bad: raise ValueError(f"train overrides {bad} are not TrainConfig fields the demo may set: {sorted(known)}")
+        from gift.spec import POLICY_KINDS
+        a, b = self.policies if len(self.policies) == 2 else (None, None)
+        if a is None or a == b or {a, b} - set(POLICY_KINDS) or "vision_only" in (a, b):
+            raise ValueError(f"policies {list(self.policies)}: two different policies of {list(POLICY_KINDS)} "
+                             "other than vision_only (the floor, always run), e.g. force_target,with_force")
 
     @property
     def seeds(self) -> SeedPlan:
@@ -115,7 +123,13 @@ class DemoConfig:
     def protocol_fields(self) -> dict:
         ("What the demo's protocol declares beyond the paper's defaults: sizes, the demonstrators' target, the "
          "world's primary metric.")
-        return dict(rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
+        from gift.grip import GripLoop
+        from gift.spec import FORCE_TARGET
+        a, b = self.policies
+        # the grip loop of a force-target arm, as declared (04f_grip_loop); the paper's pair runs none
+        loop = GripLoop(policy=FORCE_TARGET).as_dict() if FORCE_TARGET in self.policies else None
+        return dict(policy_a=a, policy_b=b, grip_loop=loop,
+                    rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
                     control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
                     force_normalisation=self.force_normalisation, n_action_steps=self.deploy_action_steps,
                     primary_metric="target_deviation" if self.world == "positive-control" else "grip_force")
@@ -130,6 +144,11 @@ class DemoConfig:
     def paper(cls, **kw) -> "DemoConfig":
         return cls(**(dict(sessions=73, size="paper", camera_size=(96, 128), steps=20_000, chunk_size=100,
                            n_action_steps=100) | kw))
+
+    @property
+    def trained(self) -> list:
+        "The variants the demo trains: the compared pair and the vision-only floor."
+        return [*self.policies, "vision_only"]
 
     def train_config(self, dataset_root: str):
         from gift.policy import TrainConfig
@@ -220,24 +239,24 @@ def stage_force(out: Path, cfg: DemoConfig) -> tuple[Path, Path]:
 
 # %% ../nbs/07_demo.ipynb #d3e2c9c3
 def stage_train(out: Path, cfg: DemoConfig, say=print, progress: bool | None = None) -> dict:
-    from gift.policy import VARIANTS, loss_figure, train_together
+    from gift.policy import loss_figure, train_together
     from gift.checkpoints import compare_checkpoints
     base = cfg.train_config(str(out / "dataset"))
-    runs = {v: out / "policies" / v / "checkpoints" / "last" for v in VARIANTS}
+    runs = {v: out / "policies" / v / "checkpoints" / "last" for v in cfg.trained}
     def done(v):
         meta = runs[v] / "pretrained_model" / "gift_train.json"
         return runs[v].exists() and json.loads(meta.read_text())["step"] >= base.steps
-    todo = [v for v in VARIANTS if not done(v)]
+    todo = [v for v in cfg.trained if not done(v)]
     if todo:
         t = time.monotonic()
         # one loop: the variants share each step's batch (04_train_act), each trained exactly as alone
         train_together([base.with_variant(v) for v in todo], [out / "policies" / v for v in todo],
                        resume=[runs[v].exists() for v in todo], progress=progress)
         say(f"  trained {', '.join(todo)}: {base.steps} steps each in {time.monotonic() - t:.0f} s")
-    cmp = compare_checkpoints(runs["with_force"], runs["without_force"])
+    cmp = compare_checkpoints(*(runs[v] for v in cfg.policies))
     if not cmp["same_except_variant"]:
         raise RuntimeError(f"the variants differ in more than the variant: {cmp['differences']}")
-    losses = {v: json.loads((runs[v] / "training_state.json").read_text())["losses"] for v in VARIANTS}
+    losses = {v: json.loads((runs[v] / "training_state.json").read_text())["losses"] for v in cfg.trained}
     (out / "figures").mkdir(parents=True, exist_ok=True)
     if all(losses.values()): loss_figure(losses, out / "figures" / "loss.png")
     return runs
@@ -459,7 +478,8 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
 def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, str]:
     ("The positive control passes when the with-force policy's reliance is clearly negative, its hold is "
      "significantly closer to the target, and (where the protocol declares cups) its dose-response slope is less "
-     "than half the without-force one.")
+     "than half the without-force one; a force-target arm under its grip loop passes when its hold is significantly "
+     "closer to the target than the other arm's (the pre-declared one-sided test).")
     fr, tc, dr = report.get("force_reliance"), report.get("target_comparison"), report.get("dose_response")
     a = report["force_comparison"]["a"]
     rel = fr["policies"][a]["reliance_flex_per_n"] if fr and a in fr["policies"] else None
@@ -472,6 +492,12 @@ def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, s
            + (f" (p = {tc['p']:.3g})" if tc and tc.get("p") is not None else "")
            + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))} "
               f"({'below' if flat else 'not below'} half)"))
+    if report.get("grip_loop"):
+        # a force-target arm regulates through its grip loop: the pre-declared test is its hold against the target
+        return closer, (f"{a}'s hold {'significantly' if closer else 'not significantly'} closer to the target than "
+                        f"{report['force_comparison']['b']}'s"
+                        + (f" (one-sided p = {tc['p']:.3g})" if tc and tc.get("p") is not None else "")
+                        + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))}"))
     return negative and closer and flat, why
 
 
@@ -492,6 +518,11 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
         L += [f"| {k} | {v['reliance_flex_per_n'][0]:+.4f} | {v['reliance_flex_per_n'][1]:+.4f} to "
               f"{v['reliance_flex_per_n'][2]:+.4f} | {v['verdict']} |"
               for k, v in fr["policies"].items()] + [""]
+        ft = [f"A force-target policy's predicted grip force per newton of force input: {k} "
+              f"{v['force_reliance_n_per_n'][0]:+.3f} N/N (95 % CI {v['force_reliance_n_per_n'][1]:+.3f} to "
+              f"{v['force_reliance_n_per_n'][2]:+.3f})." for k, v in fr["policies"].items()
+              if "force_reliance_n_per_n" in v]
+        L += ft + ([""] if ft else [])
         L += [f"> **{w}**" for w in fr["warnings"]] + ([""] if fr["warnings"] else [])
     L += ["## The force channel", "",
           f"Deployment normalisation `{p.force_normalisation}`. Per policy, the median over rollouts of the "
@@ -507,6 +538,14 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
                  f"{_n(ch.get('median_estimate_n'))} | "
                  f"{_n(ch.get('median_true_n'))} |")
     L += [""]
+    if r.get("grip_loop"):
+        g = r["grip_loop"]
+        L += ["## The grip loop", "",
+              f"`{g['policy']}` ran under its declared grip loop (`04f_grip_loop`, frozen in the protocol): "
+              f"{g['kind']}, "
+              f"kp {g['kp']} flex/N, ki {g['ki']} flex/(N s), the grip at most {g['max_offset']} flex from its pose at "
+              f"contact, force target clipped to {g['min_target_n']} to {g['max_target_n']} N, engaged above "
+              f"{g['contact_n']} N until contact is lost for {g['release_s']} s, {g['rate_hz']:g} Hz.", ""]
     if cfg.world == "positive-control":
         ok, why = positive_control_verdict(r, p.alpha)
         L += ["## Positive control", "",
@@ -589,6 +628,10 @@ def _read_config(path) -> dict:
     validate(DemoConfigFile, d, path, "choose a new --out (this file belongs to the earlier run)")
     return d
 
+def _earlier_config(path) -> dict:
+    "An earlier run's settings, with the fields added since it was made at the values it ran with."
+    return {"policies": list(DemoConfig.policies)} | _read_config(path)
+
 def claim_run_folder(out) -> Path:
     ("`out` if a demo may write there: new, empty, or an earlier demo run (resumed); never through a link, never "
      "a folder of the user's, whose files a run would mix with or replace.")
@@ -605,7 +648,7 @@ def run_demo(cfg: DemoConfig, out=None, quiet: bool = False) -> dict:
 
 def _run_demo(cfg: DemoConfig, out: Path, quiet: bool) -> dict:
     cfg_file = out / "demo_config.json"
-    if cfg_file.exists() and _read_config(cfg_file) != json.loads(json.dumps(asdict(cfg))):
+    if cfg_file.exists() and _earlier_config(cfg_file) != json.loads(json.dumps(asdict(cfg))):
         raise ValueError(f"{out} holds a demo run with other settings ({cfg_file}). Fix: choose a new --out, or rerun "
                          "with the same settings")
     atomic_write(cfg_file, json.dumps(asdict(cfg), indent=1) + "\n")

@@ -20,6 +20,7 @@ LADDER_LABELS = {
     "vision_only": "Vision only",
     "without_force": "+ hand state\n(no touch)",
     "with_force": "+ fingertip\nforce",
+    "force_target": "+ force target\n(grip loop)",
 }
 
 def ladder_order(policies, p: Protocol) -> list:
@@ -101,6 +102,7 @@ TABLE_LABELS = {
     "vision_only": "Vision only",
     "without_force": "+ hand state (no touch)",
     "with_force": "+ fingertip force",
+    "force_target": "+ predicted force, grip loop",
 }
 
 def _table_rows(report, p):

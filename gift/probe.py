@@ -5,7 +5,7 @@
 # %% ../nbs/04c_force_probe.ipynb #d6db0709
 from __future__ import annotations
 import numpy as np
-from .checkpoints import flex_targets, load_policy
+from .checkpoints import flex_targets, load_policy, predicts_force
 from .dataset import check_dataset
 from .files import FileProblem, write_figure
 from .spec import CONTACT_N
@@ -100,13 +100,17 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
             "grip pair target": _slopes(levels, grip),
             **{FINGERS[k]: _slopes(levels, a[:, :, k]) for k in range(len(FINGERS))},
         }
+        # a force-target policy: its predicted grip force per newton of input (N/N), beside its flex's
+        if predicts_force(meta): s["predicted grip force"] = _slopes(levels, a[:, :, len(FINGERS):].mean(2))
         probes[name] = dict(slope_flex_per_n={k: _mean_ci(v, n_boot, rng) for k, v in s.items()},
                             curve=dict(levels_n=levels.tolist(), grip_target=grip.mean(0).tolist()))
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
+    extra = {}
+    if predicts_force(meta): extra["force_reliance"] = probes["grip pair"]["slope_flex_per_n"]["predicted grip force"]
     return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"],
                 dataset=fr["dataset"], frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, served=served,
                 reliance=head,
-                verdict=probe_verdict(head), probes=probes)
+                verdict=probe_verdict(head), probes=probes, **extra)
 
 def probe_verdict(ci) -> str:
     "What the grip-pair reliance (mean, lo, hi) says, in words."
@@ -118,8 +122,11 @@ def probe_verdict(ci) -> str:
 
 def probe_line(r: dict) -> str:
     m, lo, hi = r["reliance"]
-    return (f"{r['variant']}: {m:+.4f} flex/N (95 % CI {lo:+.4f} to {hi:+.4f}, {r['frames']} grip "
+    line = (f"{r['variant']}: {m:+.4f} flex/N (95 % CI {lo:+.4f} to {hi:+.4f}, {r['frames']} grip "
             f"frames): {r['verdict']}")
+    if "force_reliance" not in r: return line
+    fm, flo, fhi = r["force_reliance"]
+    return line + f"; its predicted grip force {fm:+.3f} N per N of input (95 % CI {flo:+.3f} to {fhi:+.3f})"
 
 # %% ../nbs/04c_force_probe.ipynb #16495810
 def probe_figure(results: list, path=None):

@@ -14,8 +14,8 @@ from .schemas import ProtocolFields, ProtocolFile, validate
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'probe_path', 'Protocol', 'protocol_dict', 'protocol_hash',
            'save_protocol', 'refuse_frozen', 'freeze_protocol', 'key_path', 'read_session_key', 'protocol_seal',
-           'load_protocol', 'create_session_key', 'seal_protocol', 'receipt', 'check_receipt', 'seal_registered',
-           'Slot', 'schedule']
+           'check_fields', 'load_protocol', 'create_session_key', 'seal_protocol', 'receipt', 'check_receipt',
+           'seal_registered', 'grip_loop_for', 'controller_mismatch', 'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
@@ -71,6 +71,8 @@ class Protocol:
     n_action_steps: int | None = None
     # condition name -> the object's wall stiffness relative to the nominal cup (a dose-response design); {}: none
     object_conditions: dict = field(default_factory=dict)
+    # beyond the paper: the grip loop of the arm that predicts its grip force (`gift.grip.GripLoop`, a dict); None: none
+    grip_loop: dict | None = None
     frozen_at: str | None = None
 
     def __post_init__(self):                                            # 30 and 30.0 are one protocol (and one hash)
@@ -88,7 +90,7 @@ def protocol_dict(p: Protocol) -> dict:
 
 # added after version 1's first files
 LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None,
-                    object_conditions={})
+                    object_conditions={}, grip_loop=None)
 
 def protocol_hash(p: Protocol) -> str:
     ("SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so "
@@ -158,6 +160,15 @@ def _check_fields(d, path, model=ProtocolFile):
         )
     if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"):
         raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
+    gl = d.get("grip_loop")
+    if gl is not None and gl.get("policy") not in (d.get("policy_a"), d.get("policy_b")):
+        raise FileProblem(path, f"the grip loop follows {gl.get('policy')!r}, which is not a compared policy",
+                          "name policy_a or policy_b (the force-target arm) as the grip loop's policy",
+                          "grip_loop.policy")
+    if gl is not None and gl.get("max_target_n", 0) >= d.get("estimator_ceiling_n", Protocol.estimator_ceiling_n):
+        raise FileProblem(path, f"the grip loop's max_target_n {gl['max_target_n']} N is not below the estimator's "
+                          f"ceiling", "declare a force target the estimate can show (below estimator_ceiling_n)",
+                          "grip_loop.max_target_n")
     roi = d.get("probe_roi", Protocol.probe_roi)
     if roi[0] >= roi[1] or roi[2] >= roi[3]:
         raise FileProblem(
@@ -166,6 +177,10 @@ def _check_fields(d, path, model=ProtocolFile):
             "e.g. [0, 0.25, 0, 1]: the top quarter",
             "probe_roi",
         )
+
+def check_fields(p: Protocol, path):
+    "Refuse `p` (to be written at `path`) by its first field out of its schema or its rules, before it is frozen."
+    _check_fields(protocol_dict(p), path, ProtocolFields)
 
 def _read_protocol(path) -> tuple:
     "The protocol in `path`, its content hash checked, with its seal (None where it has none)."
@@ -251,6 +266,22 @@ def seal_registered(path, expected_sha256: str) -> Path:
         return Path(path)
     check_receipt(p, path, expected_sha256)
     return seal_protocol(path)
+
+# %% ../nbs/05a_protocol.ipynb #5771af43
+def grip_loop_for(p: Protocol, policy: str) -> dict | None:
+    "The grip loop the protocol runs for `policy` (its declared loop where it is that loop's arm; else None)."
+    return dict(p.grip_loop) if p.grip_loop and p.grip_loop.get("policy") == policy else None
+
+def controller_mismatch(header: dict, p: Protocol) -> str | None:
+    "Why a rollout log's recorded grip loop is not the one `p` runs for its policy (None: it is)."
+    want, got = grip_loop_for(p, header.get("policy", "")), header.get("grip_loop")
+    if got == want: return None
+    if want is None: return f"it ran a grip loop ({got}) where the protocol declares none for {header.get('policy')!r}"
+    if got is None: return f"it ran no grip loop, but the protocol declares {want} for {header.get('policy')!r}"
+    diff = sorted(k for k in set(want) | set(got) if want.get(k) != got.get(k))
+    ran, declared = [got.get(k) for k in diff], [want.get(k) for k in diff]
+    return f"its grip loop differs from the protocol's in {diff}: {ran} != {declared}"
+
 
 # %% ../nbs/05a_protocol.ipynb #35783f8e
 @dataclass(frozen=True)

@@ -8,13 +8,14 @@ import math, threading, time
 from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
-from .protocol import Protocol
+from .grip import GripController, GripLoop
+from .protocol import Protocol, grip_loop_for
 from .spec import FINGERS, CONTROL_HZ, CAMERA_FPS
 from .rollout_log import RolloutLogWriter
 
 # %% auto #0
-__all__ = ['Rig', 'realtime_rig', 'LiftTrigger', 'EStop', 'RolloutVideo', 'RolloutResult', 'run_rollout', 'release',
-           'image_shift', 'ProbeResult', 'run_probe']
+__all__ = ['Rig', 'realtime_rig', 'LiftTrigger', 'EStop', 'RolloutVideo', 'RolloutResult', 'grip_controller', 'run_rollout',
+           'release', 'image_shift', 'ProbeResult', 'run_probe']
 
 # %% ../nbs/05c_rig.ipynb #d7198998
 @dataclass
@@ -147,6 +148,16 @@ def _hold_still(rig: Rig, reason: str) -> list[str]:
     except Exception as e: failed.append(f"the arm did not hold still ({type(e).__name__}: {e})")
     return failed
 
+def grip_controller(p: Protocol, policy: str, runner, rate_hz: float, ceiling_n=None) -> GripController | None:
+    ("The protocol's grip loop when `policy` is the arm it follows (its runner must predict force), else None: every "
+     "other policy's flex targets go to the decoder as they are.")
+    loop = grip_loop_for(p, policy)
+    if loop is None: return None
+    if not getattr(runner, "predicts_force", False):
+        raise ValueError(f"the protocol's grip loop follows {policy!r}, whose checkpoint does not predict force: "
+                         "register it with a force_target checkpoint")
+    return GripController(GripLoop(**loop), rate_hz, ceiling_n)
+
 def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol, writer: RolloutLogWriter,
                 estop: EStop,
                 video: RolloutVideo | None = None) -> RolloutResult:
@@ -156,6 +167,8 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     hand, arm = rig.hand, rig.arm
     estimator.reset()
     runner.reset()
+    # the estimate at the protocol's declared estimator ceiling is saturated: the loop then only opens
+    grip = grip_controller(p, writer.header["policy"], runner, rig.rate_hz, p.estimator_ceiling_n)
     status, note, steps, work, t0 = "completed", "", 0, [], rig.clock()
     # on a simulated clock time stands still while the host computes
     if not rig.lockstep: hand.arm_watchdog()
@@ -183,12 +196,16 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
                     raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
                 if video is not None: video.add(frame)
                 action = runner.step(frame.image, force)
-                cmd = retargeter.decode(action.tolist())
+                predicted = getattr(runner, "predicted_force", None)
+                # the grip loop (a force-target policy's): the grip fingers follow its predicted force above contact
+                flex = action if grip is None else grip.update(action, predicted, newtons)
+                cmd = retargeter.decode(flex.tolist())
                 hand.command(cmd)
                 goal, phase = player.tick(lift.update(player.phase, newtons))
                 arm.move(goal)
                 writer.step(rig.clock() - t0, phase, action, cmd, r.position_deg, r.current_ma, force,
-                            frame_t=frame.t - t0, frame_age=age, force_est=newtons)
+                            frame_t=frame.t - t0, frame_age=age, force_est=newtons, force_pred=predicted,
+                            flex_cmd=None if grip is None else flex)
                 if rig.on_step is not None: rig.on_step(force, newtons.copy())
                 steps += 1
                 work.append(time.perf_counter() - w0)
@@ -202,6 +219,7 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     unsafe = _hold_still(rig, note) if status != "completed" else []
     p99 = float(np.percentile(np.array(work) * 1000, 99)) if work else None
     vid = dict(video_frames=video.close(), video_error=video.error) if video is not None else {}
+    if grip is not None: vid["grip_fault"] = grip.fault
     writer.end(
         status,
         note,

@@ -11,7 +11,7 @@ import numpy as np
 from .files import FileProblem, fsync_dir, loads_strict, regular_file
 from typing import get_args
 from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, Outcome, Status, validate
-from .spec import ACTUATORS, FINGERS, CONTROL_HZ
+from .spec import ACTUATORS, FINGERS, FORCE_TARGET_FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'SEAL_PLAIN',
@@ -25,7 +25,8 @@ STATUSES, OUTCOMES = get_args(Status), get_args(Outcome)               # declare
 GRASPED = ("grasped", "crushed", "dropped", "held")
 VECTORS = dict(action=len(FINGERS), cmd=len(ACTUATORS), pos=len(ACTUATORS), current=len(ACTUATORS), force=len(FINGERS))
 # the newton estimate before the protocol's normalisation (`force` is the policy's input)
-OPTIONAL_VECTORS = dict(force_est=len(FINGERS))
+# a force-target policy's predicted grip force (N), and, with its grip loop, the five flex targets commanded
+OPTIONAL_VECTORS = dict(force_est=len(FINGERS), force_pred=len(FORCE_TARGET_FINGERS), flex_cmd=len(FINGERS))
 
 # %% ../nbs/05b_rollout_log.ipynb #56a4499a
 def is_success(outcome: str) -> bool: return outcome == "held"
@@ -87,12 +88,16 @@ from fastcore.basics import patch
 
 @patch
 def step(self: RolloutLogWriter, t: float, phase: str, action, cmd, pos, current, force,
-         frame_t: float | None = None, frame_age: float | None = None, force_est=None):
-    "Append one control step (`force`: the policy's force input; `force_est`: the newton estimate it came from)."
+         frame_t: float | None = None, frame_age: float | None = None, force_est=None, force_pred=None, flex_cmd=None):
+    ("Append one control step (`force`: the policy's force input; `force_est`: the newton estimate it came from; "
+     "`force_pred`: a force-target policy's predicted grip force; `flex_cmd`: the flex targets its grip loop "
+     "commanded).")
     if self.state != "running": raise RuntimeError(f"{self.part}: the rollout has ended; no more steps can be logged")
     if phase not in PHASES: raise ValueError(f"phase {phase!r} is not one of {PHASES}")
     rec = dict(kind="step", t=float(t), phase=phase)
-    for k, v in dict(action=action, cmd=cmd, pos=pos, current=current, force=force, force_est=force_est).items():
+    vectors = dict(action=action, cmd=cmd, pos=pos, current=current, force=force, force_est=force_est,
+                   force_pred=force_pred, flex_cmd=flex_cmd)
+    for k, v in vectors.items():
         if v is None and k in OPTIONAL_VECTORS: continue
         v, n = np.asarray(v, dtype=float).ravel(), {**VECTORS, **OPTIONAL_VECTORS}[k]
         if v.shape != (n,): raise ValueError(f"{k} has {v.size} values, expected {n}")

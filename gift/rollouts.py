@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 from .files import (MAX_JSON_BYTES, FileProblem, loads_strict, refuse_link, regular_file, safe_output,
                          sha256_file, write_output)
-from .protocol import (Protocol, probe_path, create_session_key, freeze_protocol, key_path, refuse_frozen,
+from .protocol import (Protocol, probe_path, check_fields, controller_mismatch, create_session_key, freeze_protocol,
+                           grip_loop_for, key_path, refuse_frozen,
                            load_protocol, protocol_hash,
                            read_session_key, schedule)
 from .spec import FINGERS
@@ -19,9 +20,9 @@ from .panel import Panel, Ticker, progress, show_figure
 from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, run_probe, run_rollout
 
 # %% auto #0
-__all__ = ['PROBES_FILE', 'artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path', 'verify_artefacts',
-           'force_preflight', 'preflight_warnings', 'SessionError', 'RolloutSession', 'read_probes', 'append_probe',
-           'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+__all__ = ['COPY_FORCE_N_PER_N', 'PROBES_FILE', 'artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path',
+           'verify_artefacts', 'force_preflight', 'preflight_warnings', 'SessionError', 'RolloutSession', 'read_probes',
+           'append_probe', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -43,10 +44,10 @@ def check_arm(name: str, ckpt) -> dict:
     ("Load the checkpoint an arm runs (a crafted, truncated or wrong-shape one is refused now) and check that it "
      "is the arm's variant where the arm is named for one; its training metadata.")
     from gift.checkpoints import load_policy
-    from gift.policy import VARIANTS
+    from gift.spec import POLICY_KINDS
     meta = load_policy(ckpt)[3]
     variant = meta["config"]["variant"]
-    if name in VARIANTS and variant != name:
+    if name in POLICY_KINDS and variant != name:
         raise FileProblem(ckpt, f"is a {variant} policy, but the protocol runs it as {name}",
                           f"give the {name} arm the checkpoint trained as {name}")
     return meta
@@ -62,6 +63,7 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     inputs = [retarget, deployment_calibration, reporting_calibration, *checkpoints.values()]
     safe_output(path, inputs, "gift.protocol")            # a link, an input, a file of another kind: refused by name
     refuse_frozen(path)                                                # before the probe rewrites anything beside it
+    check_fields(p, path)                                  # every field, before any checkpoint is loaded or probed
     base = path.parent
     base.mkdir(parents=True, exist_ok=True)
     needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
@@ -71,7 +73,12 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
         raise FileProblem(key_path(path), "a session key is already here (another protocol's, or a stale one)",
                           "register at a new path (each protocol has its own key); never share a key")
     # every checkpoint loaded whole, here, not at rollout 1
-    for k in needed: check_arm(k, checkpoints[k])
+    metas = {k: check_arm(k, checkpoints[k]) for k in needed}
+    if p.grip_loop and metas[p.grip_loop["policy"]]["config"]["variant"] != "force_target":
+        raise FileProblem(checkpoints[p.grip_loop["policy"]],
+                          f"the grip loop follows {p.grip_loop['policy']!r}, whose checkpoint does not predict force "
+                          f"(a {metas[p.grip_loop['policy']]['config']['variant']} policy)",
+                          "give that arm a force_target checkpoint, or declare no grip loop")
     ck = {k: _rel(v, base) for k, v in checkpoints.items() if k in needed}
     named = dict(retarget=_rel(retarget, base), deployment_calibration=_rel(deployment_calibration, base),
                  reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)
@@ -122,8 +129,17 @@ def force_preflight(checkpoints: dict, dataset, out, served: int | None = None) 
     write_output(out, json.dumps(res, indent=1) + "\n", schema="gift.force_probe_set")
     return res
 
+COPY_FORCE_N_PER_N = 0.2    # a force-target policy whose predicted force follows its input this much copies it
+
 def preflight_warnings(results: dict, policy_a: str) -> list[str]:
-    "What the probe means for the comparison, in plain words (empty when the with-force policy does use its force)."
+    ("What the probe means for the comparison, in plain words (empty when the with-force policy does use its force; "
+     "a force-target policy, whose touch is its grip loop, is warned only when its prediction copies its input).")
+    if "force_reliance" in results[policy_a]:
+        m, lo, hi = results[policy_a]["force_reliance"]
+        if lo <= COPY_FORCE_N_PER_N: return []
+        return [f"the {policy_a} policy's predicted grip force follows its force input ({m:+.3f} N per N, 95 % CI "
+                f"{lo:+.3f} to {hi:+.3f}): under its grip loop the hold settles where the prediction meets the "
+                "estimate, not at the demonstrated force (train it blind to force: force_target_sees_force=False)"]
     lo, hi = results[policy_a]["reliance"][1:]
     if lo <= 0 <= hi:
         return [f"this comparison cannot show force regulation: the {policy_a} policy ignores its force input "
@@ -231,13 +247,16 @@ def append_probe(folder, record: dict):
 # %% ../nbs/05_rollouts.ipynb #60076027
 from fastcore.basics import patch
 
-def _check_identity(log, verify: bool):
+def _check_identity(log, verify: bool, p: Protocol | None = None):
     ("A log in a session's folder is the session's own: not edited, not a copy under another number, "
      "sealed with its key.")
     fix = "restore the log as it was recorded (a backup), or move it out and report it"
     if log.tampered: raise FileProblem(log.path, "; ".join(log.problems), fix)
     if log.misfiled: raise FileProblem(log.path, log.misfiled, fix, "rollout")
     if log.impossible: raise FileProblem(log.path, f"impossible records: {log.impossible}", fix)
+    if p is not None and log.started and (why := controller_mismatch(log.header, p)):
+        raise FileProblem(log.path, why,
+                          "a rollout under another controller belongs to another evaluation: move it out", "grip_loop")
     if verify and log.unverified:
         raise FileProblem(log.path, f"{log.unverified}: not sealed by this session", fix, "seal")
 
@@ -258,7 +277,7 @@ def scan(self: RolloutSession):
                               f"session's protocol is {self.hash[:12]}",
                               "a changed protocol is a new evaluation: use a new folder, or restore the protocol the "
                               "logs were recorded under", "protocol_sha256")
-        _check_identity(log, self.key is not None)
+        _check_identity(log, self.key is not None, self.p)
         slot = log.header.get("slot")
         if not isinstance(slot, int) or not 1 <= slot <= len(self.slots) or self.slots[slot - 1].policy != log.policy:
             raise FileProblem(
@@ -358,7 +377,9 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
                          operator=self.operator,
                          lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
                          force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n,
-                         condition=slot.condition, stiffness_relative=stiffness)
+                         condition=slot.condition, stiffness_relative=stiffness,
+                         # the grip loop this arm runs (a force-target arm's), recorded where there is one
+                         **({"grip_loop": gl} if (gl := grip_loop_for(self.p, slot.policy)) else {}))
     video = RolloutVideo(self.folder / "video" / f"rollout-{self.next_rollout:04d}", self.rig.rate_hz)
     self.next_rollout += 1
     res = run_rollout(self.rig, runner, self.estimator, self.retargeter, self.trajectory, self.p, w, self.estop, video)

@@ -8,8 +8,8 @@ import math, os, threading, time
 from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
-from .checkpoints import flex_targets, load_policy
-from .spec import FLEX_DIMS, N_FINGERS, CONTROL_HZ
+from .checkpoints import flex_targets, load_policy, predicts_force
+from .spec import FLEX_DIMS, FORCE_DIMS, N_FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['PolicyRunner', 'realtime_priority']
@@ -22,6 +22,10 @@ class PolicyRunner:
                  n_action_steps: int | None = None):
         self.policy, self.pre, self.post, self.meta = load_policy(ckpt, device)
         self.variant, self.imu = self.meta["config"]["variant"], np.asarray(self.meta["imu_hold_deg"], np.float32)
+        # a variant trained with its force dims masked is given zeros (its normalizer zeroes them anyway)
+        self.sees_force = FORCE_DIMS.start not in self.meta.get("masked_dims", [])
+        # a force-target policy's chunk ends with the grip fingers' force targets (N): served beside the flex targets
+        self.predicts_force = predicts_force(self.meta)
         trained, chunk = self.meta["config"]["n_action_steps"], self.meta["config"]["chunk_size"]
         if n_action_steps is not None and not 1 <= n_action_steps <= chunk:
             raise ValueError(f"n_action_steps {n_action_steps} is outside 1..{chunk} (the policy's chunk size)")
@@ -36,12 +40,14 @@ class PolicyRunner:
     def reset(self):
         "A new rollout: open-hand feedback, no chunk."
         self.last_flex, self.chunk, self.k, self.t, self.pending = np.zeros(N_FINGERS, np.float32), None, 0, 0, None
+        # the force targets (N) that came with the last served flex targets (a force-target policy; else None)
+        self.predicted_force = None
         self.missed, self.waits_ms, self.infer_ms = 0, [], []
 
     def observation(self, image: np.ndarray, force_n=None) -> dict:
         "The deployment observation: camera frame, fed-back flex, force estimate (or zeros), representative IMU."
         import torch
-        blind = self.variant != "with_force" or force_n is None
+        blind = not self.sees_force or force_n is None
         force = np.zeros(N_FINGERS, np.float32) if blind else np.asarray(force_n, np.float32)
         state = np.concatenate([self.last_flex, force, self.imu]).astype(np.float32)
         img = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1).float() / 255.0
@@ -81,8 +87,9 @@ def step(self: PolicyRunner, image, force_n=None) -> np.ndarray:
     a = self.chunk[self.k]
     self.k += 1
     self.t += 1
-    self.last_flex = a.astype(np.float32)
-    return a
+    self.last_flex = a[:N_FINGERS].astype(np.float32)
+    if self.predicts_force: self.predicted_force = a[N_FINGERS:].astype(np.float32)
+    return self.last_flex.copy()
 
 @patch
 def _predict_now(self: PolicyRunner, obs):

@@ -7,15 +7,15 @@ from __future__ import annotations
 from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .files import FileProblem
-from .spec import ACTUATORS, FINGERS, NORMALISATIONS, WORLD_NAMES, CONTROL_HZ, CAMERA_FPS, CONTACT_N
+from .spec import ACTUATORS, FINGERS, NORMALISATIONS, POLICY_KINDS, WORLD_NAMES, CONTROL_HZ, CAMERA_FPS, CONTACT_N
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
            'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile',
            'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile',
-           'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'ProtocolFields',
-           'ProtocolFile', 'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile',
-           'TrajectoryFile', 'BenchTableFile', 'BenchRowFile', 'DemoConfigFile']
+           'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'GripLoopFields',
+           'ProtocolFields', 'ProtocolFile', 'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile',
+           'SegmentFile', 'TrajectoryFile', 'BenchTableFile', 'BenchRowFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -156,6 +156,20 @@ Range = lambda lo, hi: Annotated[float, Field(ge=lo, le=hi, allow_inf_nan=False)
 # the arm trajectory's phases (05b_rollout_log.PHASES)
 Phase = Literal["approach", "grasp", "lift", "settle"]
 
+class GripLoopFields(Closed):
+    "A force-target policy's grip loop (`04f_grip_loop.GripLoop`): every field declared, none defaulted."
+    policy: Name
+    kind: Literal["pi"]
+    kp: Range(0, 10)
+    ki: Range(0, 100)
+    max_offset: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)]
+    min_target_n: Range(0, 100)
+    max_target_n: Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)]
+    contact_n: Range(0, 100)
+    release_s: Range(0, 60)
+    rate_hz: Annotated[float, Field(gt=0, le=1000, allow_inf_nan=False)]
+    frozen_s: Annotated[float, Field(gt=0, le=60, allow_inf_nan=False)]
+
 class ProtocolFields(Closed):
     name: Name
     policy_a: Name
@@ -194,6 +208,8 @@ class ProtocolFields(Closed):
     force_target_n: Range(0, 100) | None = None
     n_action_steps: Count(1) | None = None
     object_conditions: dict[Name, Range(0.01, 100)] = {}
+    # beyond the paper: the grip loop of the arm that predicts its grip force (`04f_grip_loop`); None: no loop
+    grip_loop: GripLoopFields | None = None
     frozen_at: str | None = None
 
 class ProtocolFile(ProtocolFields):
@@ -303,3 +319,5 @@ class DemoConfigFile(Closed):
     deploy_action_steps: Count(1) | None = None
     # TrainConfig fields the demo's training overrides (a declared recipe change)
     train: dict[str, bool | int | float | str] = {}
+    # the compared pair (policy_a, policy_b); absent in runs from before it was a choice: the paper's pair
+    policies: vec(2, Literal[POLICY_KINDS]) = ["with_force", "without_force"]

@@ -11,8 +11,9 @@ __all__ = ['ACTUATORS', 'ACT_LO', 'ACT_HI', 'N_ACTUATORS', 'FINGERS', 'TENDON_OF
            'FINGER_OF_ACTUATOR', 'THUMB_JOINT_HI', 'N_FINGERS', 'CURRENT_LSB_MA', 'SPEED_LSB_RPM', 'SERVO_BASELINES',
            'TENSION_SIGN', 'ARM_MOTORS', 'ARM_JOINTS', 'N_ARM_JOINTS', 'ADC_CHANNELS', 'IMU_AXES', 'ADC_MAX',
            'IMU_LSB_DEG', 'STATE_NAMES', 'ACTION_NAMES', 'FLEX_DIMS', 'FORCE_DIMS', 'IMU_DIMS', 'FORCE_NAMES',
-           'IMU_NAMES', 'GRIP_FINGERS', 'STATE_DIM', 'CONTACT_N', 'CONTROL_HZ', 'CAMERA_FPS', 'VARIANTS', 'BACKBONES',
-           'NORMALISATIONS', 'WORLD_NAMES']
+           'IMU_NAMES', 'GRIP_FINGERS', 'STATE_DIM', 'CONTACT_N', 'CONTROL_HZ', 'CAMERA_FPS', 'VARIANTS',
+           'FORCE_TARGET', 'POLICY_KINDS', 'FORCE_TARGET_FINGERS', 'FORCE_TARGET_NAMES', 'BACKBONES', 'NORMALISATIONS',
+           'WORLD_NAMES']
 
 # %% ../nbs/001_spec.ipynb #85cba90d
 ACTUATORS = ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_tendon", "index_tendon", "middle_tendon", "ring_tendon",
@@ -76,6 +77,11 @@ CAMERA_FPS = 30.0
 
 # %% ../nbs/001_spec.ipynb #048fc137
 VARIANTS = ("with_force", "without_force", "vision_only")
+FORCE_TARGET = "force_target"
+POLICY_KINDS = VARIANTS + (FORCE_TARGET,)
+# the fingers whose force a force-target policy predicts (the grip pair), and its extra action dims' names
+FORCE_TARGET_FINGERS = GRIP_FINGERS
+FORCE_TARGET_NAMES = [f"target_force_{FINGERS[f]}_n" for f in FORCE_TARGET_FINGERS]
 BACKBONES = ("train", "frozen")
 NORMALISATIONS = ("clip", "none", "affine")
 WORLD_NAMES = ("default", "positive-control")

@@ -12,7 +12,8 @@ from . import __version__
 from .dose import dose_response
 from .files import FileProblem, printable, write_output
 from .schemas import SummaryRowFile, validate
-from .protocol import Protocol, check_receipt, load_protocol, probe_path, protocol_hash, read_session_key, schedule
+from .protocol import (Protocol, check_receipt, controller_mismatch, load_protocol, probe_path, protocol_hash,
+                           read_session_key, schedule)
 from .spec import FINGERS, N_ACTUATORS, N_FINGERS, CONTROL_HZ
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
@@ -185,6 +186,10 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
     one_recording_once(logs)
     order, rows = _run_order(logs), []
     for log in logs:
+        # the controller is part of the treatment: a rollout under another grip loop is another evaluation's
+        if log.started and (why := controller_mismatch(log.header, p)):
+            raise FileProblem(log.path, why, "analyse it with the protocol it was run under, or move it out of the "
+                              "folder", "grip_loop")
         ceiling = ceiling_fractions(log, p)
         usable = log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all()
         if reporting is not None and usable:
@@ -612,6 +617,8 @@ def analyse_input(path, protocol_path=None, count_unverified: bool = False,
                           "analyse them with the protocol they were recorded under, or pass --allow-other-protocol to "
                           "report them anyway (listed as protocol_mismatch)")
     report["force_reliance"] = force_reliance(p, protocol_path) if protocol_path else None
+    # the declared grip loop of a force-target arm (every analysed log ran exactly it: `rows_from_logs`)
+    report["grip_loop"] = p.grip_loop
     report["verification"] = verification(rows, key, count_unverified)
     return report
 
@@ -637,7 +644,8 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
     d = json.loads(q.read_text())
     return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []), served=d.get("served"),
                 policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"],
-                                  force_range_n=v["force_range_n"])
+                                  force_range_n=v["force_range_n"],
+                                  **({"force_reliance_n_per_n": v["force_reliance"]} if "force_reliance" in v else {}))
                           for k, v in d["probes"].items()})
 
 def write_report(report: dict, path, inputs=()) -> Path:

@@ -5,12 +5,12 @@
 # %% ../nbs/20_testing.ipynb #ebd77bb6
 from __future__ import annotations
 from pathlib import Path
-from .spec import N_ACTUATORS, N_ARM_JOINTS, N_FINGERS, CONTROL_HZ
+from .spec import FORCE_TARGET_FINGERS, N_ACTUATORS, N_ARM_JOINTS, N_FINGERS, CONTROL_HZ
 
 
 # %% auto #0
 __all__ = ['tiny_dataset', 'tiny_config', 'tiny_runs', 'force_only_dataset', 'FakeHand', 'FakeArm', 'fake_scene', 'fake_rig',
-           'ConstantPolicy', 'ScriptedForce']
+           'ConstantPolicy', 'ForceTargetPolicy', 'ScriptedForce']
 
 # %% ../nbs/20_testing.ipynb #091e9704
 def tiny_dataset(folder, sessions: int = 2, seconds: float = 3.0, camera_size: tuple = (48, 64)) -> Path:
@@ -122,6 +122,7 @@ def fake_rig(hand=None, arm=None, image=None):
 # %% ../nbs/20_testing.ipynb #841db702
 class ConstantPolicy:
     "PolicyRunner's interface: the same glove-space action every step; it keeps the force inputs it was given."
+    predicts_force, predicted_force = False, None
     def __init__(self, flex=0.5, image_shape=(3, 96, 128)):
         self.a, self.image_shape, self.n, self.missed = np.full(N_FINGERS, flex), image_shape, 10, 0
     def reset(self): self.forces = []
@@ -130,11 +131,25 @@ class ConstantPolicy:
         return self.a.copy()
     def close(self): pass
 
+class ForceTargetPolicy(ConstantPolicy):
+    "A force-target runner's interface: constant flex targets, and `force_n` newtons predicted for each grip finger."
+    predicts_force = True
+    def __init__(self, flex=0.5, force_n=1.2, image_shape=(3, 96, 128)):
+        super().__init__(flex, image_shape)
+        self.force_n = force_n
+    def step(self, image, force):
+        self.predicted_force = np.full(len(FORCE_TARGET_FINGERS), self.force_n, np.float32)
+        return super().step(image, force)
+
 class ScriptedForce:
-    "ForceEstimator's interface: the grip pair feels `grip_n` newtons from step `from_step` on."
-    def __init__(self, grip_n=0.8, from_step=0): self.grip_n, self.from_step, self.ceiling_n = grip_n, from_step, None
-    def reset(self): self.k = 0
+    ("ForceEstimator's interface: the grip pair feels `grip_n` newtons from step `from_step` on (with `jitter`, "
+     "seeded noise of that sd, as a live estimate has).")
+    def __init__(self, grip_n=0.8, from_step=0, jitter: float = 0.0):
+        self.grip_n, self.from_step, self.ceiling_n, self.jitter = grip_n, from_step, None, jitter
+    def reset(self): self.k, self.rng = 0, np.random.default_rng(0)
     def update(self, pos, current):
         self.k += 1
         self.newtons_n = np.array([self.grip_n] * 2 + [0.0] * 3) if self.k > self.from_step else np.zeros(N_FINGERS)
+        if self.jitter and self.k > self.from_step: self.newtons_n[:2] += self.jitter * self.rng.standard_normal(2)
         return self.newtons_n.copy(), np.zeros(N_FINGERS, bool)
+

@@ -9,7 +9,8 @@ from pathlib import Path
 from fastcore.basics import patch
 from .checkpoints import read_train_meta
 from .panel import Panel, Ticker, show_figure
-from .policy import VARIANTS, TrainConfig, loss_figure, train
+from .policy import TrainConfig, loss_figure, train
+from .spec import POLICY_KINDS
 
 # %% auto #0
 __all__ = ['StopTraining', 'TrainPanel']
@@ -24,7 +25,7 @@ class TrainPanel(Panel):
         super().__init__()
         self.cfg, self.out, self.thread, self.losses = cfg, Path(out_dir), None, {}
         self.stop_asked, self.t0 = False, 0.0
-        self.variant = W.ToggleButtons(options=list(VARIANTS), value=cfg.variant, description="variant")
+        self.variant = W.ToggleButtons(options=list(POLICY_KINDS), value=cfg.variant, description="variant")
         self.steps = W.BoundedIntText(value=cfg.steps, min=1, max=10_000_000, description="steps")
         self.train_btn = self.button("train", lambda: self.start(), button_style="primary")   # start is patched below
         self.stop_btn = W.Button(description="stop", button_style="danger")

@@ -156,7 +156,7 @@ LAYERS = (
     ("drivers", "gift.glove_protocol gift.glove gift.hand gift.arm gift.camera",
      "one class per device, over the real transport"),
     ("stages", "gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
-     "gift.features gift.probe gift.runner gift.train_panel "
+     "gift.features gift.probe gift.runner gift.grip gift.train_panel "
      "gift.protocol gift.rollout_log gift.rig gift.rollouts gift.dose gift.stats gift.figures",
      "a lab's deployment path and its analysis: no simulation in it"),
     ("lerobot", "gift.lerobot gift.lerobot.config_gift_aero_so101 gift.lerobot.config_gift_glove "

@@ -15,7 +15,7 @@ from ..glove_calibration import LEVELS_N, GloveCalibration, run_calibration
 from ..hand import HandDriver, SafetyLimits
 from ..retarget import (Retargeter, anchor, contact_onset_flex, default_anchors, load_retarget, median_hold_command,
                            save_retarget)
-from ..spec import ACT_HI, ACT_LO, FINGERS, TENDON_OF_FINGER
+from ..spec import ACT_HI, ACT_LO, FINGERS, FORCE_TARGET, TENDON_OF_FINGER
 from .camera import Scene, SimCamera
 from .glove_emulator import GloveEmulator, GraspCycle, PosedHand, VirtualScale
 from .hand_emulator import HandEmulator
@@ -243,8 +243,12 @@ def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
     # step into a squeeze that trips the force limit (the rollout rehearsals here are about the plumbing)
     base = TrainConfig.small(dataset_root=str(d / "ds"), steps=2, save_every=2, batch_size=4, chunk_size=10,
                              n_action_steps=10, relative_actions=False)
-    trained = train_together([base.with_variant(v) for v in VARIANTS], [d / v for v in VARIANTS], progress=False)
-    ck = {v: r["checkpoint"] for v, r in zip(VARIANTS, trained)}
+    # the paper's three, and beyond the paper the force-target policy (`force_target`: kept apart from `checkpoints`)
+    kinds = [*VARIANTS, FORCE_TARGET]
+    trained = train_together([base.with_variant(v) for v in kinds], [d / v for v in kinds], progress=False)
+    ck = {v: r["checkpoint"] for v, r in zip(kinds, trained)}
+    force_target = ck.pop(FORCE_TARGET)
     rt = save_retarget(Retargeter(default_anchors()), d / "retarget.json")
     dep, rep = calibrate_force_emulated(d, rt, seed=1)
-    return dict(dir=d, glove=cal, dataset=d / "ds", checkpoints=ck, retarget=rt, deployment=dep, reporting=rep)
+    return dict(dir=d, glove=cal, dataset=d / "ds", checkpoints=ck, retarget=rt, deployment=dep, reporting=rep,
+                force_target=force_target)
