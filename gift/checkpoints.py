@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 from .dataset import check_dataset
 from .files import FileProblem, read_json, read_json_object, write_figure
-from .policy import _lerobot, force_target_series, fsr_baselines, preprocess_state
-from .spec import FLEX_DIMS, FINGERS, POLICY_KINDS, STATE_NAMES
+from .policy import _lerobot, force_target_series, fsr_baselines, preprocess_episodes
+from .spec import FLEX_DIMS, FINGERS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROCESSOR_STEPS', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
@@ -140,7 +140,7 @@ def flex_targets(meta: dict, actions, flex):
 
 def predicts_force(meta: dict) -> bool:
     "Does the checkpoint's action end with the grip fingers' force targets (a `force_target` policy)?"
-    return meta["config"].get("variant") == "force_target"
+    return meta["config"].get("variant") == FORCE_TARGET
 
 
 # %% ../nbs/04b_checkpoints.ipynb #16598f15
@@ -168,11 +168,12 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
                frames=np.array(rows))
     if predicts_force(meta):
         states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
-        c = meta["config"]
-        base = fsr_baselines(states, np.zeros(len(states), int))[0] if c.get("fsr_baseline_shift", True) else None
-        s = preprocess_state(states, base, c.get("fsr_baseline_shift", True), c.get("pinch_imputation", True))
+        ep, c = np.array(ds.hf_dataset["episode_index"]), meta["config"]
+        shift = c.get("fsr_baseline_shift", True)
+        s = preprocess_episodes(states, ep, fsr_baselines(states, ep) if shift else {}, shift,
+                                c.get("pinch_imputation", True))
         ahead = np.minimum(np.array(rows) + 1, len(states) - 1)
-        target = force_target_series(s, np.zeros(len(s), int), c.get("force_target", "future"))
+        target = force_target_series(s, ep, c.get("force_target", "hold"))
         out |= dict(predicted_force=pred[:, len(FINGERS):], demonstrated_force=target[ahead])
     return out
 

@@ -380,12 +380,8 @@ def train_overrides(pairs: list) -> dict:
 
 # %% ../nbs/09_cli.ipynb #da60e412
 def _policy_pair(text: str) -> tuple:
-    "`A,B`: two different policy variants, neither of them vision_only (the floor every demo runs)."
-    pair = tuple(x.strip() for x in text.split(","))
-    if len(pair) != 2 or pair[0] == pair[1] or set(pair) - set(POLICY_KINDS) or "vision_only" in pair:
-        named = ", ".join(v for v in POLICY_KINDS if v != "vision_only")
-        raise argparse.ArgumentTypeError(f"{text!r}: two different ones of {named}, e.g. force_target,with_force")
-    return pair
+    "`A,B` as the pair `DemoConfig.policies` checks (two different variants, neither vision_only, the demo's floor)."
+    return tuple(x.strip() for x in text.split(","))
 
 def _demo_arguments(p):
     p.add_argument("--quick", action="store_true", help="a smoke run of a few minutes (its statistics mean nothing)")

@@ -482,22 +482,22 @@ def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, s
      "closer to the target than the other arm's (the pre-declared one-sided test).")
     fr, tc, dr = report.get("force_reliance"), report.get("target_comparison"), report.get("dose_response")
     a = report["force_comparison"]["a"]
+    has_p = tc is not None and tc.get("p") is not None
+    closer = has_p and tc["p"] < alpha
+    if report.get("grip_loop"):
+        # a force-target arm regulates through its grip loop: the pre-declared test is its hold against the target
+        return closer, (f"{a}'s hold {'significantly' if closer else 'not significantly'} closer to the target than "
+                        f"{report['force_comparison']['b']}'s" + (f" (one-sided p = {tc['p']:.3g})" if has_p else "")
+                        + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))}"))
     rel = fr["policies"][a]["reliance_flex_per_n"] if fr and a in fr["policies"] else None
     negative = rel is not None and rel[2] < 0
-    closer = tc is not None and tc.get("p") is not None and tc["p"] < alpha
     flat = dr is None or bool(dr.get("flat"))
     why = (f"reliance {'clearly negative' if negative else 'not clearly negative'}"
            + (f" ({rel[0]:+.4f} flex/N, CI upper {rel[2]:+.4f})" if rel else " (no probe)")
            + f"; hold {'significantly' if closer else 'not significantly'} closer to the target"
-           + (f" (p = {tc['p']:.3g})" if tc and tc.get("p") is not None else "")
+           + (f" (p = {tc['p']:.3g})" if has_p else "")
            + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))} "
               f"({'below' if flat else 'not below'} half)"))
-    if report.get("grip_loop"):
-        # a force-target arm regulates through its grip loop: the pre-declared test is its hold against the target
-        return closer, (f"{a}'s hold {'significantly' if closer else 'not significantly'} closer to the target than "
-                        f"{report['force_comparison']['b']}'s"
-                        + (f" (one-sided p = {tc['p']:.3g})" if tc and tc.get("p") is not None else "")
-                        + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))}"))
     return negative and closer and flat, why
 
 

@@ -63,11 +63,14 @@ class GripController:
         self.base, self._below_s = None, 0.0                # the grip fingers' flex targets when contact came
         self._last, self._same_s, self._k = None, 0.0, 0
 
+    def saturated(self, est: np.ndarray) -> bool:
+        "Is a grip estimate at the estimator's ceiling (the true force may be anything above it)?"
+        return self.ceiling_n is not None and bool(np.any(est >= self.ceiling_n))
+
     def _frozen(self, est: np.ndarray, above: bool) -> bool:
         ("Has the grip estimate stayed exactly the same in contact for `frozen_s`? A live estimate in contact carries "
          "current noise; out of contact it rests at 0 and at the ceiling it is saturated: neither is frozen.")
-        saturated = self.ceiling_n is not None and bool(np.any(est >= self.ceiling_n))
-        same = above and not saturated and self._last is not None and np.array_equal(est, self._last)
+        same = above and not self.saturated(est) and self._last is not None and np.array_equal(est, self._last)
         self._same_s = self._same_s + self.dt if same else 0.0
         self._last = est.copy()
         return self._same_s >= self.loop.frozen_s - 1e-9
@@ -94,22 +97,20 @@ def update(self: GripController, flex, predicted_n, estimate_n) -> np.ndarray:
      "read it (one finger's poor estimate does not drive its finger alone).")
     flex, L = np.asarray(flex, np.float32), self.loop
     est = np.asarray(estimate_n, float)[self.grip]
-    if not np.all(np.isfinite(est)) and self.fault is None: self.fault = "the force estimate is not a number"
-    grip = float(est.mean()) if self.fault is None else 0.0
+    if self.fault is None and not np.all(np.isfinite(est)): self.fault = "the force estimate is not a number"
     # contact as soon as either grip finger feels the cup: a finger whose estimate reads 0 (the thumb's often does)
     # must not hold the pair's mean under the threshold while the other is already pressing
     above = self.fault is None and float(est.max()) > L.contact_n
-    if self._frozen(est, above) and self.fault is None:
+    if self.fault is None and self._frozen(est, above):
         self.fault = f"the force estimate stayed exactly {np.round(est, 3).tolist()} N for {L.frozen_s} s in contact"
-    if self.fault is not None: self.engaged, self.base = False, None
     if self.fault is not None or not self._contact(flex, above):
-        self.integral = self.offset = 0.0
+        self.engaged, self.base, self.integral, self.offset = False, None, 0.0, 0.0
         return flex.copy()
     if self._k % self.every == 0:
         predicted = np.nan_to_num(np.asarray(predicted_n, float), nan=0.0)
-        err = float(np.clip(predicted.mean(), L.min_target_n, L.max_target_n)) - grip
+        err = float(np.clip(predicted.mean(), L.min_target_n, L.max_target_n)) - float(est.mean())
         # a saturated estimate reads as too hard, never as too soft: the loop can only open the hand
-        if self.ceiling_n is not None and np.any(est >= self.ceiling_n): err = min(err, 0.0)
+        if self.saturated(est): err = min(err, 0.0)
         self.integral = float(np.clip(self.integral + L.ki * err * self.dt * self.every, -L.max_offset, L.max_offset))
         self.offset = float(np.clip(L.kp * err + self.integral, -L.max_offset, L.max_offset))
     self._k += 1

@@ -20,11 +20,11 @@ from .spec import (BACKBONES, VARIANTS, POLICY_KINDS, FORCE_TARGET, FORCE_TARGET
 
 # %% auto #0
 __all__ = ['MASKED_DIMS', 'FORCE_TARGET_KINDS', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
-           'preprocess_state', 'preprocessing_figure', 'constant_dims', 'masked_stats', 'act_config',
-           'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series', 'future_grip_force',
-           'force_target_stats', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun', 'random_state',
-           'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches', 'train_together',
-           'train', 'loss_figure']
+           'preprocess_state', 'preprocess_episodes', 'preprocessing_figure', 'constant_dims', 'masked_stats',
+           'act_config', 'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series',
+           'future_grip_force', 'force_target_stats', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun',
+           'random_state', 'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches',
+           'train_together', 'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 MASKED_DIMS = {
@@ -170,6 +170,17 @@ def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool
         s[:, i] = np.where((ix < PINCH_DROPOUT_N) & (th > CONTACT_N), th, ix)
     return s[0] if two else s
 
+def preprocess_episodes(states: np.ndarray, episode: np.ndarray, baselines: dict, shift: bool = True,
+                        impute: bool = True) -> np.ndarray:
+    ("`preprocess_state` episode by episode (each with its own FSR baseline from `baselines`) over a dataset's (N, 13) "
+     "states, in their row order.")
+    out = np.empty(np.shape(states), np.float32)
+    for e in np.unique(episode):
+        at = episode == e
+        out[at] = preprocess_state(states[at], baselines.get(int(e)), shift, impute)
+    return out
+
+
 # %% ../nbs/04_train_act.ipynb #aa41750c
 def preprocessing_figure(state: np.ndarray, baseline=None, path=None):
     "Thumb and index force before and after the preprocessing, for one episode's (N, 13) states."
@@ -193,14 +204,13 @@ def constant_dims(std, floors=(0.001, 0.01, 0.01)) -> tuple:
     for sl, f in zip((FLEX_DIMS, FORCE_DIMS, IMU_DIMS), floors): floor[sl] = f
     return tuple(int(d) for d in np.flatnonzero(np.asarray(std, float) < floor))
 
-def masked_stats(stats: dict, variant: str, state_stats: dict | None = None, constant: tuple = (),
-                 masked: tuple | None = None) -> dict:
-    ("Dataset stats with the state's masked dims (the variant's, or `masked`, and the `constant` ones) set to mean 0, "
+def masked_stats(stats: dict, masked: tuple, state_stats: dict | None = None, constant: tuple = ()) -> dict:
+    ("Dataset stats with the state's `masked` dims (a config's `masked_dims`) and the `constant` ones set to mean 0, "
      "std inf (normalised to exactly 0).")
     out = {k: {kk: np.array(vv, dtype=np.float32, copy=True) for kk, vv in v.items()} for k, v in stats.items()}
     if state_stats: out["observation.state"].update({k: np.asarray(v, np.float32) for k, v in state_stats.items()})
     st = out["observation.state"]
-    for d in sorted(set(MASKED_DIMS[variant] if masked is None else masked) | set(constant)):
+    for d in sorted(set(masked) | set(constant)):
         st["mean"][d], st["std"][d] = 0.0, np.inf
         for k in ("min", "max"):
             if k in st: st[k][d] = 0.0
@@ -331,19 +341,15 @@ class TrainingSet:
         self.item_key = (*self._dataset_key(), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
                          cfg.pinch_imputation, aug, cfg.backbone, cfg.feature_cache, cfg.cached_views,
                          cfg.relative_actions, cfg.flex_state_noise, cfg.predicts_force and cfg.force_target)
-        pre = np.concatenate([preprocess_state(states[self.episode == e], self.baselines.get(int(e)),
-                                               cfg.fsr_baseline_shift, cfg.pinch_imputation)
-                              for e in np.unique(self.episode)])
+        pre = preprocess_episodes(states, self.episode, self.baselines, cfg.fsr_baseline_shift, cfg.pinch_imputation)
         self.state_stats = dict(mean=pre.mean(0), std=pre.std(0), min=pre.min(0), max=pre.max(0))
         self.constant = constant_dims(self.state_stats["std"], cfg.constant_std_floor)
-        self.stats = masked_stats(self.meta.stats, cfg.variant, self.state_stats, self.constant, cfg.masked_dims)
+        self.stats = masked_stats(self.meta.stats, cfg.masked_dims, self.state_stats, self.constant)
         if cfg.relative_actions:
             actions = np.stack(self.ds.hf_dataset["action"]).astype(np.float32)
             self.stats["action"] = relative_action_stats(states[:, FLEX_DIMS], actions, self.episode, cfg.chunk_size)
         if cfg.predicts_force:
-            # the preprocessed states in the dataset's row order (`pre` is grouped by episode)
-            order = np.concatenate([np.flatnonzero(self.episode == e) for e in np.unique(self.episode)])
-            self.grip_force = force_target_series(pre[np.argsort(order)], self.episode, cfg.force_target)
+            self.grip_force = force_target_series(pre, self.episode, cfg.force_target)
             self.ends = episode_ends(self.episode)
             self.row_of = {int(i): r for r, i in enumerate(self.ds.hf_dataset["index"])}
             self.stats["action"] = force_target_stats(self.stats["action"], self.grip_force)

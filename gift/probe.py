@@ -9,7 +9,7 @@ from .checkpoints import flex_targets, load_policy, predicts_force
 from .dataset import check_dataset
 from .files import FileProblem, write_figure
 from .spec import CONTACT_N
-from .policy import _lerobot, fsr_baselines, grip_frames, preprocess_state
+from .policy import _lerobot, fsr_baselines, grip_frames, preprocess_episodes
 from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
 
 # %% auto #0
@@ -30,11 +30,7 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
     episode = np.array(ds.hf_dataset["episode_index"])
     shift, impute = (cfg or {}).get("fsr_baseline_shift", True), (cfg or {}).get("pinch_imputation", True)
     base = fsr_baselines(states, episode) if shift else {}
-    pre = np.concatenate(
-        [preprocess_state(states[episode == e], base.get(int(e)), shift, impute) for e in np.unique(episode)]
-    )
-    order = np.concatenate([np.flatnonzero(episode == e) for e in np.unique(episode)])
-    pre = pre[np.argsort(order)]
+    pre = preprocess_episodes(states, episode, base, shift, impute)
     idx = np.flatnonzero(grip_frames(pre, threshold_n))
     if not len(idx): raise FileProblem(dataset_root,
                                        "no frame where the grip pair's force exceeds the contact threshold",

@@ -118,7 +118,7 @@ def freeze_protocol(p: Protocol, path, overwrite: bool = False) -> Protocol:
     path = Path(path)
     if not overwrite: refuse_frozen(path)
     # alpha=2 or 0 rollouts are refused now, not at rollout 1
-    _check_fields(protocol_dict(p), path, ProtocolFields)
+    check_fields(p, path)
     frozen = dataclasses.replace(p, frozen_at=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"))
     save_protocol(frozen, path)
     return frozen

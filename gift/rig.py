@@ -153,7 +153,7 @@ def grip_controller(p: Protocol, policy: str, runner, rate_hz: float, ceiling_n=
      "other policy's flex targets go to the decoder as they are.")
     loop = grip_loop_for(p, policy)
     if loop is None: return None
-    if not getattr(runner, "predicts_force", False):
+    if not runner.predicts_force:
         raise ValueError(f"the protocol's grip loop follows {policy!r}, whose checkpoint does not predict force: "
                          "register it with a force_target checkpoint")
     return GripController(GripLoop(**loop), rate_hz, ceiling_n)
@@ -196,7 +196,7 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
                     raise RuntimeError("no camera frame: check the head camera (FrameGrabber.error) and its cable")
                 if video is not None: video.add(frame)
                 action = runner.step(frame.image, force)
-                predicted = getattr(runner, "predicted_force", None)
+                predicted = runner.predicted_force
                 # the grip loop (a force-target policy's): the grip fingers follow its predicted force above contact
                 flex = action if grip is None else grip.update(action, predicted, newtons)
                 cmd = retargeter.decode(flex.tolist())

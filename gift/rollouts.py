@@ -73,8 +73,9 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
         raise FileProblem(key_path(path), "a session key is already here (another protocol's, or a stale one)",
                           "register at a new path (each protocol has its own key); never share a key")
     # every checkpoint loaded whole, here, not at rollout 1
+    from gift.checkpoints import predicts_force
     metas = {k: check_arm(k, checkpoints[k]) for k in needed}
-    if p.grip_loop and metas[p.grip_loop["policy"]]["config"]["variant"] != "force_target":
+    if p.grip_loop and not predicts_force(metas[p.grip_loop["policy"]]):
         raise FileProblem(checkpoints[p.grip_loop["policy"]],
                           f"the grip loop follows {p.grip_loop['policy']!r}, whose checkpoint does not predict force "
                           f"(a {metas[p.grip_loop['policy']]['config']['variant']} policy)",
