@@ -1,8 +1,8 @@
 """Dataset build throughput: `build_dataset` (read sessions, decode video, calibrate, resample, write through LeRobot)
 against LeRobot's own create/add_frame/save_episode on the same frames (target ratio >= 0.95, frames/s ours / reference).
-The two builds are interleaved (gift.bench.interleaved, 5 pairs; --quick 2): the ratio is the pairs' median, with its spread.
+The two builds are interleaved (gift.bench.interleaved, 5 pairs; --quick 1): the ratio is the pairs' median, with its spread.
 
-Default: 6 emulated sessions of 10 s; --paper: 73 sessions, 38,150 frames (the paper's corpus; long); --quick: 2 x 4 s.
+Default: 6 emulated sessions of 10 s; --paper: 73 sessions, 38,150 frames (the paper's corpus; long); --quick: 2 x 3 s, 1 pair.
 Run: .venv/bin/python benchmarks/bench_dataset_build.py [--quick|--paper] [--pairs P] [--json OUT]
 """
 
@@ -16,10 +16,10 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--paper", action="store_true")
-    ap.add_argument("--pairs", type=int, help="interleaved pairs (default 5; --quick 2)")
+    ap.add_argument("--pairs", type=int, help="interleaved pairs (default 5; --quick 1)")
     ap.add_argument("--json")
     a = ap.parse_args(argv)
-    n, secs = (2, 4.0) if a.quick else (73, 38150 / 73 / 30 + 0.05) if a.paper else (6, 10.0)
+    n, secs = (2, 3.0) if a.quick else (73, 38150 / 73 / 30 + 0.05) if a.paper else (6, 10.0)
     from gift.sim.operator import capture_emulated
     from gift.capture import load_session, session_images
     from gift.dataset import (
@@ -76,7 +76,7 @@ def main(argv=None):
 
     from gift.bench import interleaved, interleaved_row, verdict
 
-    res = interleaved(ours, reference, pairs=a.pairs or (2 if a.quick else 5))  # ratio: t_ref / t_ours = ours' frames/s over theirs
+    res = interleaved(ours, reference, pairs=a.pairs or (1 if a.quick else 5))  # ratio: t_ref / t_ours = ours' frames/s over theirs
     frames = reps[0]["frames"]
     row = interleaved_row("dataset build, frames/s", res, "ratio >= 0.95", verdict(res["ratio_each"], lambda q: q >= 0.95),
                           reference_name="LeRobot add_frame/save_episode on the same frames", frames=frames, sessions=n)

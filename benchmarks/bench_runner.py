@@ -2,7 +2,7 @@
 
 Ours: PolicyRunner (chunks refilled early on a background thread). Reference in the same run: the naive loop, which
 computes each chunk when the previous one runs out (what ACTPolicy.select_action does) and so stalls.
-A step misses its deadline when it returns after its 33.3 ms slot. Default 2,000 steps (67 s per loop); --quick: 90.
+A step misses its deadline when it returns after its 33.3 ms slot. Default 2,000 steps (67 s per loop); --quick: 30.
 Run: .venv/bin/python benchmarks/bench_runner.py [--quick] [--json OUT]
 """
 import argparse, json, os, tempfile, time
@@ -31,7 +31,7 @@ def loop(step_fn, n, rate=30.0):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(); ap.add_argument("--quick", action="store_true"); ap.add_argument("--json"); a = ap.parse_args(argv)
-    n = 90 if a.quick else 2000
+    n = 30 if a.quick else 2000
     import torch
     from gift.runner import PolicyRunner
     d = Path(tempfile.mkdtemp(prefix="gift-bench-runner-"))

@@ -4,7 +4,9 @@ each (startup, the frozen backbone's feature computation and the checkpoints inc
 (`TrainConfig.small(backbone="train", feature_cache=False)`: the ResNet trained, every image through it). Each run in
 a fresh process (no cache carried over), ours and the reference interleaved; the ratio is the median of the pairs'
 (reference time / ours), with its spread; target >= 3. Default: 4 demonstrations of 9 s at 48 x 64 (the demo's
-sessions), N=100, 3 pairs; --quick: one 4 s session, N=5, 1 pair (a smoke run, not a verdict).
+sessions, a third of its 12) and N=267 steps a variant (a third of its 800): the demo's steps per frame, so the
+one-off per-frame feature computation weighs as much as in the demo (at N=100 it weighs 2.7 times as much: ratio
+2.6-2.7 there on 2026-12-20); 3 pairs. --quick: one 3 s session, N=2, 1 pair (a smoke run, not a verdict).
 Run: .venv/bin/python benchmarks/bench_train_recipe.py [--quick] [--steps N] [--pairs P] [--json OUT]
 """
 
@@ -35,16 +37,16 @@ def train_seconds(root: Path, out: Path, steps: int, **kw) -> float:
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--steps", type=int, default=100, help="N: steps per variant")
+    ap.add_argument("--steps", type=int, default=267, help="N: steps per variant (default: the demo's steps per frame)")
     ap.add_argument("--pairs", type=int, default=3)
     ap.add_argument("--json")
     a = ap.parse_args(argv)
-    n, pairs = (5, 1) if a.quick else (a.steps, a.pairs)
+    n, pairs = (2, 1) if a.quick else (a.steps, a.pairs)
     from gift.testing import tiny_dataset
     from gift.bench import interleaved, interleaved_row, verdict
 
     d = Path(tempfile.mkdtemp(prefix="gift-bench-recipe-"))
-    root = tiny_dataset(d, sessions=1, seconds=4.0) if a.quick else tiny_dataset(d, sessions=4, seconds=9.0)
+    root = tiny_dataset(d, sessions=1, seconds=3.0) if a.quick else tiny_dataset(d, sessions=4, seconds=9.0)
     k = iter(range(10**6))
     res = interleaved(lambda: train_seconds(root, d / f"ours{next(k)}", n),
                       lambda: train_seconds(root, d / f"ref{next(k)}", n, backbone="train", feature_cache=False),

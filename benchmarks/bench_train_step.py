@@ -1,7 +1,7 @@
 """Training step time: the kit's `train` against LeRobot's own trainer (lerobot_train.train) on the same data and
 ACT config (target: ours/theirs steps per second >= 0.95). Startup is cancelled by timing N and 2N steps.
 Ours and theirs are measured interleaved (gift.bench.interleaved): the ratio is the median of the pairs', with its
-spread. Default: the CPU configuration, N=20, 5 pairs; --quick: N=5, 2 pairs (a smoke run, not a verdict).
+spread. Default: the CPU configuration, N=20, 5 pairs; --quick: N=2, 1 pair (a smoke run, not a verdict).
 --steps N --pairs P: a longer run (the suite's second row, N=100, 3 pairs: the frame cache amortised; target >= 1.0).
 Run: .venv/bin/python benchmarks/bench_train_step.py [--quick] [--steps N] [--pairs P] [--json OUT]
 """
@@ -19,7 +19,7 @@ def main(argv=None):
     ap.add_argument("--pairs", type=int, default=5)
     ap.add_argument("--json")
     a = ap.parse_args(argv)
-    n, pairs = (5, 2) if a.quick else (a.steps, a.pairs)
+    n, pairs = (2, 1) if a.quick else (a.steps, a.pairs)
     goal = 0.95 if n <= 20 else 1.0                            # #20: >= 0.95 at 20 steps, >= 1.0 over a longer run
     from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset

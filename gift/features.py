@@ -23,10 +23,10 @@ class FeatureCache:
         # (camera, view, block) -> the block's features, (frames, C, h, w)
         self.kept = {}
 
-    def _compute(self, cam: str, v: int, b: int, item_of):
+    def _compute(self, cam: str, v: int, b: int, images_of):
         import torch
-        frames = range(b * self.block, min(self.n_frames, (b + 1) * self.block))
-        imgs = [item_of(i)[cam] for i in frames]
+        frames = list(range(b * self.block, min(self.n_frames, (b + 1) * self.block)))
+        imgs = list(images_of(cam, frames).unbind(0))
         if self.transforms is not None:
             # LeRobot's augmentation from the (camera, view, block)'s own seed: the same views whenever asked for
             with torch.random.fork_rng():
@@ -40,13 +40,14 @@ class FeatureCache:
                               "train with feature_cache=False (the backbone frozen, uncached) or fewer cached_views")
         return f
 
-    def get(self, cam: str, idx: list, views: list, item_of):
-        "Features of frames `idx` (view `views[k]` of the k-th); `item_of(i)` is frame i's item, read for a new block."
+    def get(self, cam: str, idx: list, views: list, images_of):
+        ("Features of frames `idx` (view `views[k]` of the k-th); `images_of(cam, frames)` stacks the frames' images, "
+         "read for a new block.")
         import torch
         out = []
         for i, v in zip(idx, views):
             key = (cam, v, i // self.block)
-            if key not in self.kept: self.kept[key] = self._compute(cam, v, i // self.block, item_of)
+            if key not in self.kept: self.kept[key] = self._compute(cam, v, i // self.block, images_of)
             out.append(self.kept[key][i % self.block])
         return torch.stack(out)
 

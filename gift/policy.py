@@ -22,9 +22,9 @@ from .spec import (BACKBONES, VARIANTS, POLICY_KINDS, FORCE_TARGET, FORCE_TARGET
 __all__ = ['MASKED_DIMS', 'FORCE_TARGET_KINDS', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
            'preprocess_state', 'preprocess_episodes', 'preprocessing_figure', 'constant_dims', 'masked_stats',
            'act_config', 'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series',
-           'future_grip_force', 'force_target_stats', 'TrainingSet', 'dataset_identity', 'code_version', 'TrainRun',
-           'random_state', 'set_random_state', 'same_random_state', 'open_run', 'save_checkpoint', 'next_batches',
-           'train_together', 'train', 'loss_figure']
+           'future_grip_force', 'force_target_stats', 'hf_column', 'ItemTable', 'TrainingSet', 'dataset_identity',
+           'code_version', 'TrainRun', 'random_state', 'set_random_state', 'same_random_state', 'open_run',
+           'save_checkpoint', 'next_batches', 'train_together', 'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 MASKED_DIMS = {
@@ -100,6 +100,7 @@ class TrainConfig:
     device: str = "cpu"
 
     def __post_init__(self):
+        self._check_types()
         if self.variant not in POLICY_KINDS:
             raise ValueError(f"variant {self.variant!r} is not one of {POLICY_KINDS}")
         if self.n_action_steps > self.chunk_size: raise ValueError("n_action_steps cannot exceed chunk_size")
@@ -113,6 +114,20 @@ class TrainConfig:
             raise ValueError(f"force_target {self.force_target!r} is not one of {FORCE_TARGET_KINDS}")
         if not self.grip_oversampling >= 1:
             raise ValueError(f"grip_oversampling is {self.grip_oversampling}: a weight >= 1 (1: a uniform draw)")
+
+    def _check_types(self):
+        ("Each field of its declared type, so a bad value stops here, not in a checkpoint's JSON hours later: a path "
+         "is taken as its string, a list (a checkpoint's JSON) as a tuple, an int where a float is declared.")
+        for f in dataclasses.fields(self):
+            v, want = getattr(self, f.name), f.type
+            if want == "str" and isinstance(v, os.PathLike): setattr(self, f.name, os.fspath(v))
+            elif want == "tuple" and isinstance(v, list): setattr(self, f.name, tuple(v))
+            elif want == "float" and isinstance(v, int) and not isinstance(v, bool): setattr(self, f.name, float(v))
+            ok = {"str": str, "int": int, "float": float, "bool": bool, "tuple": tuple}.get(want)
+            v = getattr(self, f.name)
+            if ok is not None and not (isinstance(v, ok) and (ok is bool or not isinstance(v, bool))):
+                article = "an" if want == "int" else "a"
+                raise TypeError(f"TrainConfig.{f.name} is {v!r} ({type(v).__name__}): give {article} {want}")
 
     def with_variant(self, v: str) -> "TrainConfig": return dataclasses.replace(self, variant=v)
 
@@ -317,6 +332,42 @@ def force_target_stats(action_stats: dict, grip_force: np.ndarray) -> dict:
 # per dataset: decoded frames, and LeRobot's items before augmentation, shared by the variants trained in one process
 _FRAME_CACHES: dict = {}
 _ITEM_CACHES: dict = {}
+# per dataset and chunk: LeRobot's items without their images, as arrays (`ItemTable`)
+_ITEM_TABLES: dict = {}
+
+def hf_column(hf, key: str) -> np.ndarray:
+    ("A column of a LeRobot dataset's Arrow table as one array, read straight from the table (a fixed-size list "
+     "column as rows): the values LeRobot's torch-formatted rows hold, without formatting each row.")
+    import pyarrow as pa
+    if hf._indices is not None: return np.stack(hf[key])   # a selection of rows: as LeRobot reads it
+    col = hf.data.column(key).combine_chunks()
+    if pa.types.is_fixed_size_list(col.type) or pa.types.is_list(col.type):
+        return col.flatten().to_numpy().reshape(len(col), -1)
+    return col.to_numpy()
+
+class ItemTable:
+    ("LeRobot's items of a dataset without their images, as arrays read once: an item is a few slices, not a dataset "
+     "query (its `get_item` less the video: the columns, the chunk's clamped indices and their padding, the task).")
+    def __init__(self, ds):
+        import torch
+        hf = ds.hf_dataset
+        self.cols = {k: torch.from_numpy(hf_column(hf, k).copy()) for k in hf.column_names}
+        self.delta = {k: np.asarray(v) for k, v in (ds._ensure_reader().delta_indices or {}).items()}
+        eps = ds.meta.episodes
+        self.bounds = {int(e): (int(s), int(t)) for e, s, t in
+                       zip(eps["episode_index"], eps["dataset_from_index"], eps["dataset_to_index"])}
+        self.tasks = ds.meta.tasks
+
+    def __getitem__(self, i: int) -> dict:
+        import torch
+        item = {k: v[i].clone() for k, v in self.cols.items()}
+        at = int(item["index"])
+        start, end = self.bounds[int(item["episode_index"])]
+        for key, delta in self.delta.items():
+            item[key] = self.cols[key][np.clip(at + delta, start, end - 1)]
+            item[f"{key}_is_pad"] = torch.from_numpy((at + delta < start) | (at + delta >= end))
+        item["task"] = self.tasks.iloc[int(item["task_index"])].name
+        return item
 
 class TrainingSet:
     "A LeRobotDataset with the kit's preprocessing applied to observation.state."
@@ -325,16 +376,17 @@ class TrainingSet:
         from lerobot.transforms.transforms import ImageTransforms, ImageTransformsConfig
         root = Path(cfg.dataset_root)
         check_dataset(root)                                  # damage named by file and field, before LeRobot reads it
-        self.meta = LeRobotDatasetMetadata(cfg.repo_id, root=root)
-        fps = self.meta.fps
+        fps = json.loads((root / "meta" / "info.json").read_text())["fps"]
         aug = cfg.image_augmentation if augment is None else augment
         quiet_datasets()
         # LeRobot's own augmentation, applied here to its un-augmented items (which can then be kept: `item_cache`)
         self.transforms = ImageTransforms(ImageTransformsConfig(enable=True)) if aug else None
         chunk = {"action": [i / fps for i in range(cfg.chunk_size)]}
         self.ds = LeRobotDataset(cfg.repo_id, root=root, video_backend="pyav", delta_timestamps=chunk)
-        states = np.stack(self.ds.hf_dataset["observation.state"]).astype(np.float32)
-        self.episode = np.array(self.ds.hf_dataset["episode_index"])
+        self.meta = self.ds.meta
+        states = hf_column(self.ds.hf_dataset, "observation.state").astype(np.float32)
+        self.episode = hf_column(self.ds.hf_dataset, "episode_index")
+        self.timestamps = hf_column(self.ds.hf_dataset, "timestamp").astype(np.float64)
         self.baselines = fsr_baselines(states, self.episode) if cfg.fsr_baseline_shift else {}
         self.cfg = cfg
         # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
@@ -346,22 +398,22 @@ class TrainingSet:
         self.constant = constant_dims(self.state_stats["std"], cfg.constant_std_floor)
         self.stats = masked_stats(self.meta.stats, cfg.masked_dims, self.state_stats, self.constant)
         if cfg.relative_actions:
-            actions = np.stack(self.ds.hf_dataset["action"]).astype(np.float32)
+            actions = hf_column(self.ds.hf_dataset, "action").astype(np.float32)
             self.stats["action"] = relative_action_stats(states[:, FLEX_DIMS], actions, self.episode, cfg.chunk_size)
         if cfg.predicts_force:
             self.grip_force = force_target_series(pre, self.episode, cfg.force_target)
             self.ends = episode_ends(self.episode)
-            self.row_of = {int(i): r for r, i in enumerate(self.ds.hf_dataset["index"])}
+            self.row_of = {int(i): r for r, i in enumerate(hf_column(self.ds.hf_dataset, "index"))}
             self.stats["action"] = force_target_stats(self.stats["action"], self.grip_force)
         grip = grip_frames(pre)
         self.imu_hold = np.median(pre[grip if grip.any() else slice(None)][:, IMU_DIMS], 0).tolist()
         self.draw_weights = chunk_contact_weights(grip, self.episode, cfg.chunk_size, cfg.grip_oversampling)
 
+        # the frozen backbone's features per frame (`FeatureCache`), set by `open_run` when the config caches them
+        self.features = None
         self.frame_cache = self._cache_frames()
         # LeRobot's items depend on the dataset and the chunk, not on the preprocessing: item_key's first four
         self.item_cache = None if self.frame_cache is None else _ITEM_CACHES.setdefault(self.item_key[:4], {})
-        # the frozen backbone's features per frame (`FeatureCache`), set by `open_run` when the config caches them
-        self.features = None
 
     def _dataset_key(self) -> tuple:
         root = Path(self.cfg.dataset_root)
@@ -376,6 +428,8 @@ class TrainingSet:
         per_frame = sum(int(np.prod(self.meta.features[k]["shape"])) for k in keys) * 4
         if not keys or not hasattr(reader, "_query_videos") or per_frame * len(self.ds) > limit_bytes: return None
         query = reader._query_videos
+        # LeRobot's own decoding, for `images` (a run of frames in one pass)
+        self._decode = query
         cache = _FRAME_CACHES.setdefault(self._dataset_key(), {})
         def cached(query_timestamps, ep_idx):
             key = (int(ep_idx),
@@ -388,10 +442,29 @@ class TrainingSet:
     def __len__(self): return len(self.ds)
 
     def raw_item(self, i: int) -> dict:
-        "LeRobot's item `i` without augmentation: the same every time, so kept where the dataset fits in memory."
+        ("LeRobot's item `i` without augmentation: the same every time, so kept where the dataset fits in memory; "
+         "for a run on cached features without its images, from the dataset's `ItemTable`.")
+        if self.features is not None: return self._table()[i]
         if self.item_cache is None: return self.ds[i]
         if i not in self.item_cache: self.item_cache[i] = self.ds[i]
         return dict(self.item_cache[i])
+
+    def _table(self) -> ItemTable:
+        "This dataset's `ItemTable`, read on first use and shared with the runs of this process on the same items."
+        if self.item_key[:4] not in _ITEM_TABLES: _ITEM_TABLES[self.item_key[:4]] = ItemTable(self.ds)
+        return _ITEM_TABLES[self.item_key[:4]]
+
+    def images(self, cam: str, rows: list):
+        ("Camera `cam`'s recorded images of dataset rows `rows`, stacked, as LeRobot's items hold them: its decoder, "
+         "one pass per episode's run of rows instead of one seek per frame.")
+        import itertools, torch
+        if self.frame_cache is None: return torch.stack([self.ds[int(r)][cam] for r in rows])
+        out = []
+        for ep, run in itertools.groupby(rows, key=lambda r: int(self.episode[r])):
+            ts = [float(self.timestamps[r]) for r in run]
+            f = self._decode({cam: ts}, ep)[cam]
+            out.append(f.reshape(len(ts), *f.shape[-3:]))
+        return torch.cat(out)
 
     def __getitem__(self, i):
         import torch
@@ -427,7 +500,7 @@ class TrainingSet:
         rank, world = shard
         drawn = torch.randint(self.features.views, (len(idx) * world,)).tolist() if self.features.views > 1 else None
         views = drawn[rank * len(idx):(rank + 1) * len(idx)] if drawn else [0] * len(idx)
-        out["image_features"] = {cam: self.features.get(cam, idx, views, self.raw_item) for cam in self.features.cams}
+        out["image_features"] = {cam: self.features.get(cam, idx, views, self.images) for cam in self.features.cams}
         return out
 
 # %% ../nbs/04_train_act.ipynb #ee8419f7

@@ -10,21 +10,35 @@ ROOT = Path(__file__).resolve().parents[1]
 ARTEFACTS = Path(os.environ.get("GIFT_TEST_ARTEFACTS", ROOT / "test-artefacts"))
 
 
-def chromium_path() -> str:
-    "The machine's Chromium; installed from Debian's packages (as root) when missing; skips the test where it cannot be."
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        if shutil.which(name):
-            return shutil.which(name)
+def find_chromium(install: bool = True) -> tuple[str | None, str]:
+    ("The machine's Chromium, installed from Debian's packages (as root) when missing and `install`; or None and why. "
+     "One install at a time (a lock file): pytest's workers would otherwise race for apt-get's lock.")
+    import fcntl, tempfile
+    names = ("chromium", "chromium-browser", "google-chrome")
+    found = next((shutil.which(n) for n in names if shutil.which(n)), None)
+    if found or not install: return found, "" if found else "no Chromium on PATH"
     if os.geteuid() != 0 or not shutil.which("apt-get"):
-        pytest.skip("no Chromium here and no way to install it (needs root and apt-get): apt-get install chromium")
-    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
-    for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "chromium"]):
-        r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
-        if r.returncode != 0:
-            pytest.skip(f"Chromium could not be installed ({' '.join(cmd)}: {r.stderr.strip()[-300:]})")
-    if not shutil.which("chromium"):
-        pytest.skip("apt-get installed chromium but it is not on PATH")
-    return shutil.which("chromium")
+        return None, "no Chromium here and no way to install it (needs root and apt-get): apt-get install chromium"
+    with open(Path(tempfile.gettempdir()) / "gift-chromium-install.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if shutil.which("chromium"): return shutil.which("chromium"), ""
+        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+        for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "chromium"]):
+            r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+            if r.returncode != 0:
+                return None, f"Chromium could not be installed ({' '.join(cmd)}: {r.stderr.strip()[-300:]})"
+    if not shutil.which("chromium"): return None, "apt-get installed chromium but it is not on PATH"
+    return shutil.which("chromium"), ""
+
+
+def chromium_path() -> str:
+    ("The machine's Chromium (`find_chromium`); where there is none the test is skipped, unless scripts/test left "
+     "notebooks to the browser tests (GIFT_LEFT_TO_BROWSER): then it fails, since nothing else would run them.")
+    found, why = find_chromium()
+    if found: return found
+    if os.environ.get("GIFT_LEFT_TO_BROWSER"):
+        pytest.fail(f"{why}; nbdev-test left {os.environ['GIFT_LEFT_TO_BROWSER']} to the browser tests")
+    pytest.skip(why)
 
 
 def free_port() -> int:
@@ -162,4 +176,7 @@ def errors_in(nb: dict) -> list[str]:
                 out.append(f"cell {i}: {o['ename']}: {o['evalue']}")
             elif o["output_type"] == "stream" and o["name"] == "stderr" and "Traceback" in "".join(o["text"]):
                 out.append(f"cell {i}: {''.join(o['text'])[-300:]}")
+    # nbdev-test leaves these notebooks to this test (tests/whole_notebooks.py): every code cell must have run
+    out += [f"cell {i}: never ran" for i, c in enumerate(nb["cells"])
+            if c["cell_type"] == "code" and c["source"] and not c.get("execution_count")]
     return out

@@ -7,10 +7,11 @@ import shutil
 import pytest
 
 from browser import ARTEFACTS, ROOT, JupyterLab, chromium_path, errors_in, open_notebook, run_all, save_and_read
+from whole_notebooks import IN_BROWSER
 
 pw = pytest.importorskip("playwright.sync_api")
 
-NOTEBOOKS = ("00_glove_calibration.ipynb", "01_capture.ipynb", "02_retarget_fit.ipynb", "05_rollouts.ipynb")
+NOTEBOOKS = IN_BROWSER  # run whole here only: nbdev-test leaves them to this test
 
 
 @pytest.fixture(scope="module")

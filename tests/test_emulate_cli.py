@@ -1,6 +1,9 @@
 "`gift emulate glove` as a person uses it: the first line names the port; the real driver reads it; Ctrl-C stops it."
 import os, signal, subprocess, sys, time
+import pytest
 from gift.glove import GloveDriver
+
+pytestmark = pytest.mark.realtime  # wall-clock emulators behind the real drivers' timeouts: alone, not beside a training
 
 def test_emulate_glove_serves_a_real_port():
     p = subprocess.Popen([sys.executable, "-m", "gift.cli", "emulate", "glove", "--seed", "2"], stdout=subprocess.PIPE, text=True)

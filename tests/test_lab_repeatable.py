@@ -1,9 +1,14 @@
 "Seeded and in lockstep, the emulated lab repeats a run exactly, through the real drivers and serial ports."
 import numpy as np
+import pytest
 from gift.sim.lab import Lab
 from gift.hand import HandDriver
 from gift.arm import ArmDriver, TrajectoryPlayer
 from gift.spec import ACT_HI, ACT_LO
+
+# the drivers' reply timeouts run on the wall clock, and a late reply is this test's subject: alone, not beside
+# a training
+pytestmark = pytest.mark.realtime
 
 def run(seed, late_at=()):
     lab = Lab(seed=seed).start(); lab.world.new_trial()

@@ -5,6 +5,8 @@ import numpy as np
 import pytest
 
 SEED = 5
+# the lab runs on wall-clock time and the Feetech bus gives up on a reply after about 50 ms: alone, not beside a training
+pytestmark = pytest.mark.realtime
 BIN = Path(sys.executable).parent
 
 @pytest.fixture(scope="module")

@@ -7,12 +7,11 @@ import os, shutil
 import pytest
 
 from browser import ROOT
+from whole_notebooks import PROCEDURES, RUN_ALL  # run whole here only: nbdev-test leaves them to this test
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-PROCEDURES = ("03_free_space_baseline.ipynb", "04e_train_panel.ipynb")  # 00, 01, 02, 05: tests/test_browser.py
-RUN_ALL = PROCEDURES + ("04_train_act.ipynb",)  # the training procedure (its panel is 04e's)
 WIDGET = "application/vnd.jupyter.widget-view+json"
 
 
@@ -20,7 +19,10 @@ def flags(cell) -> set:
     return {l.strip()[3:].strip() for l in cell.source.splitlines()[:3] if l.strip().startswith("#|")}
 
 
-@pytest.mark.parametrize("name", RUN_ALL)
+# 03 sweeps the emulated hand on the wall clock behind the SDK's reply timeout: alone (a hand reply was lost beside a
+# training on the other core)
+ALONE = pytest.mark.realtime
+@pytest.mark.parametrize("name", [pytest.param(n, marks=ALONE) if n.startswith("03_") else n for n in RUN_ALL])
 def test_run_all_without_hardware(name, tmp_path, monkeypatch):
     monkeypatch.delenv("GIFT_HARDWARE", raising=False)
     monkeypatch.setenv("HF_HUB_OFFLINE", "1")

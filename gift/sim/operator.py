@@ -24,7 +24,7 @@ from .lab import Lab
 from .world import HumanDemonstrator, World, WorldParams, fingertip_scale
 
 # %% auto #0
-__all__ = ['calibrate_emulated', 'calibrate_glove_emulated', 'WearerPanel', 'lockstep_glove', 'human_scene_fn',
+__all__ = ['KIT_CACHE_ENV', 'calibrate_emulated', 'calibrate_glove_emulated', 'WearerPanel', 'lockstep_glove', 'human_scene_fn',
            'capture_emulated', 'operator_anchors', 'calibrate_force_emulated', 'emulated_kit', 'emulated_teleop',
            'tiny_policy_kit']
 
@@ -231,9 +231,8 @@ def emulated_teleop(kit: dict, seed: int = 0, rate_hz: int = 50):
     return lab, robot, glove
 
 # %% ../../nbs/18a_operator.ipynb #d0618977
-def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
-    ("Every artefact a rollout session needs, made on the emulators in a minute: tiny policies, retargeting, "
-     "force calibrations.")
+def _make_tiny_kit(out_dir, camera_size: tuple | None = None) -> dict:
+    "The tiny kit, made in `out_dir`."
     d = Path(out_dir)
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     size = {} if camera_size is None else dict(camera_size=camera_size)
@@ -252,3 +251,44 @@ def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
     dep, rep = calibrate_force_emulated(d, rt, seed=1)
     return dict(dir=d, glove=cal, dataset=d / "ds", checkpoints=ck, retarget=rt, deployment=dep, reporting=rep,
                 force_target=force_target)
+# a folder where a test run keeps each tiny kit it made, to copy instead of making it again (scripts/test sets it)
+KIT_CACHE_ENV = "GIFT_KIT_CACHE"
+
+def _kit_key(camera_size) -> str:
+    "What a tiny kit depends on: the kit's code, the libraries' versions and the camera size."
+    import hashlib, importlib.metadata as md
+    h = hashlib.sha256(repr((camera_size, md.version("lerobot"), md.version("torch"))).encode())
+    for f in sorted(Path(__file__).resolve().parents[1].rglob("*.py")): h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+def _relocated(kit, src: Path, dst: Path):
+    "`kit` with every path under `src` moved under `dst`."
+    if isinstance(kit, dict): return {k: _relocated(v, src, dst) for k, v in kit.items()}
+    return dst / Path(kit).relative_to(src)
+
+def _copied_kit(cache: Path, out: Path, camera_size) -> dict:
+    ("The kit made once per cache folder and code (under a lock: a parallel test waits for the first to make it), "
+     "then copied to `out`: every caller gets files of its own.")
+    import fcntl, json, shutil
+    cache.mkdir(parents=True, exist_ok=True)
+    made = cache / _kit_key(camera_size)
+    with open(cache / f"{made.name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (made / "kit.json").exists():
+            shutil.rmtree(made, ignore_errors=True)
+            kit = _make_tiny_kit(made, camera_size)
+            rel = json.dumps(_relocated(kit, made, Path(".")), default=str)
+            (made / "kit.json").write_text(rel)
+        rel = json.loads((made / "kit.json").read_text())
+    # a checkpoint's `last` is a relative link to its step's folder: kept a link
+    shutil.copytree(made, out, symlinks=True, dirs_exist_ok=True, ignore=shutil.ignore_patterns("kit.json"))
+    return _relocated(rel, Path("."), out)
+
+def tiny_policy_kit(out_dir, camera_size: tuple | None = None) -> dict:
+    ("Every artefact a rollout session needs, made on the emulators in a minute: tiny policies, retargeting, "
+     "force calibrations. Where `GIFT_KIT_CACHE` names a folder, made there once and copied to `out_dir`.")
+    import os
+    cache = os.environ.get(KIT_CACHE_ENV)
+    if cache: return _copied_kit(Path(cache), Path(out_dir), camera_size)
+    return _make_tiny_kit(out_dir, camera_size)
+

@@ -4,11 +4,11 @@
 
 # %% ../../nbs/10a_ptylink.ipynb #2f22f769
 from __future__ import annotations
-import os, shutil, tempfile, threading, time, tty
+import os, shutil, sys, tempfile, threading, time, tty
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['open_pty_link', 'close_pty_link', 'read_available', 'write_some', 'PtyEmulator']
+__all__ = ['EMULATOR_SWITCH_S', 'open_pty_link', 'close_pty_link', 'read_available', 'write_some', 'PtyEmulator']
 
 # %% ../../nbs/10a_ptylink.ipynb #98022643
 def open_pty_link(link) -> tuple[int, int]:
@@ -49,6 +49,9 @@ def write_some(fd, buf: bytearray) -> int:
     return k
 
 # %% ../../nbs/10a_ptylink.ipynb #ff0ace4c
+# the interpreter's thread switch interval while an emulator serves its port (Python's default is 5 ms)
+EMULATOR_SWITCH_S = 0.0005
+
 class PtyEmulator:
     "The life cycle every device emulator shares: a pty at `port`, a service thread running `_run` until `close()`."
     device = "device"
@@ -77,6 +80,10 @@ class PtyEmulator:
 
     def start(self):
         "Publish the port and start servicing it. Returns self."
+        # a real device is a chip of its own; an emulated one shares this process's interpreter with the drivers,
+        # whose SDKs give up on a reply after 10 ms (the hand) or poll the port in Python (the Feetech bus): at the
+        # default 5 ms a busy thread holds the lock for half that window, so on a loaded machine replies came late
+        sys.setswitchinterval(min(sys.getswitchinterval(), EMULATOR_SWITCH_S))
         self._open_pty()
         self._on_start()
         self._thread = threading.Thread(target=self._run, name=f"{self.device}-emulator", daemon=True)
