@@ -1,7 +1,12 @@
 "`gift rollout` end to end on the emulated lab: register, run, a SIGKILL mid-rollout, resume, status, and the analysis of the folder."
 import json, signal, subprocess, sys, time
 from pathlib import Path
+import pytest
 from conftest import run_gift, register_args
+
+# emulated sessions through the real drivers, whose hand SDK gives up on a reply after 10 ms of wall-clock time: beside
+# the other tests on two cores a reply came late twice in three runs (hand reads failed 5 times); alone, never
+pytestmark = pytest.mark.realtime
 
 SHORT = ("rollouts_per_policy=2", "vision_only_rollouts=2", "control_every=3", "lift_timeout_s=1.0")
 
