@@ -10,25 +10,26 @@ ROOT = Path(__file__).resolve().parents[1]
 ARTEFACTS = Path(os.environ.get("GIFT_TEST_ARTEFACTS", ROOT / "test-artefacts"))
 
 
-def find_chromium(install: bool = True) -> tuple[str | None, str]:
-    ("The machine's Chromium, installed from Debian's packages (as root) when missing and `install`; or None and why. "
-     "One install at a time (a lock file): pytest's workers would otherwise race for apt-get's lock.")
+def _on_path() -> str | None:
+    return next(filter(None, map(shutil.which, ("chromium", "chromium-browser", "google-chrome"))), None)
+
+
+def find_chromium() -> tuple[str | None, str]:
+    ("The machine's Chromium, installed from Debian's packages (as root) when missing; or None and why. One install "
+     "at a time (a lock file): pytest's workers would otherwise race for apt-get's lock.")
     import fcntl, tempfile
-    names = ("chromium", "chromium-browser", "google-chrome")
-    found = next((shutil.which(n) for n in names if shutil.which(n)), None)
-    if found or not install: return found, "" if found else "no Chromium on PATH"
+    if _on_path(): return _on_path(), ""
     if os.geteuid() != 0 or not shutil.which("apt-get"):
         return None, "no Chromium here and no way to install it (needs root and apt-get): apt-get install chromium"
     with open(Path(tempfile.gettempdir()) / "gift-chromium-install.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        if shutil.which("chromium"): return shutil.which("chromium"), ""
         env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
         for cmd in (["apt-get", "update", "-qq"], ["apt-get", "install", "-y", "-qq", "chromium"]):
+            if _on_path(): break                             # another worker installed it while this one waited
             r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
             if r.returncode != 0:
                 return None, f"Chromium could not be installed ({' '.join(cmd)}: {r.stderr.strip()[-300:]})"
-    if not shutil.which("chromium"): return None, "apt-get installed chromium but it is not on PATH"
-    return shutil.which("chromium"), ""
+    return (_on_path(), "") if _on_path() else (None, "apt-get installed chromium but it is not on PATH")
 
 
 def chromium_path() -> str:
