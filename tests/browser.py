@@ -1,7 +1,7 @@
 """Helpers for the tests that use a real browser: the machine's Chromium (installed with apt-get when missing, since
 Playwright cannot download its own browser here), a JupyterLab server on a free local port, and Run All."""
 
-import json, os, shutil, socket, subprocess, sys, time, urllib.request
+import json, os, re, shutil, socket, subprocess, sys, time, urllib.request
 from pathlib import Path
 
 import pytest
@@ -168,13 +168,20 @@ def save_and_read(page, lab: JupyterLab, name: str) -> dict:
     return json.loads((lab.root / name).read_text())
 
 
+def failing_line(traceback: list[str]) -> str:
+    "' at: <line>', the innermost source line an IPython traceback points at ('---->'), or '' where it has none."
+    lines = [re.sub(r"\x1b\[[0-9;]*m", "", l) for t in traceback for l in t.splitlines()]
+    marked = [l.split("---->", 1)[1].strip() for l in lines if "---->" in l]
+    return f" at: {marked[-1]}" if marked else ""
+
+
 def errors_in(nb: dict) -> list[str]:
     "Every error output, and every stderr stream that holds a traceback, as 'cell N: ...' lines."
     out = []
     for i, c in enumerate(nb["cells"]):
         for o in c.get("outputs", []):
             if o["output_type"] == "error":
-                out.append(f"cell {i}: {o['ename']}: {o['evalue']}")
+                out.append(f"cell {i}: {o['ename']}: {o['evalue']}{failing_line(o.get('traceback', []))}")
             elif o["output_type"] == "stream" and o["name"] == "stderr" and "Traceback" in "".join(o["text"]):
                 out.append(f"cell {i}: {''.join(o['text'])[-300:]}")
     # nbdev-test leaves these notebooks to this test (tests/whole_notebooks.py): every code cell must have run

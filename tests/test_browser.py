@@ -2,6 +2,7 @@
 hardware, then a calibration and a rollout clicked through in the rehearsal panels. Screenshots go to
 test-artefacts/browser/ (GIFT_TEST_ARTEFACTS to move them)."""
 
+import os
 import shutil
 
 import pytest
@@ -20,7 +21,8 @@ def lab(tmp_path_factory):
     for n in NOTEBOOKS:
         shutil.copy(ROOT / "nbs" / n, root / n)
     (ARTEFACTS / "browser").mkdir(parents=True, exist_ok=True)
-    server = JupyterLab(root, ARTEFACTS / "browser" / "jupyterlab.log")
+    # one log a process: the realtime test's server runs in a pytest process of its own (scripts/test)
+    server = JupyterLab(root, ARTEFACTS / "browser" / f"jupyterlab-{os.getpid()}.log")
     yield server
     server.close()
 
@@ -154,6 +156,8 @@ def test_capture_in_the_browser(lab, page):
     assert page.console_errors == []
 
 
+# its Run All teleoperates the emulated lab on the wall clock (a 50 Hz loop behind the hand SDK's reply timeout)
+@pytest.mark.realtime
 def test_retarget_in_the_browser(lab, page):
     name = NOTEBOOKS[2]
     open_notebook(page, lab, name)
