@@ -894,8 +894,6 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
             'gift.sim.arm_emulator': { 'gift.sim.arm_emulator.ArmEmulator': ('arm_emulator.html#armemulator', 'gift/sim/arm_emulator.py'),
                                        'gift.sim.arm_emulator.ArmEmulator.__init__': ( 'arm_emulator.html#armemulator.__init__',
                                                                                        'gift/sim/arm_emulator.py'),
-                                       'gift.sim.arm_emulator.ArmEmulator._on_start': ( 'arm_emulator.html#armemulator._on_start',
-                                                                                        'gift/sim/arm_emulator.py'),
                                        'gift.sim.arm_emulator.ArmEmulator._packet': ( 'arm_emulator.html#armemulator._packet',
                                                                                       'gift/sim/arm_emulator.py'),
                                        'gift.sim.arm_emulator.ArmEmulator._parse': ( 'arm_emulator.html#armemulator._parse',

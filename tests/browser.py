@@ -18,7 +18,7 @@ def find_chromium() -> tuple[str | None, str]:
     ("The machine's Chromium, installed from Debian's packages (as root) when missing; or None and why. One install "
      "at a time (a lock file): pytest's workers would otherwise race for apt-get's lock.")
     import fcntl, tempfile
-    if _on_path(): return _on_path(), ""
+    if found := _on_path(): return found, ""
     if os.geteuid() != 0 or not shutil.which("apt-get"):
         return None, "no Chromium here and no way to install it (needs root and apt-get): apt-get install chromium"
     with open(Path(tempfile.gettempdir()) / "gift-chromium-install.lock", "w") as lock:
@@ -29,7 +29,8 @@ def find_chromium() -> tuple[str | None, str]:
             r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
             if r.returncode != 0:
                 return None, f"Chromium could not be installed ({' '.join(cmd)}: {r.stderr.strip()[-300:]})"
-    return (_on_path(), "") if _on_path() else (None, "apt-get installed chromium but it is not on PATH")
+    found = _on_path()
+    return (found, "") if found else (None, "apt-get installed chromium but it is not on PATH")
 
 
 def chromium_path() -> str:

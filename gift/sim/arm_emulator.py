@@ -4,7 +4,7 @@
 
 # %% ../../nbs/16a_arm_emulator.ipynb #e1f6680c
 from __future__ import annotations
-import os, select, sys, tempfile, threading, time
+import os, select, tempfile, threading, time
 from pathlib import Path
 import numpy as np
 from .ptylink import PtyEmulator, read_available, write_some
@@ -172,10 +172,6 @@ class ArmEmulator(PtyEmulator):
                 self.out += self.held
                 self.held.clear()
             self._packet(sid, inst, params)
-
-    def _on_start(self):
-        "Answer within the bus timeout while the host spins (`start()` is `PtyEmulator`'s)."
-        sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
 
     def _run(self):
         last = time.monotonic()

@@ -4,7 +4,7 @@
 
 # %% ../../nbs/14_hand_emulator.ipynb #946dc4e4
 from __future__ import annotations
-import os, select, struct, sys, tempfile, threading, time
+import os, select, struct, tempfile, threading, time
 from pathlib import Path
 import numpy as np
 from ..spec import ACT_HI, ACT_LO, N_ACTUATORS
@@ -145,8 +145,6 @@ class HandEmulator(PtyEmulator):
         self._wake_r, self._wake_w = os.pipe()
         os.set_blocking(self._wake_r, False)
         self.boot_text()
-        # answer inside the SDK's 10 ms timeouts while the host spins
-        sys.setswitchinterval(min(sys.getswitchinterval(), 0.001))
 
     def boot_text(self):
         "Print the firmware's boot text on the port, as the hand does whenever it (re)boots."
