@@ -157,3 +157,44 @@ def test_a_stated_reason_is_checked(tmp_path):
     # no later cell uses P: the reason does not hold
     assert [e[-1] for e in explained_exports(tmp_path / "b.ipynb")] == [False]
     assert defined_names("#| export\n@patch\ndef go(self: P): pass") == {"go", "P"}
+
+
+EMULATORS = ("GloveEmulator", "HandEmulator", "ArmEmulator")  # on the wall clock unless told realtime=False
+
+
+def wall_clock_calls(code: str) -> list:
+    "Calls in a test cell that start an emulated device on the wall clock (an emulator's default, realtime=True)."
+    lines = "\n".join("#" + l if l.lstrip().startswith(("%", "!")) else l for l in code.split("\n"))
+    try:
+        tree = ast.parse(lines)
+    except SyntaxError:
+        return []
+    found = []
+    for n in ast.walk(tree):
+        if not isinstance(n, ast.Call): continue
+        name = getattr(n.func, "id", getattr(n.func, "attr", ""))
+        rt = {k.arg: k.value for k in n.keywords}.get("realtime")
+        told = isinstance(rt, ast.Constant) and rt.value is True
+        if told or name == "emulated_teleop" or (name in EMULATORS and rt is None): found.append(name)
+    return found
+
+
+def test_wall_clock_notebooks_run_alone():
+    "nbdev-test runs a notebook with a wall-clock emulator after the others, on one process (tests/whole_notebooks.py)."
+    from whole_notebooks import IN_BROWSER, RUN_ALL, WALL_CLOCK
+    found = {
+        p.name
+        for p in MODULES
+        for c in cells(p)
+        if c["cell_type"] == "code" and not src(c).startswith(("#| export", "#| hardware"))
+        and wall_clock_calls(src(c))
+    }
+    missing = found - set(WALL_CLOCK) - set(IN_BROWSER) - set(RUN_ALL)  # pytest runs those whole, its markers decide
+    assert missing == set(), f"{sorted(missing)} start a wall-clock emulator: add them to WALL_CLOCK"
+    assert all((ROOT / "nbs" / n).exists() for n in WALL_CLOCK)
+
+
+def test_wall_clock_check_sees_an_emulator():
+    assert wall_clock_calls("emu = GloveEmulator(seed=3).start()") == ["GloveEmulator"]
+    assert wall_clock_calls("lab = Lab(seed=2, realtime=True).start()") == ["Lab"]
+    assert wall_clock_calls("e = HandEmulator(World(), realtime=False)\nlab = Lab(seed=2)") == []
