@@ -58,9 +58,10 @@ class HandError(RuntimeError): "The hand cannot be used; the message says why an
 class HandDriver:
     "Aero Hand Open over aero-open-sdk, with retries, unit and sign conventions, caps, limits and a watchdog."
     def __init__(self, port: str, side: str = "right", limits: SafetyLimits | None = None, retries: int = 5,
-                 retry_gap_s: float = 0.01):
+                 retry_gap_s: float = 0.01, write_timeout_s: float = 0.5):
         self.port, self.side, self.limits = port, side, limits or SafetyLimits()
         self.sign, self.retries, self.gap = TENSION_SIGN[side], retries, retry_gap_s
+        self.write_timeout_s = write_timeout_s
         self.sdk, self.lock = None, threading.RLock()
         self.tripped: str | None = None
         # the last open that failed: the hand may still be closed
@@ -84,6 +85,9 @@ class HandDriver:
                             "use its "
                             "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate "
                             "hand`") from None
+        # the SDK's 10 ms write timeout: pyserial checks it after the bytes went out, so any host hiccup fails a sent
+        # command; a port that really stopped draining still fails its write, after write_timeout_s
+        self.sdk.ser.write_timeout = self.write_timeout_s
         time.sleep(0.05)
         self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
         if apply_caps: self.apply_caps()
@@ -166,6 +170,9 @@ class HandDriver:
                                                        f"{e}). Fix: check the cable and power; reconnect") from None
             if "Error" not in buf.getvalue(): break
             self.counts["write_retries"] += 1
+        else:                                           # never sent: say so (and leave the watchdog unfed)
+            raise HandError(f"{self.port}: sending the command timed out 3 times (the SDK said: "
+                            f"{buf.getvalue().strip()}). Fix: check the cable and the hand's power; reconnect")
         self._last_cmd = time.monotonic()
 
     def open_hand(self):
