@@ -11,7 +11,7 @@ import numpy as np
 from .spec import ACT_LO, ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN, N_ACTUATORS
 
 # %% auto #0
-__all__ = ['SafetyLimits', 'limit_violations', 'HandReading', 'HandError', 'HandDriver', 'TelemetryLoop']
+__all__ = ['WRITE_TIMEOUT_S', 'SafetyLimits', 'limit_violations', 'HandReading', 'HandError', 'HandDriver', 'TelemetryLoop']
 
 # %% ../nbs/15_hand_driver.ipynb #36520f5c
 @dataclass
@@ -55,10 +55,14 @@ class HandReading:
 
 class HandError(RuntimeError): "The hand cannot be used; the message says why and what to do."
 
+# the port's write timeout, not the SDK's 10 ms: pyserial checks it after the bytes went out, so any host hiccup would
+# fail a sent command; a port that really stopped draining still fails its write, after this long
+WRITE_TIMEOUT_S = 0.5
+
 class HandDriver:
     "Aero Hand Open over aero-open-sdk, with retries, unit and sign conventions, caps, limits and a watchdog."
     def __init__(self, port: str, side: str = "right", limits: SafetyLimits | None = None, retries: int = 5,
-                 retry_gap_s: float = 0.01, write_timeout_s: float = 0.5):
+                 retry_gap_s: float = 0.01, write_timeout_s: float = WRITE_TIMEOUT_S):
         self.port, self.side, self.limits = port, side, limits or SafetyLimits()
         self.sign, self.retries, self.gap = TENSION_SIGN[side], retries, retry_gap_s
         self.write_timeout_s = write_timeout_s
@@ -85,9 +89,7 @@ class HandDriver:
                             "use its "
                             "/dev/serial/by-id/usb-Espressif_* path, or start an emulated hand with `gift emulate "
                             "hand`") from None
-        # the SDK's 10 ms write timeout: pyserial checks it after the bytes went out, so any host hiccup fails a sent
-        # command; a port that really stopped draining still fails its write, after write_timeout_s
-        self.sdk.ser.write_timeout = self.write_timeout_s
+        self.sdk.ser.write_timeout = self.write_timeout_s   # not the SDK's 10 ms (WRITE_TIMEOUT_S says why)
         time.sleep(0.05)
         self.sdk.ser.reset_input_buffer()               # boot text the hand printed before we opened it
         if apply_caps: self.apply_caps()

@@ -33,9 +33,14 @@ def test_every_notebook_opens_with_its_module_title_and_summary():
         assert head.startswith("# ") and "\n> " in head, f"{p.name}: the second cell is not '# Title' and '> summary'"
 
 
+def without_magics(code: str) -> str:
+    "A cell's code with its IPython magic and shell lines (`%`, `!`) commented out, so Python can parse it."
+    return "\n".join("#" + l if l.lstrip().startswith(("%", "!")) else l for l in code.split("\n"))
+
+
 def semicolon_joins(code: str) -> int:
     "Statements joined by `;` (the token, not a `;` inside a string or comment)."
-    lines = "\n".join("#" + l if l.lstrip().startswith(("%", "!")) else l for l in code.split("\n"))
+    lines = without_magics(code)
     try:
         toks = list(tokenize.generate_tokens(io.StringIO(lines).readline))
     except (tokenize.TokenError, SyntaxError):
@@ -72,7 +77,7 @@ REASON = re.compile(r"^\*Tested (below|in )")
 
 def defined_names(code: str) -> set:
     "Top-level classes and functions a cell defines; for a `@patch` method, the class it patches."
-    try: tree = ast.parse("\n".join(l for l in code.split("\n") if not l.lstrip().startswith(("#|", "%", "!"))))
+    try: tree = ast.parse(without_magics(code))
     except SyntaxError: return set()
     out = set()
     for n in tree.body:
@@ -164,9 +169,8 @@ EMULATORS = ("GloveEmulator", "HandEmulator", "ArmEmulator")  # on the wall cloc
 
 def wall_clock_calls(code: str) -> list:
     "Calls in a test cell that start an emulated device on the wall clock (an emulator's default, realtime=True)."
-    lines = "\n".join("#" + l if l.lstrip().startswith(("%", "!")) else l for l in code.split("\n"))
     try:
-        tree = ast.parse(lines)
+        tree = ast.parse(without_magics(code))
     except SyntaxError:
         return []
     found = []

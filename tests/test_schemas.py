@@ -134,7 +134,8 @@ def test_malformed_summary_csvs_are_refused_or_read(files, tmp_path, data):
     from gift.stats import read_summary_csv
     rows = [r.split(",") for r in files["csv"].read_text().splitlines()]
     i = data.draw(st.integers(1, len(rows) - 1)); j = data.draw(st.integers(0, len(rows[0]) - 1))
-    rows[i][j] = data.draw(st.text(alphabet=st.characters(blacklist_characters=",\n\r\"", blacklist_categories=("Cs",)), max_size=8))
+    cell_chars = st.characters(blacklist_characters=",\n\r\"", blacklist_categories=("Cs",))  # no lone surrogates
+    rows[i][j] = data.draw(st.text(alphabet=cell_chars, max_size=8))
     q = tmp_path / "summary.csv"
     q.write_text("\n".join(",".join(r) for r in rows) + "\n")
     refused_or_loaded(lambda p: read_summary_csv(p, Protocol()), q)
