@@ -71,7 +71,13 @@ def click(page, text: str, within=None):
 
 
 def status_says(page, panel, text: str, timeout_s: float = 30):
-    panel.locator(f".widget-html:has-text('{text}')").first.wait_for(timeout=timeout_s * 1000)
+    "Wait for a status line of the panel that says `text`; if none comes, fail with what the panel says instead."
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+    try:
+        panel.locator(f".widget-html:has-text('{text}')").first.wait_for(timeout=timeout_s * 1000)
+    except PlaywrightTimeout:
+        said = [t.strip()[:200] for t in panel.locator(".widget-html").all_inner_texts() if t.strip()]
+        raise AssertionError(f"no status saying {text!r} within {timeout_s:g} s; the panel says: {said}") from None
 
 
 def fill(panel, label: str, value):
