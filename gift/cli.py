@@ -14,7 +14,7 @@ from .spec import BACKBONES, NORMALISATIONS, POLICY_KINDS, VARIANTS, WORLD_NAMES
 # %% auto #0
 __all__ = ['COMMANDS', 'Command', 'group', 'command', 'main', 'summary_text', 'cmd_stats', 'cmd_capture_recover',
            'cmd_capture_qa', 'cmd_dataset_build', 'cmd_train_run', 'claim_train_folder', 'cmd_train_compare',
-           'cmd_train_probe', 'train_overrides', 'cmd_demo', 'cmd_bench']
+           'cmd_train_probe', 'train_overrides', 'cmd_demo', 'cmd_seeds', 'cmd_bench']
 
 # %% ../nbs/09_cli.ipynb #9822bf34
 class _Parser(argparse.ArgumentParser):
@@ -379,6 +379,12 @@ def train_overrides(pairs: list) -> dict:
     return out
 
 # %% ../nbs/09_cli.ipynb #da60e412
+def _seed_list(text: str) -> list:
+    "`3,4,5` as seeds (whole numbers >= 0, at least one)."
+    seeds = [_at_least(0)(x.strip()) for x in text.split(",") if x.strip()]
+    if not seeds: raise argparse.ArgumentTypeError(f"{text!r} names no seed: give e.g. 3,4,5")
+    return seeds
+
 def _policy_pair(text: str) -> tuple:
     "`A,B` as the pair `DemoConfig.policies` checks (two different variants, neither vision_only, the demo's floor)."
     return tuple(x.strip() for x in text.split(","))
@@ -402,11 +408,16 @@ def _demo_arguments(p):
     p.add_argument("--train", action="append", default=[], metavar="FIELD=VALUE",
                     help="a TrainConfig field the three variants' training takes instead of the recipe's (repeat "
                          "for several; e.g. relative_actions=true): a declared recipe change, in the report")
-    p.add_argument("--policies", type=_policy_pair, default=("with_force", "without_force"), metavar="A,B",
-                    help="the compared pair, policy_a,policy_b (default: the paper's with_force,without_force); "
-                         "force_target,with_force runs the force-target policy under its grip loop (04f_grip_loop)")
+    p.add_argument("--policies", type=_policy_pair, default=None, metavar="A,B",
+                    help="the compared pair, policy_a,policy_b (default: the world's recommended pipeline: the "
+                         "paper's with_force,without_force in the default world, force_target,without_force in the "
+                         "positive control); force_target runs the force-target policy under its grip loop (04f)")
     p.add_argument("--out", help="output folder (default: a new folder under runs/)")
     p.add_argument("--seed", type=_at_least(0), default=0)
+    p.add_argument("--seeds", type=_seed_list, default=None, metavar="N,N,...",
+                   help="run every seed, each into OUT/seed-N, then write OUT/seeds.md and seeds.json (06c_seeds)")
+    p.add_argument("--jobs", type=_at_least(1), default=None,
+                   help="with --seeds: seeds run at once, in their own processes (default: one per core)")
     p.add_argument("--device", default="cpu", help="cpu or cuda")
 
 @command("demo",
@@ -417,14 +428,35 @@ def _demo_arguments(p):
          arguments=_demo_arguments)
 def cmd_demo(args) -> int:
     "`gift demo`: The whole pipeline end to end on the emulated lab (07_demo)."
-    from gift.demo import DemoConfig, run_demo
+    from gift.demo import RECOMMENDED, DemoConfig, run_demo, run_seeds
     if args.quick and args.paper: raise ValueError("choose one of --quick and --paper")
     make = DemoConfig.quick if args.quick else DemoConfig.paper if args.paper else DemoConfig
-    res = run_demo(make(seed=args.seed, device=args.device, world=args.world,
-                        force_normalisation=args.force_normalisation,
-                        deploy_action_steps=args.deploy_action_steps, train=train_overrides(args.train),
-                        policies=args.policies), args.out)
+    cfg = make(seed=args.seed, device=args.device, world=args.world, force_normalisation=args.force_normalisation,
+               deploy_action_steps=args.deploy_action_steps, train=train_overrides(args.train),
+               policies=args.policies or RECOMMENDED[args.world])
+    if args.seeds is not None:
+        out = args.out or f"runs/seeds-{cfg.size}-{cfg.world}-{'-'.join(map(str, args.seeds))}"
+        res = run_seeds(cfg, args.seeds, out, args.jobs, say=lambda m: print(m, flush=True))
+        return 1 if res["failed"] or res["table"] is None else 0
+    if args.jobs is not None: raise ValueError("--jobs goes with --seeds")
+    res = run_demo(cfg, args.out)
     print(f"wrote {res['out']}; report: {res['report_md']}")
+    return 0
+
+def _seeds_arguments(p):
+    p.add_argument("folders", nargs="+", metavar="RUN", help="finished demo run folders, one seed each")
+    p.add_argument("--out", required=True, help="the folder seeds.md and seeds.json are written into")
+
+@command("seeds",
+         help="the seeds table (06c_seeds) from demo run folders made anywhere",
+         description="One row per seed with every verdict's numbers, each effect pooled across seeds, and how many "
+                     "pass, from finished `gift demo` run folders (one seed each; made here or on other machines).",
+         arguments=_seeds_arguments)
+def cmd_seeds(args) -> int:
+    "`gift seeds`: The seeds table (06c_seeds) from demo run folders made anywhere."
+    from gift.seeds import write_seeds, seeds_markdown
+    t = write_seeds(args.folders, args.out)
+    print(seeds_markdown(t))
     return 0
 
 # %% ../nbs/09_cli.ipynb #a03b7549

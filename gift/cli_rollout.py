@@ -9,7 +9,7 @@ from pathlib import Path
 from .cli import _at_least, command, group
 
 # %% auto #0
-__all__ = ['cmd_rollout_register', 'cmd_rollout_run', 'cmd_rollout_status', 'cmd_rollout_seal']
+__all__ = ['cmd_rollout_register', 'cmd_rollout_plan', 'cmd_rollout_run', 'cmd_rollout_status', 'cmd_rollout_seal']
 
 # %% ../nbs/09a_cli_rollout.ipynb #cb5efdd0
 group("rollout",
@@ -38,6 +38,10 @@ def _rollout_register_arguments(p):
         help="grasps to run the force-reliance probe on (default: the with-force policy's training dataset)",
     )
     p.add_argument("--no-probe", action="store_true", help="register without the force-reliance pre-flight check")
+    p.add_argument("--demonstrations", help="the dataset a demonstrated-hold target is measured from (default: the "
+                   "compared policies' training dataset)")
+    p.add_argument("--plan", help="a sample-size plan (gift rollout plan --out): its n is rollouts_per_policy and it "
+                   "is frozen as the protocol's sample_size")
 
 @command("rollout register",
          help="freeze a protocol that names and hashes every artefact",
@@ -47,13 +51,16 @@ def cmd_rollout_register(args) -> int:
     from gift.protocol import Protocol
     from gift.rollouts import register_protocol
     ck = dict(_pair(kv, "--checkpoint", "POLICY=PATH") for kv in args.checkpoint)
-    proto = Protocol(**_protocol_fields(args.set))
+    fields = _protocol_fields(args.set)
+    if args.plan: fields |= _plan_fields(args.plan, fields)
+    proto = Protocol(**fields)
     probe = None if args.no_probe else (args.probe_dataset or _training_dataset(ck.get(proto.policy_a)))
     if probe is None and not args.no_probe:
         print("no dataset to probe the force reliance on: pass --probe-dataset DIR (or --no-probe)")
     p = register_protocol(
-        proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration, probe_dataset=probe
-    )
+        proto, args.out, ck, args.retarget, args.deployment_calibration, args.reporting_calibration,
+                          probe_dataset=probe,
+        demonstrations=args.demonstrations)
     from gift.protocol import receipt
     print(f"froze {args.out}: {len(p.artefacts)} artefacts hashed; record this line outside the kit:")
     print(receipt(p, args.out))
@@ -73,17 +80,62 @@ def _pair(kv: str, flag: str, form: str) -> tuple[str, str]:
 def _protocol_fields(pairs) -> dict:
     "Protocol fields from `--set FIELD=VALUE` (a JSON value, else a string); an unknown field is refused by name."
     import dataclasses
-    from gift.protocol import Protocol
+    from gift.protocol import TUPLE_FIELDS, Protocol
     known, fields = {f.name for f in dataclasses.fields(Protocol)} - {"frozen_at", "checkpoints", "artefacts"}, {}
     for kv in pairs:
         k, v = _pair(kv, "--set", "FIELD=VALUE")
         if k not in known: raise ValueError(f"--set {k}: not a protocol field (known: {', '.join(sorted(known))})")
         try: fields[k] = json.loads(v)
         except ValueError: fields[k] = v
-        if k in ("grip_fingers", "hold_phases", "probe_roi"):
+        if k in TUPLE_FIELDS:
             if not isinstance(fields[k], list): raise ValueError(f"--set {k}: expected a JSON list, e.g. {k}='[...]'")
             fields[k] = tuple(fields[k])
     return fields
+
+def _plan_fields(path, fields: dict) -> dict:
+    "rollouts_per_policy and sample_size from a plan file (`gift rollout plan --out`), never against a --set of n."
+    from gift.files import read_json_object
+    from gift.plan import sample_size_record
+    rec = sample_size_record(read_json_object(path, "write it with gift rollout plan --out"))
+    if fields.get("rollouts_per_policy", rec["n"]) != rec["n"]:
+        raise ValueError(f"--set rollouts_per_policy={fields['rollouts_per_policy']} contradicts the plan's n = "
+                         f"{rec['n']} ({path}): drop one of them")
+    return dict(rollouts_per_policy=rec["n"], sample_size=rec)
+
+def _plan_arguments(p):
+    p.add_argument("--pilot", required=True, help="the pilot: a logs folder (or a summary CSV) of both compared arms")
+    p.add_argument("--protocol", required=True, help="the protocol the pilot was run under")
+    p.add_argument("--power", type=float, default=0.8, help="the power the study's declared test should have")
+    p.add_argument("--reps", type=_at_least(100), default=1000, help="simulated studies per n (default 1000)")
+    p.add_argument("--seed", type=_at_least(0), default=0)
+    p.add_argument("--truth", help="an emulated evaluation's truth folder: each rollout's cup stiffness (the slope)")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="a field of the protocol to plan for that differs from the pilot's (e.g. its tests)")
+    p.add_argument("--out", help="write the plan as JSON (for gift rollout register --plan)")
+
+@command("rollout plan",
+         help="the rollouts per arm a study needs (06d_plan), simulated from a pilot",
+         arguments=_plan_arguments)
+def cmd_rollout_plan(args) -> int:
+    "`gift rollout plan`: The rollouts per arm that give the protocol's declared test the asked power, from a pilot."
+    import dataclasses
+    from gift.files import safe_output, write_output
+    from gift.plan import plan_from_pilot
+    from gift.protocol import load_protocol
+    if args.out: safe_output(args.out, schema="gift.sample_size_plan")
+    p = dataclasses.replace(load_protocol(args.protocol), **_protocol_fields(args.set))
+    plan = plan_from_pilot(args.pilot, args.protocol, p, args.power, args.reps, args.seed, args.truth)
+    if plan["n"] is None:
+        print(f"no plan: {plan['reason']} (tests: {', '.join(plan['tests'])})")
+        return 1
+    print(f"{plan['n']} rollouts per arm: simulated power {plan['achieved']:.3f} (at {plan['n'] - 1}: "
+          f"{plan['below'] if plan['below'] is not None else float('nan'):.3f}; Monte Carlo SE {plan['mc_se']:.3f}) "
+          f"for {', '.join(plan['tests'])} at alpha {plan['alpha']:g}, from a pilot of {plan['pilot']}")
+    if args.out:
+        write_output(args.out, json.dumps(dict(schema="gift.sample_size_plan", version=1, **plan), indent=1) + "\n",
+                     schema="gift.sample_size_plan")
+        print(f"wrote {args.out}: register with gift rollout register --plan {args.out} ...")
+    return 0
 
 def _training_dataset(ckpt) -> str | None:
     "The dataset a checkpoint was trained on, if it is still where training found it."

@@ -15,11 +15,12 @@ from .spec import FINGERS
 from .protocol import probe_path
 
 # %% auto #0
-__all__ = ['STAGES', 'SeedPlan', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture', 'stage_dataset',
-           'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts', 'truth_dose_response',
-           'stage_analysis', 'force_channel_summary', 'force_channel_figures', 'dose_line', 'findings',
-           'positive_control_verdict', 'force_channel_markdown', 'write_markdown_report', 'Stages', 'default_out',
-           'claim_run_folder', 'run_demo']
+__all__ = ['ARM_WORDS', 'STAGES', 'RECOMMENDED', 'SeedPlan', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture',
+           'stage_dataset', 'stage_retarget', 'stage_force', 'stage_train', 'stage_protocol', 'stage_rollouts',
+           'truth_dose_response', 'stage_analysis', 'force_channel_summary', 'force_channel_figures', 'dose_line',
+           'arm_words', 'findings', 'positive_control_verdict', 'force_channel_markdown', 'emulated_truth_markdown',
+           'write_markdown_report', 'Stages', 'default_out', 'claim_run_folder', 'run_demo', 'claim_seeds_folder',
+           'run_seeds']
 
 # %% ../nbs/07_demo.ipynb #64158dbd
 @dataclass(frozen=True)
@@ -128,9 +129,15 @@ class DemoConfig:
         a, b = self.policies
         # the grip loop of a force-target arm, as declared (04f_grip_loop); the paper's pair runs none
         loop = GripLoop(policy=FORCE_TARGET).as_dict() if FORCE_TARGET in self.policies else None
-        return dict(policy_a=a, policy_b=b, grip_loop=loop,
+        # the positive control's test (13_world): against the demonstrated hold, the slope test, the reliance of a
+        # policy that sees force; the simulated person's intention is the world's truth, never the protocol's
+        pc = self.world == "positive-control"
+        test = dict(target_reference="demonstrated", verdict_tests=("target_deviation", "slope", "reliance")) if pc \
+            else {}
+        return dict(policy_a=a, policy_b=b, grip_loop=loop, **test,
                     rollouts_per_policy=self.rollouts_per_policy, vision_only_rollouts=self.vision_only_rollouts,
-                    control_every=self.control_every, lift_timeout_s=self.lift_timeout_s, force_target_n=self.target_n,
+                    control_every=self.control_every, lift_timeout_s=self.lift_timeout_s,
+                    force_target_n=None if pc else self.target_n,
                     force_normalisation=self.force_normalisation, n_action_steps=self.deploy_action_steps,
                     primary_metric="target_deviation" if self.world == "positive-control" else "grip_force")
 
@@ -271,8 +278,11 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     p = Protocol(name=f"gift demo ({cfg.size}, seed {cfg.seed}{world})", **cfg.protocol_fields())
     probe = out / "probe_dataset" if (out / "probe_dataset" / "meta" / "info.json").exists() else out / "dataset"
     frozen = register_protocol(
-        p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe
-    )
+        p, out / "evaluation" / "protocol.json", runs, out / "retarget.json", dep, rep, probe_dataset=probe,
+        demonstrations=out / "dataset")
+    if frozen.demonstrated_hold:
+        say(f"  demonstrated hold: {frozen.demonstrated_hold['n']:.2f} N (the median of "
+            f"{len(frozen.demonstrated_hold['per_episode_n'])} training episodes' grip medians), frozen")
     pre = json.loads((probe_path(out / "evaluation" / "protocol.json")).read_text())
     for r in pre["probes"].values(): say("  force reliance, " + probe_line(r))
     for w in pre["warnings"]: say("  WARNING: " + w)
@@ -332,7 +342,10 @@ def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     ev = out / "evaluation"
     report = analyse_input(ev / "logs", ev / "protocol.json")
     p = load_protocol(ev / "protocol.json")
-    if cfg.world == "positive-control": report["dose_response"] = truth_dose_response(ev, report, p)
+    if cfg.world == "positive-control":
+        from gift.stats import declared_verdict
+        report["dose_response"] = truth_dose_response(ev, report, p)
+        report["verdict"] = declared_verdict(report, p)                     # on the per-trial stiffness
     write_report(report, out / "report.json")
     figs = write_figures(
         report, out / "figures", p, logs_folder=ev / "logs", reporting=reporting_calibration(p, ev / "protocol.json")
@@ -421,6 +434,14 @@ def dose_line(dr: dict) -> str:
             f"{_n(dr['p'], '.3g')} that {dr['a']}'s is smaller, ratio {_n(dr['ratio'])} "
             f"({'flat: below half' if dr['flat'] else 'not below half'}).")
 
+# what each kind of compared arm is, in the report's words (what the two arms actually differ in)
+ARM_WORDS = dict(with_force="the policy with force inputs", without_force="the policy with its force inputs zeroed",
+                 vision_only="the vision-only policy",
+                 force_target="the force-target policy under its grip loop (blind to force in its inputs: touch "
+                              "reaches the hand through the loop)")
+
+def arm_words(name: str) -> str: return ARM_WORDS.get(name, f"the {name} policy")
+
 def findings(report: dict, alpha: float = 0.05) -> list[str]:
     pol, fc, sc = report["policies"], report["force_comparison"], report["success_comparison"]
     ab = report.get("ablation")
@@ -439,11 +460,11 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
                    + (f", a {100 * fc['reduction']:.0f} % reduction." if fc["reduction"] is not None else "."))
         lighter = fc["p"] < alpha and (fc["reduction"] or 0) > 0
         same_success = sc["fisher_p"] is None or sc["fisher_p"] >= alpha
-        if lighter and same_success: out.append("The paper's effect **appeared**: at indistinguishable success, the "
-                                                "policy with force inputs held lighter.")
-        elif lighter: out.append("The with-force policy held lighter, but success differed between the policies, so "
-                                 "this is not the paper's \"equal success\" finding.")
-        else: out.append("The paper's effect **did not appear** in this run: the with-force policy did not hold "
+        if lighter and same_success: out.append(f"The paper's effect **appeared**: at indistinguishable success, "
+                                                f"{arm_words(a)} held lighter.")
+        elif lighter: out.append(f"{arm_words(a).capitalize()} held lighter, but success differed between the "
+                                 "policies, so this is not the paper's \"equal success\" finding.")
+        else: out.append(f"The paper's effect **did not appear** in this run: {arm_words(a)} did not hold "
                          "significantly lighter.")
     if ab:
         out.append(f"Ablation: vision-only grasped {ab['vision_only_successes']}/{ab['vision_only_n']} against "
@@ -458,47 +479,55 @@ def findings(report: dict, alpha: float = 0.05) -> list[str]:
                            f"{r_a['reliance_flex_per_n'][2]:+.4f}): {r_a['verdict']}.")
         out += [f"**Warning**: {w}." for w in fr["warnings"]]
     ceil = report.get("ceiling", {}).get(a, {})
-    if any(v is not None for v in ceil.values()):
+    probed = ((fr or {}).get("policies") or {}).get(a)
+    blind = probed is not None and probed.get("sees_force") is False        # its force input is masked: not read
+    if any(v is not None for v in ceil.values()) and not blind:
         out.append(f"{a}'s force input sat at its training ceiling on a median " +
                    ", ".join(f"{100 * v:.0f} % ({k})" for k, v in ceil.items() if v is not None)
                    + " of hold-phase steps.")
     tc = report.get("target_comparison")
     if tc and tc.get("p") is not None:
-        out.append(f"Distance of the hold median from the declared target {tc['target_n']:.2f} N: {a} "
+        whose = ("the demonstrated hold" if tc.get("reference") == "demonstrated" else "the declared target")
+        out.append(f"Distance of the hold median from {whose} {tc['target_n']:.2f} N: {a} "
                    f"{_n(tc['median_deviation_a_n'])} N, "
                    f"{b} {_n(tc['median_deviation_b_n'])} N (one-sided Mann-Whitney U = {_n(tc['u'], '.1f')}, p = "
                    f"{_n(tc['p'], '.3g')})"
                    + (" (the declared primary metric)." if report.get("primary_metric") == "target_deviation" else "."))
     dr = report.get("dose_response")
     if dr: out.append(dose_line(dr))
+    stops = {k: v.get("limit_failures", 0) for k, v in pol.items() if v.get("limit_failures")}
+    if stops: out.append("Stopped by the force limit (failures; grip counted at the limit, censored): "
+                         + ", ".join(f"{k} {v}" for k, v in stops.items()) + ".")
     if report["excluded"]:
         out.append(f"{len(report['excluded'])} rollout(s) excluded by the declared rules (listed below).")
     return out
 
-def positive_control_verdict(report: dict, alpha: float = 0.05) -> tuple[bool, str]:
-    ("The positive control passes when the with-force policy's reliance is clearly negative, its hold is "
-     "significantly closer to the target, and (where the protocol declares cups) its dose-response slope is less "
-     "than half the without-force one; a force-target arm under its grip loop passes when its hold is significantly "
-     "closer to the target than the other arm's (the pre-declared one-sided test).")
-    fr, tc, dr = report.get("force_reliance"), report.get("target_comparison"), report.get("dose_response")
-    a = report["force_comparison"]["a"]
-    has_p = tc is not None and tc.get("p") is not None
-    closer = has_p and tc["p"] < alpha
-    if report.get("grip_loop"):
-        # a force-target arm regulates through its grip loop: the pre-declared test is its hold against the target
-        return closer, (f"{a}'s hold {'significantly' if closer else 'not significantly'} closer to the target than "
-                        f"{report['force_comparison']['b']}'s" + (f" (one-sided p = {tc['p']:.3g})" if has_p else "")
-                        + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))}"))
-    rel = fr["policies"][a]["reliance_flex_per_n"] if fr and a in fr["policies"] else None
-    negative = rel is not None and rel[2] < 0
-    flat = dr is None or bool(dr.get("flat"))
-    why = (f"reliance {'clearly negative' if negative else 'not clearly negative'}"
-           + (f" ({rel[0]:+.4f} flex/N, CI upper {rel[2]:+.4f})" if rel else " (no probe)")
-           + f"; hold {'significantly' if closer else 'not significantly'} closer to the target"
-           + (f" (p = {tc['p']:.3g})" if has_p else "")
-           + ("" if dr is None else f"; dose-response slope ratio {_n(dr.get('ratio'))} "
-              f"({'below' if flat else 'not below'} half)"))
-    return negative and closer and flat, why
+def positive_control_verdict(report: dict, p) -> tuple[bool, str]:
+    ("The positive control's verdict, by the tests its protocol declares (`06_stats.declared_verdict`): passed or "
+     "not, and why, in words.")
+    from gift.stats import declared_verdict
+    v = report.get("verdict") or declared_verdict(report, p)
+    if v is None: return False, ("the protocol declares no verdict (`verdict_tests`): it was frozen before the "
+                                 "positive control's test was declared; register the evaluation again")
+    t, a, b = v["tests"], p.policy_a, p.policy_b
+    ok = lambda k: "passed" if t[k]["passed"] else "FAILED"
+    out = []
+    if "target_deviation" in t:
+        x = t["target_deviation"]
+        out.append(f"target {ok('target_deviation')}: {a}'s hold closer to the {x['reference']} hold "
+                   f"{_n(x['target_n'])} N than {b}'s (one-sided p = {_n(x['p'], '.3g')})")
+    if "slope" in t:
+        x = t["slope"]
+        ci = "" if not x["ci"] else f", 95 % CI {x['ci'][0]:+.2f} to {x['ci'][1]:+.2f}"
+        out.append(f"regulation {ok('slope')}: {a}'s grip follows the cup's stiffness less than {b}'s (slope "
+                   f"difference {_n(x['difference'], '+.2f')} N per ln(stiffness){ci}; one-sided p = "
+                   f"{_n(x['p'], '.3g')})")
+    if "reliance" in t:
+        ci = t["reliance"]["ci"]
+        said = f"{ci[0]:+.4f} flex/N, CI upper {ci[2]:+.4f}" if ci else "no probe"
+        out.append(f"reliance {ok('reliance')}: {said}")
+    elif "reliance" in p.verdict_tests: out.append(f"reliance not asked: {a} is blind to force in its inputs")
+    return v["passed"], "; ".join(out)
 
 
 # %% ../nbs/07_demo.ipynb #e6dd6e23
@@ -547,12 +576,27 @@ def force_channel_markdown(r: dict, p, channel: dict, cfg: DemoConfig) -> list[s
               f"contact, force target clipped to {g['min_target_n']} to {g['max_target_n']} N, engaged above "
               f"{g['contact_n']} N until contact is lost for {g['release_s']} s, {g['rate_hz']:g} Hz.", ""]
     if cfg.world == "positive-control":
-        ok, why = positive_control_verdict(r, p.alpha)
+        ok, why = positive_control_verdict(r, p)
         L += ["## Positive control", "",
               "This run is the declared positive control (`13_world`): cup stiffness x0.4 to x2.5, per session "
-              "and per trial, invisible to the camera. It tests the pipeline, never the paper's claim.", "",
+              f"and per trial, invisible to the camera. It tests the pipeline, never the paper's claim. Compared: "
+              f"{arm_words(p.policy_a)} against {arm_words(p.policy_b)}.", "",
               f"**{'PASSED' if ok else 'FAILED'}**: {why}.", ""]
+        L += emulated_truth_markdown(p, channel, cfg)
     return L
+
+def emulated_truth_markdown(p, channel: dict, cfg: DemoConfig) -> list[str]:
+    "What only the emulated lab knows: the simulated person's intended grip, and each arm's true hold."
+    dh = p.demonstrated_hold["n"] if p.demonstrated_hold else None
+    L = ["## Emulated truth (not known to a lab)", "",
+         f"The simulated demonstrators meant to hold at {cfg.target_n:g} N (per session sd 0.15 N); their gloves "
+         f"measured a demonstrated hold of {_n(dh)} N, the target the protocol froze. The world's true grip force, "
+         "hold medians over each arm's successful rollouts:", "", "| policy | true hold (N) | true - intended (N) |",
+         "|---|---|---|"]
+    for k in (p.policy_a, p.policy_b):
+        t = channel.get(k, {}).get("median_true_n")
+        L.append(f"| {k} | {_n(t)} | {_n(None if t is None else t - cfg.target_n, '+.2f')} |")
+    return L + [""]
 
 # %% ../nbs/07_demo.ipynb #64c904c9
 def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dict, tallies: dict | None = None) -> Path:
@@ -675,3 +719,58 @@ def _run_demo(cfg: DemoConfig, out: Path, quiet: bool) -> dict:
     for line in findings(analysis["report"]): log.say(line.replace("**", ""))
     log.say(f"report: {md}")
     return dict(out=out, report=analysis["report"], report_md=md, times=log.times)
+
+# %% ../nbs/07_demo.ipynb #d5add045
+RECOMMENDED = {"default": ("with_force", "without_force"), "positive-control": ("force_target", "without_force")}
+
+def _seed_worker(threads: int):
+    "A seed's process: its share of the cores, set before torch is imported."
+    for k in ("OMP_NUM_THREADS", "MKL_NUM_THREADS"): os.environ[k] = str(threads)
+
+def _run_seed(cfg: DemoConfig, folder) -> str:
+    run_demo(cfg, folder, quiet=True)
+    return str(folder)
+
+def claim_seeds_folder(out, cfg: DemoConfig, seeds) -> Path:
+    "`out` for a study of `seeds` under `cfg`: new, empty, or the same study (its `seeds_config.json`) resumed."
+    settings = json.loads(json.dumps(dict(asdict(cfg), seed=None, seeds=list(seeds))))
+    out = claim_folder(out, (Path(out) / "seeds_config.json").is_file(),
+                       "choose a new --out (a seeds study gets a folder of its own)",
+                       "no seeds study (no seeds_config.json), and a study would mix its files with them")
+    q = out / "seeds_config.json"
+    if q.exists() and read_json_object(q, "choose a new --out") != settings:
+        raise ValueError(f"{out} holds a seeds study with other settings ({q}). Fix: choose a new --out, or rerun "
+                         "with the same settings and seeds")
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write(q, json.dumps(settings, indent=1) + "\n")
+    return out
+
+def run_seeds(cfg: DemoConfig, seeds, out, jobs: int | None = None, say=print) -> dict:
+    "Run `cfg` for every seed into `out/seed-N` on `jobs` processes, then the seeds table; dict(out, table, failed)."
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from multiprocessing import get_context
+    from gift.seeds import write_seeds
+    seeds = list(dict.fromkeys(int(s) for s in seeds))
+    out = claim_seeds_folder(out, cfg, seeds)
+    folders = {s: out / f"seed-{s}" for s in seeds}
+    jobs = max(1, min(jobs or os.cpu_count() or 1, len(seeds)))
+    threads = max(1, (os.cpu_count() or 1) // jobs)
+    say(f"gift demo: seeds {', '.join(map(str, seeds))} ({cfg.world} world, {cfg.policies[0]} against "
+        f"{cfg.policies[1]}) on {jobs} process(es) of {threads} thread(s), into {out}")
+    failed, t0 = {}, time.monotonic()
+    with ProcessPoolExecutor(jobs, mp_context=get_context("spawn"), initializer=_seed_worker,
+                             initargs=(threads,)) as ex:
+        runs = {ex.submit(_run_seed, dataclasses.replace(cfg, seed=s), folders[s]): s for s in seeds}
+        for f in as_completed(runs):
+            s = runs[f]
+            try:
+                f.result()
+                say(f"  seed {s}: done at {time.monotonic() - t0:.0f} s ({folders[s] / 'report.md'})")
+            except Exception as e:
+                failed[s] = f"{type(e).__name__}: {e}"
+                say(f"  seed {s}: FAILED: {failed[s]} (its demo.log says more)")
+    done = [folders[s] for s in seeds if s not in failed]
+    table = write_seeds(done, out) if done else None
+    if table: say(f"  {table['passed']} of {table['seeds']} seeds pass; table: {out / 'seeds.md'}")
+    return dict(out=out, table=table, failed=failed)
+

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import scipy.stats as sps
 from .files import write_figure
-from .rollout_log import is_success
+from .protocol import counted_force
 
 # %% auto #0
 __all__ = ['slope_fit', 'row_stiffness', 'dose_response', 'dose_figure']
@@ -37,17 +37,23 @@ def row_stiffness(rows: pd.DataFrame, conditions: dict) -> pd.Series:
     return cond.map(lambda c: float(conditions[c]) if c is not None and not pd.isna(c) else math.nan)
 
 # %% ../nbs/06b_dose_response.ipynb #4c74adfd
-def _arm_points(df):
-    ok = df[df.outcome.map(is_success).astype(bool) & df.hold_median_n.notna() & df.stiffness.notna()]
-    return ok.stiffness.astype(float).to_numpy(), ok.hold_median_n.astype(float).to_numpy()
+def _arm_points(df, p):
+    "(stiffness, force) of the arm's rollouts in the force metrics: successes, and force-limit stops censored."
+    status = df.status if "status" in df else pd.Series("completed", index=df.index)
+    y = [counted_force(o, s, h, p) for o, s, h in zip(df.outcome, status, df.hold_median_n)]
+    ok = np.array([v is not None for v in y], bool) & df.stiffness.notna().to_numpy()
+    return df.stiffness.to_numpy(float)[ok], np.array([v for v, k in zip(y, ok) if k], float)
 
 def _slope_difference(fa: dict, fb: dict) -> dict:
     "One-sided t test that slope a < slope b, from the two fits."
-    if fa["slope"] is None or fb["slope"] is None: return dict(difference=None, p=None, ratio=None, flat=None)
-    d, se = fa["slope"] - fb["slope"], math.hypot(fa["se"], fb["se"])
-    p = float(sps.t.cdf(d / se, fa["n"] + fb["n"] - 4)) if se > 0 else (0.0 if d < 0 else 1.0)
+    if fa["slope"] is None or fb["slope"] is None:
+        return dict(difference=None, se=None, ci=None, df=None, p=None, ratio=None, flat=None)
+    d, se, df = fa["slope"] - fb["slope"], math.hypot(fa["se"], fb["se"]), fa["n"] + fb["n"] - 4
+    p = float(sps.t.cdf(d / se, df)) if se > 0 else (0.0 if d < 0 else 1.0)
+    half = float(sps.t.ppf(0.975, df) * se)
     ratio = fa["slope"] / fb["slope"] if fb["slope"] > 0 else None
-    return dict(difference=float(d), se=float(se), p=p, ratio=ratio, flat=bool(ratio is not None and ratio < 0.5))
+    return dict(difference=float(d), se=float(se), ci=[float(d) - half, float(d) + half], df=int(df), p=p,
+                ratio=ratio, flat=bool(ratio is not None and ratio < 0.5))
 
 def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict | None:
     ("Per policy, the grip force's slope against ln stiffness, and the test that `p.policy_a`'s is below "
@@ -59,7 +65,7 @@ def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict 
     else: rows, source = rows.assign(stiffness=row_stiffness(rows, p.object_conditions)), "object conditions"
     fits = {}
     for name, df in rows.groupby("policy", sort=False):
-        k, g = _arm_points(df)
+        k, g = _arm_points(df, p)
         fits[name] = slope_fit(np.log(k), g) | dict(points=[[float(x), float(y)] for x, y in zip(k, g)])
     none = slope_fit([], [])
     test = _slope_difference(fits.get(p.policy_a, none), fits.get(p.policy_b, none))
@@ -91,6 +97,6 @@ def dose_figure(dr: dict, target_n: float | None = None, path=None):
     ax.set_xlim(lo, hi)
     ax.set(xlabel="cup wall stiffness (relative to nominal)", ylabel="hold-phase grip force (N)",
            title="does the grip follow the cup?")
-    ax.legend(fontsize=7)
+    if ax.get_legend_handles_labels()[0]: ax.legend(fontsize=7)            # no rollout with a hold: no legend
     if path is not None: write_figure(path, fig, 110)
     return fig

@@ -68,6 +68,7 @@ class HandDriver:
         self.write_timeout_s = write_timeout_s
         self.sdk, self.lock = None, threading.RLock()
         self.tripped: str | None = None
+        self.trip_cause: str | None = None
         # the last open that failed: the hand may still be closed
         self.open_error: str | None = None
         self.counts = dict(read_retries=0, read_failures=0, write_retries=0, frozen=0)
@@ -195,19 +196,23 @@ class HandDriver:
         self.open_error = f"THE HAND MAY STILL BE CLOSED: opening it failed {tries} times (last: {err})"
         return self.open_error
 
-    def trip(self, reason: str) -> str | None:
-        "Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed if it did not open."
-        if not self.tripped: self.tripped = reason
+    def trip(self, reason: str, cause: str = "device") -> str | None:
+        ("Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed if it did not open. "
+         "`cause`: `grip` when the grip itself broke a limit (force or current: the policy's doing), else `device`.")
+        if not self.tripped: self.tripped, self.trip_cause = reason, cause
         return self.open_safely()
 
     def reset_trip(self):
-        self.tripped = None
+        self.tripped = self.trip_cause = None
         self._last_cmd = time.monotonic()
 
     def check(self, reading: HandReading, force_n=None) -> list[str]:
         "Check a reading (and optional force estimate) against the limits; trips on any violation."
         v = limit_violations(self.limits, reading.current_ma, reading.temp_c, force_n)
-        if v: self.trip("; ".join(v))
+        # the grip's own limits (force, current), temperature left out: a squeeze the policy made
+        cool = np.full(np.shape(reading.temp_c), -np.inf)
+        grip = bool(limit_violations(self.limits, reading.current_ma, cool, force_n))
+        if v: self.trip("; ".join(v), "grip" if grip else "device")
         return v
 
     def arm_watchdog(self):

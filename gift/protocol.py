@@ -5,17 +5,18 @@
 # %% ../nbs/05a_protocol.ipynb #72b6ad64
 from __future__ import annotations
 from .spec import CONTACT_N
-import dataclasses, datetime as dt, json, os, re, secrets
+import dataclasses, datetime as dt, json, math, os, re, secrets
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 from .files import FileProblem, atomic_write, canonical_json, read_json, regular_file, sha256_bytes, write_output
 from .schemas import ProtocolFields, ProtocolFile, validate
 
 # %% auto #0
-__all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'probe_path', 'Protocol', 'protocol_dict', 'protocol_hash',
-           'save_protocol', 'refuse_frozen', 'freeze_protocol', 'key_path', 'read_session_key', 'protocol_seal',
-           'check_fields', 'load_protocol', 'create_session_key', 'seal_protocol', 'receipt', 'check_receipt',
-           'seal_registered', 'grip_loop_for', 'controller_mismatch', 'Slot', 'schedule']
+__all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'TUPLE_FIELDS', 'probe_path', 'Protocol', 'protocol_dict',
+           'protocol_hash', 'save_protocol', 'refuse_frozen', 'freeze_protocol', 'key_path', 'read_session_key',
+           'protocol_seal', 'check_fields', 'load_protocol', 'create_session_key', 'seal_protocol', 'receipt',
+           'check_receipt', 'seal_registered', 'grip_loop_for', 'controller_mismatch', 'limit_failure', 'reruns',
+           'counted_success', 'counted_force', 'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
@@ -73,6 +74,19 @@ class Protocol:
     object_conditions: dict = field(default_factory=dict)
     # beyond the paper: the grip loop of the arm that predicts its grip force (`gift.grip.GripLoop`, a dict); None: none
     grip_loop: dict | None = None
+    # a rollout the force limit stopped is the policy's behaviour: "failure" (it fails, and its grip force counts at
+    # `limit_force_n`, censored); "rerun" (excluded and its slot run again, the rule of protocols before this field)
+    limit_stops: str = "failure"
+    limit_force_n: float = 4.5
+    # what the target deviation is measured from: "declared" (`force_target_n`) or "demonstrated" (the median hold of
+    # the training episodes, computed at registration from the dataset into `demonstrated_hold`, with their hashes)
+    target_reference: str = "declared"
+    demonstrated_hold: dict | None = None
+    # a positive control's verdict: the tests that must each give p < alpha ("target_deviation", "slope") and, for a
+    # compared policy that sees force, the pre-flight reliance below 0 ("reliance"); (): no verdict
+    verdict_tests: tuple = ()
+    # how rollouts_per_policy was chosen: a power analysis from a pilot (`06d_plan`), or None (not recorded)
+    sample_size: dict | None = None
     frozen_at: str | None = None
 
     def __post_init__(self):                                            # 30 and 30.0 are one protocol (and one hash)
@@ -85,12 +99,15 @@ class Protocol:
 # %% ../nbs/05a_protocol.ipynb #7c33c8bc
 def protocol_dict(p: Protocol) -> dict:
     d = asdict(p)
-    d["grip_fingers"], d["hold_phases"], d["probe_roi"] = list(p.grip_fingers), list(p.hold_phases), list(p.probe_roi)
+    for k in TUPLE_FIELDS: d[k] = list(d[k])
     return d
 
 # added after version 1's first files
+# added after version 1's first files, each at the value a file without it means (its hash leaves it out)
 LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None,
-                    object_conditions={}, grip_loop=None)
+                    object_conditions={}, grip_loop=None, limit_stops="rerun", limit_force_n=4.5,
+                    target_reference="declared", demonstrated_hold=None, verdict_tests=[], sample_size=None)
+TUPLE_FIELDS = ("grip_fingers", "hold_phases", "probe_roi", "verdict_tests")     # lists in the file, tuples in memory
 
 def protocol_hash(p: Protocol) -> str:
     ("SHA-256 of the protocol's content (all fields but `frozen_at`; a later field at its default is left out, so "
@@ -151,7 +168,15 @@ def protocol_seal(key: bytes, sha256: str) -> str:
 def _check_fields(d, path, model=ProtocolFile):
     "Every field by its declared schema (`gift.schemas.ProtocolFields`), then the rules that tie two fields together."
     validate(model, d, path, "correct the value (see gift.schemas.ProtocolFields for every field's type and range)")
-    if d.get("primary_metric") == "target_deviation" and d.get("force_target_n") is None:
+    demonstrated = d.get("target_reference") == "demonstrated"
+    if demonstrated and d.get("frozen_at") is not None and d.get("demonstrated_hold") is None:
+        raise FileProblem(path, "target_reference is 'demonstrated' but the frozen protocol holds no demonstrated_hold",
+                          "register it with gift rollout register, which measures the demonstrated hold from the "
+                          "training dataset", "demonstrated_hold")
+    if "target_deviation" in d.get("verdict_tests", ()) and not demonstrated and d.get("force_target_n") is None:
+        raise FileProblem(path, "verdict_tests names target_deviation but no target is declared",
+                          "declare force_target_n, or target_reference 'demonstrated'", "verdict_tests")
+    if d.get("primary_metric") == "target_deviation" and not demonstrated and d.get("force_target_n") is None:
         raise FileProblem(
             path,
             "primary_metric is 'target_deviation' but no force_target_n is declared",
@@ -192,7 +217,8 @@ def _read_protocol(path) -> tuple:
     stored, seal = d.pop("sha256"), d.pop("seal", None)
     d.pop("schema")
     d.pop("version")
-    for k in ("grip_fingers", "hold_phases", "probe_roi"):
+    for k, v in LATER_FIELDS.items(): d.setdefault(k, json.loads(json.dumps(v)))   # what a file without it meant
+    for k in TUPLE_FIELDS:
         if k in d: d[k] = tuple(d[k])
     p = Protocol(**d)
     if stored != protocol_hash(p):
@@ -281,6 +307,28 @@ def controller_mismatch(header: dict, p: Protocol) -> str | None:
     diff = sorted(k for k in set(want) | set(got) if want.get(k) != got.get(k))
     ran, declared = [got.get(k) for k in diff], [want.get(k) for k in diff]
     return f"its grip loop differs from the protocol's in {diff}: {ran} != {declared}"
+
+
+# %% ../nbs/05a_protocol.ipynb #064ad66e
+def limit_failure(status: str | None, p: Protocol, cause: str | None = "grip") -> bool:
+    ("Whether a rollout that ended with `status` is a failure of its policy under `p`: a stop by the grip's own limit "
+     "(force or current; `cause` `grip`, what a log's end records), not the device's (an over-temperature servo).")
+    return status == "limit" and p.limit_stops == "failure" and cause != "device"
+
+def reruns(status: str | None, p: Protocol, cause: str | None = "grip") -> bool:
+    "Whether a rollout that ended with `status` is excluded and its slot run again under `p`."
+    return status != "completed" and p.rerun_interrupted and not limit_failure(status, p, cause)
+
+def counted_success(outcome: str | None, status: str | None, p: Protocol) -> bool:
+    "Success as the analysis counts it: held, and not stopped by the force limit."
+    return outcome == "held" and not limit_failure(status, p)
+
+def counted_force(outcome: str | None, status: str | None, hold_median_n, p: Protocol) -> float | None:
+    ("The rollout's value in the force metrics: its hold median if it succeeded, `p.limit_force_n` (censored) if the "
+     "force limit stopped it, else None (no hold to measure).")
+    if limit_failure(status, p): return float(p.limit_force_n)
+    ok = counted_success(outcome, status, p) and hold_median_n is not None and not math.isnan(float(hold_median_n))
+    return float(hold_median_n) if ok else None
 
 
 # %% ../nbs/05a_protocol.ipynb #35783f8e

@@ -135,6 +135,7 @@ class RolloutResult:
     path: Path | None = None
     outcome: str | None = None
     unsafe: list = field(default_factory=list)   # what failed while making the rig safe (the hand may still be closed)
+    limit_cause: str | None = None               # a limit stop's: `grip` (force or current: the policy's) or `device`
 
 def _open(hand, reason: str | None = None) -> str | None:
     "Open the hand (tripped, if `reason`), retried by the driver: None once it opened, else what failed."
@@ -220,6 +221,7 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
     p99 = float(np.percentile(np.array(work) * 1000, 99)) if work else None
     vid = dict(video_frames=video.close(), video_error=video.error) if video is not None else {}
     if grip is not None: vid["grip_fault"] = grip.fault
+    cause = (hand.trip_cause or "device") if status == "limit" else None
     writer.end(
         status,
         note,
@@ -229,11 +231,12 @@ def run_rollout(rig: Rig, runner, estimator, retargeter, trajectory, p: Protocol
         work_ms_p99=p99,
         realtime=realtime,
         unsafe=unsafe,
+        limit_cause=cause,
         **vid,
     )
     return RolloutResult(writer.header["rollout"], writer.header.get("slot", 0), writer.header["policy"], status, note,
                          steps,
-                         lift.fired, lift.fired_at_s, runner.missed, p99, writer.part, unsafe=unsafe)
+                         lift.fired, lift.fired_at_s, runner.missed, p99, writer.part, unsafe=unsafe, limit_cause=cause)
 
 # %% ../nbs/05c_rig.ipynb #1f69a489
 def release(rig: Rig, trajectory, seconds: float = 2.0) -> str | None:

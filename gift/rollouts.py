@@ -13,7 +13,7 @@ from .files import (MAX_JSON_BYTES, FileProblem, loads_strict, refuse_link, regu
 from .protocol import (Protocol, probe_path, check_fields, controller_mismatch, create_session_key, freeze_protocol,
                            grip_loop_for, key_path, refuse_frozen,
                            load_protocol, protocol_hash,
-                           read_session_key, schedule)
+                           read_session_key, reruns, schedule)
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
 from .panel import Panel, Ticker, progress, show_figure
@@ -21,8 +21,8 @@ from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, 
 
 # %% auto #0
 __all__ = ['COPY_FORCE_N_PER_N', 'PROBES_FILE', 'artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path',
-           'verify_artefacts', 'force_preflight', 'preflight_warnings', 'SessionError', 'RolloutSession', 'read_probes',
-           'append_probe', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+           'verify_artefacts', 'demonstrated_hold', 'force_preflight', 'preflight_warnings', 'SessionError',
+           'RolloutSession', 'read_probes', 'append_probe', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -52,11 +52,21 @@ def check_arm(name: str, ckpt) -> dict:
                           f"give the {name} arm the checkpoint trained as {name}")
     return meta
 
+def _training_dataset(metas: dict, p: Protocol, checkpoints: dict) -> Path:
+    "The one dataset both compared policies were trained on (their `gift_train` metadata)."
+    roots = {Path(metas[k]["config"]["dataset_root"]).resolve() for k in (p.policy_a, p.policy_b)}
+    if len(roots) != 1:
+        raise FileProblem(checkpoints[p.policy_a], f"the compared policies were trained on different datasets "
+                          f"({sorted(map(str, roots))})", "give --demonstrations DATASET: the one the target is "
+                          "measured from")
+    return roots.pop()
+
 def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration,
                       reporting_calibration=None,
-                      probe_dataset=None) -> Protocol:
+                      probe_dataset=None, demonstrations=None) -> Protocol:
     ("Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, "
-     "given a dataset), and freeze the protocol to `path`.")
+     "given a dataset), and freeze the protocol to `path`; a protocol whose target is the demonstrated hold has it "
+     "measured from `demonstrations` (default: the dataset the compared policies were trained on).")
     path = Path(path)
     if path.suffix != ".json":                    # NAME.json, NAME.key, NAME.force_probe.json: its own, by name
         raise FileProblem(path, "a protocol file is named NAME.json", "register it at a path ending in .json")
@@ -89,6 +99,9 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
                         p.n_action_steps)
         files.append(probe_path(path).name)
     arts = {f: artefact_sha256(base / f) for f in files}
+    if p.target_reference == "demonstrated":
+        named["demonstrated_hold"] = demonstrated_hold(demonstrations or _training_dataset(metas, p, checkpoints), p,
+                                                       base)
     frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
     create_session_key(path)                                           # seals the session's logs (05a: the session key)
     return frozen
@@ -106,6 +119,32 @@ def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
         elif artefact_sha256(q) != sha: out.append(f"{q}: changed since the protocol was frozen (sha256 "
                                                    f"{artefact_sha256(q)[:12]} != {sha[:12]})")
     return out
+
+# %% ../nbs/05_rollouts.ipynb #55236428
+def demonstrated_hold(dataset, p: Protocol, base=None) -> dict:
+    ("What a transfer test compares the robot with, measured from the training data before any "
+     "rollout: per episode the "
+     "median grip-pair force (glove N) over its grip frames (the pair's mean above `p.contact_threshold_n`), and their "
+     "median; each episode's state rows hashed, so the figure names the data it came from.")
+    from gift.files import dataset_columns, sha256_bytes
+    from gift.spec import FORCE_DIMS
+    cols = dataset_columns(dataset, ["observation.state", "episode_index"])
+    state, episode = np.asarray(cols["observation.state"], np.float32), np.asarray(cols["episode_index"]).ravel()
+    grip = state[:, FORCE_DIMS][:, [FINGERS.index(f) for f in p.grip_fingers]].astype(float).mean(1)
+    per, hashes = {}, {}
+    for e in np.unique(episode):
+        at = episode == e
+        hashes[str(int(e))] = sha256_bytes(np.ascontiguousarray(state[at]).tobytes())
+        g = grip[at & (grip > p.contact_threshold_n)]
+        if g.size: per[str(int(e))] = float(np.median(g))
+    if not per:
+        raise FileProblem(dataset, f"no episode has a grip frame (grip-pair force above {p.contact_threshold_n} N)",
+                          "record demonstrations that grip the cup, or declare target_reference 'declared'",
+                          "observation.state")
+    where = _rel(dataset, Path(base)) if base is not None else str(dataset)
+    return dict(n=float(np.median(list(per.values()))), dataset=where, contact_threshold_n=p.contact_threshold_n,
+                per_episode_n=per, episodes=hashes)
+
 
 # %% ../nbs/05_rollouts.ipynb #c9027586
 def force_preflight(checkpoints: dict, dataset, out, served: int | None = None) -> dict:
@@ -288,7 +327,8 @@ def scan(self: RolloutSession):
                 "slot",
             )
         complete = not log.truncated and log.status == "completed" and log.label is not None
-        if complete or (log.label is not None and not self.p.rerun_interrupted):
+        cause = (log.end or {}).get("limit_cause", "grip")
+        if complete or (log.label is not None and not reruns(log.status, self.p, cause)):
             if slot in done:
                 raise FileProblem(
                     log.path,
@@ -481,7 +521,8 @@ def _run_slots(session, labeller, count, on_interrupt, say, max_interruptions, b
             + (f" ({note})" if note else ""))
         bar.n = session.n_done
         bar.set_postfix_str(_tally_line(session.tallies()))
-        streak = streak + 1 if r.status != "completed" else 0
+        # a stop whose slot runs again counts toward the streak; one that counts as the policy's behaviour does not
+        streak = streak + 1 if r.status != "completed" and reruns(r.status, session.p, r.limit_cause) else 0
         if r.status != "completed":
             if streak >= max_interruptions:
                 say(f"slot {slot.slot} was interrupted {streak} times in a row ({r.note}): stopping. This is not bad "

@@ -14,8 +14,9 @@ __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'P
            'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile',
            'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile',
            'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'GripLoopFields',
-           'ProtocolFields', 'ProtocolFile', 'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile',
-           'SegmentFile', 'TrajectoryFile', 'BenchTableFile', 'BenchRowFile', 'DemoConfigFile']
+           'DemonstratedHoldFields', 'SampleSizeFields', 'ProtocolFields', 'ProtocolFile', 'LogHeaderFile',
+           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'BenchTableFile',
+           'BenchRowFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -170,6 +171,27 @@ class GripLoopFields(Closed):
     rate_hz: Annotated[float, Field(gt=0, le=1000, allow_inf_nan=False)]
     frozen_s: Annotated[float, Field(gt=0, le=60, allow_inf_nan=False)]
 
+class DemonstratedHoldFields(Closed):
+    "The training episodes' hold (05_rollouts `demonstrated_hold`), measured at registration: what the robot meets."
+    n: Range(0, 100)                            # the median over episodes of each episode's median grip-pair force
+    dataset: str
+    contact_threshold_n: Range(0, 100)          # a frame is a grip frame above it
+    per_episode_n: dict[str, Range(0, 100)]     # episode index -> its median grip-pair force over its grip frames
+    episodes: dict[str, Sha256]                 # episode index -> sha256 of its state rows
+
+class SampleSizeFields(Closed):
+    "How a protocol's rollouts per arm were chosen (`06d_plan`): the simulated power at the planned n, from a pilot."
+    n: Count(1)
+    power: Fraction                             # requested
+    achieved: Fraction                          # simulated at n
+    alpha: Fraction
+    tests: Annotated[list[Literal["grip_force", "target_deviation", "slope"]], Field(min_length=1)]
+    reps: Count(1)
+    seed: Annotated[int, Field(ge=0)]
+    method: Name
+    pilot_source: Name
+    pilot_protocol_sha256: Sha256
+
 class ProtocolFields(Closed):
     name: Name
     policy_a: Name
@@ -210,6 +232,12 @@ class ProtocolFields(Closed):
     object_conditions: dict[Name, Range(0.01, 100)] = {}
     # beyond the paper: the grip loop of the arm that predicts its grip force (`04f_grip_loop`); None: no loop
     grip_loop: GripLoopFields | None = None
+    limit_stops: Literal["failure", "rerun"] = "failure"
+    limit_force_n: Range(0, 100) = 4.5
+    target_reference: Literal["declared", "demonstrated"] = "declared"
+    demonstrated_hold: DemonstratedHoldFields | None = None
+    verdict_tests: list[Literal["target_deviation", "slope", "reliance"]] = []
+    sample_size: SampleSizeFields | None = None
     frozen_at: str | None = None
 
 class ProtocolFile(ProtocolFields):

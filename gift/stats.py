@@ -13,7 +13,7 @@ from .dose import dose_response
 from .files import FileProblem, printable, write_output
 from .schemas import SummaryRowFile, validate
 from .protocol import (Protocol, check_receipt, controller_mismatch, load_protocol, probe_path, protocol_hash,
-                           read_session_key, schedule)
+                           read_session_key, schedule, counted_force, counted_success, limit_failure)
 from .spec import FINGERS, N_ACTUATORS, N_FINGERS, CONTROL_HZ
 from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
 
@@ -21,9 +21,9 @@ from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recordi
 __all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'OPTIONAL_ROW_DEFAULTS', 'write_synthetic_log',
            'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason',
            'ceiling_fractions', 'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv',
-           'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline', 'schedule_deviations', 'analyse',
-           'paper_consistent_rows', 'example_dir', 'load_rows', 'reporting_calibration', 'analyse_input',
-           'verification', 'force_reliance', 'write_report']
+           'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline', 'target_force',
+           'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir', 'declared_verdict', 'load_rows',
+           'reporting_calibration', 'analyse_input', 'verification', 'force_reliance', 'write_report']
 
 # %% ../nbs/06_stats.ipynb #bdf4c867
 from .rollout_log import RolloutLogWriter
@@ -109,7 +109,8 @@ def exclusion_reason(log: RolloutLog, p: Protocol, count_unverified: bool = Fals
     if log.misfiled: return "misfiled: " + log.misfiled
     if log.impossible: return "impossible records: " + log.impossible
     if log.unverified and not count_unverified: return log.unverified + " (counted only with --count-unverified)"
-    if log.status != "completed": return f"interrupted ({log.status}): {log.end.get('note', '')}".rstrip(": ")
+    if log.status != "completed" and not limit_failure(log.status, p, (log.end or {}).get("limit_cause", "grip")):
+        return f"interrupted ({log.status}): {log.end.get('note', '')}".rstrip(": ")
     if log.label is None: return "unlabelled: no operator label"
     sf = stale_fraction(log, p)
     if sf > p.stale_frame_max_fraction:
@@ -365,35 +366,45 @@ def _force_session(inc: pd.DataFrame, p: Protocol) -> str | None:
                          "force comparisons are same-session only: declare force_session in the protocol")
     return str(counts.index[0])
 
-def _arm(df: pd.DataFrame) -> dict:
-    succ = df[df.outcome.map(is_success).astype(bool)]
-    meds = [m for m in succ.hold_median_n if m is not None and not pd.isna(m)]
+def _successes(df, p) -> pd.Series:
+    "Per row: a success as the protocol counts it (held, not stopped by the force limit)."
+    return pd.Series([counted_success(r.outcome, r.status, p) for r in df.itertuples()], index=df.index, dtype=bool)
+
+def _arm(df: pd.DataFrame, p: Protocol) -> dict:
+    meds = _medians(df, p)
     return dict(
         n=int(len(df)),
         grasps=int(df.outcome.map(is_grasp).astype(bool).sum()),
-        successes=int(len(succ)),
+        successes=int(_successes(df, p).sum()),
+        limit_failures=int(sum(limit_failure(s, p) for s in df.status)),
         n_medians=len(meds),
         **arm_summary(meds),
     )
 
-def _medians(df):
-    return [
-        float(m) for m in df[df.outcome.map(is_success).astype(bool)].hold_median_n if m is not None and not pd.isna(m)
-    ]
+def _medians(df, p: Protocol) -> list[float]:
+    "The arm's values in the force metrics: successful rollouts' hold medians and, censored, its force-limit stops."
+    vals = (counted_force(r.outcome, r.status, r.hold_median_n, p) for r in df.itertuples())
+    return [v for v in vals if v is not None]
 
 def _policies(inc, p, fs):
     out = {}
     for name, df in inc.groupby("policy", sort=False):
         if name in (p.policy_a, p.policy_b): df = df[df.session == fs]
-        out[name] = _arm(df) | dict(sessions=sorted(df.session.unique().tolist()))
+        out[name] = _arm(df, p) | dict(sessions=sorted(df.session.unique().tolist()))
     return out
 
 # %% ../nbs/06_stats.ipynb #157f4bc0
+def target_force(p: Protocol) -> float | None:
+    "The force the target deviation is measured from: the frozen demonstrated hold, or the declared target."
+    if p.target_reference == "demonstrated": return p.demonstrated_hold["n"] if p.demonstrated_hold else None
+    return p.force_target_n
+
 def _target_comparison(A, B, p) -> dict | None:
     "a's |hold median - target| against b's, one-sided (a closer), when the protocol declares a target."
-    if p.force_target_n is None: return None
-    da, db = ([abs(m - p.force_target_n) for m in _medians(X)] for X in (A, B))
-    return dict(a=p.policy_a, b=p.policy_b, target_n=p.force_target_n, alternative="less",
+    target = target_force(p)
+    if target is None: return None
+    da, db = ([abs(m - target) for m in _medians(X, p)] for X in (A, B))
+    return dict(a=p.policy_a, b=p.policy_b, target_n=target, reference=p.target_reference, alternative="less",
                 **mann_whitney(da, db, "less"),
                 median_deviation_a_n=arm_summary(da)["median_n"], median_deviation_b_n=arm_summary(db)["median_n"])
 
@@ -410,11 +421,11 @@ def _ceiling_summary(inc) -> dict:
 
 def _force_and_success(inc, p, fs):
     A, B = (inc[(inc.policy == k) & (inc.session == fs)] for k in (p.policy_a, p.policy_b))
-    mw = mann_whitney(_medians(A), _medians(B), p.alternative)
-    ma, mb = arm_summary(_medians(A))["median_n"], arm_summary(_medians(B))["median_n"]
+    mw = mann_whitney(_medians(A, p), _medians(B, p), p.alternative)
+    ma, mb = arm_summary(_medians(A, p))["median_n"], arm_summary(_medians(B, p))["median_n"]
     force = dict(a=p.policy_a, b=p.policy_b, session=fs, alternative=p.alternative, **mw,
                  median_a_n=ma, median_b_n=mb, reduction=(1 - ma / mb) if ma is not None and mb else None)
-    ka, kb = int(A.outcome.map(is_success).astype(bool).sum()), int(B.outcome.map(is_success).astype(bool).sum())
+    ka, kb = int(_successes(A, p).sum()), int(_successes(B, p).sum())
     diff = 100 * (ka / len(A) - kb / len(B)) if len(A) and len(B) else None
     success = dict(a=p.policy_a, b=p.policy_b, session=fs, successes_a=ka, n_a=int(len(A)), successes_b=kb,
                    n_b=int(len(B)),
@@ -448,7 +459,7 @@ def _representatives(inc, p, fs, policies):
     out = {}
     for name in (p.policy_a, p.policy_b):
         med = policies.get(name, {}).get("median_n")
-        held = inc.outcome.map(is_success).astype(bool)
+        held = _successes(inc, p)
         df = inc[(inc.policy == name) & (inc.session == fs) & held & inc.hold_median_n.notna()]
         if med is None or df.empty: continue
         out[name] = int(df.loc[(df.hold_median_n.astype(float) - med).abs().idxmin(), "rollout"])
@@ -558,6 +569,30 @@ def example_dir() -> Path:
     from importlib.resources import files
     return Path(str(files("gift"))) / "data" / "example_evaluation"
 
+# %% ../nbs/06_stats.ipynb #18dcecba
+def _sees_force(r: dict) -> bool:
+    "Whether a probed policy reads its force input (the probe's record; else: its reliance is not exactly 0)."
+    return r["sees_force"] if r.get("sees_force") is not None else list(r["reliance_flex_per_n"][1:]) != [0.0, 0.0]
+
+def declared_verdict(report: dict, p: Protocol) -> dict | None:
+    "The protocol's declared verdict (`verdict_tests`) on a report: each test's p and whether it passed; None: none."
+    if not p.verdict_tests: return None
+    tests, a = {}, p.policy_a
+    if "target_deviation" in p.verdict_tests:
+        tc = report.get("target_comparison") or {}
+        tests["target_deviation"] = dict(p=tc.get("p"), target_n=tc.get("target_n"), reference=p.target_reference,
+                                         passed=tc.get("p") is not None and tc["p"] < p.alpha)
+    if "slope" in p.verdict_tests:
+        dr = report.get("dose_response") or {}
+        tests["slope"] = dict(p=dr.get("p"), difference=dr.get("difference"), ci=dr.get("ci"),
+                              passed=dr.get("p") is not None and dr["p"] < p.alpha)
+    r = ((report.get("force_reliance") or {}).get("policies") or {}).get(a)
+    if "reliance" in p.verdict_tests and (r is None or _sees_force(r)):
+        ci = r["reliance_flex_per_n"] if r else None
+        tests["reliance"] = dict(ci=ci, passed=ci is not None and ci[2] < 0)
+    return dict(passed=all(t["passed"] for t in tests.values()), alpha=p.alpha, tests=tests)
+
+
 # %% ../nbs/06_stats.ipynb #09b52838
 def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None,
               count_unverified: bool = False) -> pd.DataFrame:
@@ -620,6 +655,7 @@ def analyse_input(path, protocol_path=None, count_unverified: bool = False,
     # the declared grip loop of a force-target arm (every analysed log ran exactly it: `rows_from_logs`)
     report["grip_loop"] = p.grip_loop
     report["verification"] = verification(rows, key, count_unverified)
+    report["verdict"] = declared_verdict(report, p)
     return report
 
 def verification(rows: pd.DataFrame, key, count_unverified: bool) -> dict:
@@ -644,6 +680,7 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
     d = json.loads(q.read_text())
     return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []), served=d.get("served"),
                 policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"],
+                                  sees_force=v.get("sees_force"),
                                   force_range_n=v["force_range_n"],
                                   **({"force_reliance_n_per_n": v["force_reliance"]} if "force_reliance" in v else {}))
                           for k, v in d["probes"].items()})

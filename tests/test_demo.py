@@ -37,13 +37,29 @@ def test_demo_quick_end_to_end(tmp_path):
 
 
 def test_demo_quick_positive_control(tmp_path):
-    "The declared positive-control world runs through the same pipeline; its protocol declares the target-distance metric."
+    ("The declared positive-control world runs through the same pipeline, as a seeds study of one seed with the world's "
+     "recommended pair: its protocol declares the target-distance metric against the demonstrated hold and the verdict's "
+     "tests; the seeds table is made again from the run folder alone.")
     out = tmp_path / "pc"
-    r = run_gift("demo", "--quick", "--world", "positive-control", "--out", out, "--seed", "2", timeout=900)
-    assert "positive-control world" in r.stdout, r.stdout
-    proto = json.loads((out / "evaluation" / "protocol.json").read_text())
-    assert proto["primary_metric"] == "target_deviation" and proto["force_target_n"] == 1.2
-    md = (out / "report.md").read_text()
+    r = run_gift("demo", "--quick", "--world", "positive-control", "--seeds", "2", "--out", out, timeout=900)
+    assert "seeds 2 (positive-control world, force_target against without_force)" in r.stdout, r.stdout
+    run = out / "seed-2"
+    proto = json.loads((run / "evaluation" / "protocol.json").read_text())
+    assert proto["primary_metric"] == "target_deviation" and proto["force_target_n"] is None
+    assert proto["target_reference"] == "demonstrated" and proto["limit_stops"] == "failure"
+    assert proto["verdict_tests"] == ["target_deviation", "slope", "reliance"]
+    dh = proto["demonstrated_hold"]
+    assert len(dh["per_episode_n"]) == len(dh["episodes"]) == 3 and 0.3 < dh["n"] < 5
+    md = (run / "report.md").read_text()
     assert "## Positive control" in md and ("**PASSED**" in md or "**FAILED**" in md), md
-    rep = json.loads((out / "report.json").read_text())
-    assert rep["primary_metric"] == "target_deviation" and rep["target_comparison"]["target_n"] == 1.2
+    assert "## Emulated truth (not known to a lab)" in md and "meant to hold at 1.2 N" in md
+    rep = json.loads((run / "report.json").read_text())
+    assert rep["primary_metric"] == "target_deviation" and rep["target_comparison"]["target_n"] == dh["n"]
+    assert set(rep["verdict"]["tests"]) == {"target_deviation", "slope"}          # the loop's arm is blind: no reliance
+    table = json.loads((out / "seeds.json").read_text())
+    assert table["seeds"] == 1 and table["rows"][0]["seed"] == 2 and (out / "seeds.md").exists()
+    again = run_gift("seeds", run, "--out", tmp_path / "table")
+    assert "# Seeds: positive-control world, force_target against without_force" in again.stdout, again.stdout
+    assert json.loads((tmp_path / "table" / "seeds.json").read_text())["rows"] == table["rows"]
+    other = run_gift("demo", "--quick", "--world", "positive-control", "--seeds", "2,3", "--out", out, check=False)
+    assert other.returncode == 2 and "other settings" in other.stderr, other.stderr

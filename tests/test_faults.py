@@ -140,6 +140,7 @@ def test_hand_over_temperature_opens_it(lab):
     lab_.world.hand.temp_c[3] = 71.0; lab_.advance(0.05)
     v = hand.check(hand.read())
     assert v and "temperature" in v[0] and hand.tripped
+    assert hand.trip_cause == "device"                   # not the grip's: a protocol excludes it and runs its slot again
     lab_.advance(0.3); assert lab_.world.hand.u_cmd[2:].max() < 0.05
     record("hand link", "over-temperature servo", 1, 1, 0, "limit tripped, hand opened")
 

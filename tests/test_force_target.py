@@ -117,6 +117,7 @@ def test_grip_loop_force_limit_and_frozen_estimate(grip_rig):
     lab, hand, rig, est, rollout = grip_rig
     res, log = rollout(1, _Estimate(est, at=20, add=5.0))                       # the estimate over the force limit
     assert res.status == "limit" and "force" in res.note and res.steps == 19, (res.status, res.note, res.steps)
+    assert res.limit_cause == "grip" and log.end["limit_cause"] == "grip"     # the policy's squeeze: a failure of its arm
     assert res.unsafe == [] and _opened(lab)
     res, log = rollout(2, _Estimate(est, at=20, freeze=[0.8, 0.8, 0.0, 0.0, 0.0]))    # the estimate freezes in contact
     assert res.status == "completed" and "stayed exactly" in log.end["grip_fault"], log.end

@@ -58,3 +58,23 @@ def test_interrupted_and_edited_logs_are_reported(tmp_path, gift):
     reasons = {x["rollout"]: x["reason"] for x in rep["excluded"]}
     assert reasons[7].startswith("interrupted (watchdog)") and reasons[2].startswith("log edited after recording")
     assert rep["verification"]["unverified_counted"] is True
+
+
+def test_rollout_plan_from_a_pilot_then_register_with_it(tmp_path, gift, tiny_kit):
+    ("`gift rollout plan` on a pilot's logs: the rollouts per arm for power 0.8, written as a plan that registration "
+     "freezes as the protocol's sample-size rationale.")
+    from conftest import register_args
+    p = freeze_protocol(Protocol(rollouts_per_policy=8), tmp_path / "pilot.json")
+    create_session_key(tmp_path / "pilot.json")
+    logs = tmp_path / "logs"; make_session(logs, protocol_hash(p), key=read_session_key(tmp_path / "pilot.json"))
+    r = gift("rollout", "plan", "--pilot", logs, "--protocol", tmp_path / "pilot.json", "--reps", "200",
+             "--out", tmp_path / "plan.json")
+    plan = json.loads((tmp_path / "plan.json").read_text())
+    assert 2 <= plan["n"] <= 6 and plan["achieved"] >= 0.8 and plan["tests"] == ["grip_force"], plan
+    assert f"{plan['n']} rollouts per arm" in r.stdout
+    gift(*register_args(tiny_kit, tmp_path / "study.json"), "--plan", tmp_path / "plan.json")
+    study = json.loads((tmp_path / "study.json").read_text())
+    assert study["rollouts_per_policy"] == plan["n"] and study["sample_size"]["pilot_source"] == str(logs)
+    bad = gift(*register_args(tiny_kit, tmp_path / "other.json", "rollouts_per_policy=30"), "--plan",
+               tmp_path / "plan.json", check=False)
+    assert bad.returncode == 2 and "contradicts the plan" in bad.stderr, bad.stderr
