@@ -28,6 +28,10 @@ def pilot_units(rows: pd.DataFrame, p: Protocol, stiffness: dict | None = None) 
      "`stiffness` (NaN: unknown).")
     from gift.dose import row_stiffness
     inc = rows[rows.excluded.isna()] if "excluded" in rows else rows
+    if "session" in inc:                           # the compared session: where the analysis compares the two arms
+        pair = inc[inc.policy.isin([p.policy_a, p.policy_b])]
+        fs = p.force_session or (pair.session.mode().iloc[0] if len(pair) else None)
+        inc = inc[inc.session == fs]
     k = (inc.rollout.map(lambda r: stiffness.get(int(r), math.nan)) if stiffness is not None
          else row_stiffness(inc, p.object_conditions) if p.object_conditions else pd.Series(math.nan, index=inc.index))
     status = inc.status if "status" in inc else pd.Series("completed", index=inc.index)

@@ -202,3 +202,12 @@ def test_wall_clock_check_sees_an_emulator():
     assert wall_clock_calls("emu = GloveEmulator(seed=3).start()") == ["GloveEmulator"]
     assert wall_clock_calls("lab = Lab(seed=2, realtime=True).start()") == ["Lab"]
     assert wall_clock_calls("e = HandEmulator(World(), realtime=False)\nlab = Lab(seed=2)") == []
+
+
+README_WORDS_AT_MOST = 1600                # a guide a newcomer reads in ten minutes; dated runs go on the results page
+
+def test_readme_keeps_its_word_budget():
+    "README.md (made from nbs/index.ipynb) stays a guide: at most README_WORDS_AT_MOST words, as `wc -w` counts them."
+    n = len((ROOT / "README.md").read_text().split())
+    assert n <= README_WORDS_AT_MOST, (f"README.md has {n} words (at most {README_WORDS_AT_MOST}): move dated runs and "
+                                       "history to nbs/results.ipynb, then `python scripts/docs.py readme`")
