@@ -923,6 +923,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                               'gift.schemas.validate': ('schemas.html#validate', 'gift/schemas.py'),
                               'gift.schemas.vec': ('schemas.html#vec', 'gift/schemas.py')},
             'gift.seeds': { 'gift.seeds._f': ('seeds.html#_f', 'gift/seeds.py'),
+                            'gift.seeds._seed_row': ('seeds.html#_seed_row', 'gift/seeds.py'),
                             'gift.seeds._target_effect': ('seeds.html#_target_effect', 'gift/seeds.py'),
                             'gift.seeds.pool_effects': ('seeds.html#pool_effects', 'gift/seeds.py'),
                             'gift.seeds.seed_row': ('seeds.html#seed_row', 'gift/seeds.py'),

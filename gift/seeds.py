@@ -57,7 +57,12 @@ def _target_effect(report: dict, p) -> dict:
 
 def seed_row(folder) -> dict:
     "One seed's row: its settings, every verdict's numbers, and its two effects with their variances."
-    folder = Path(folder)
+    try: return _seed_row(Path(folder))
+    except (KeyError, TypeError, IndexError, AttributeError) as e:      # a report.json of another shape (edited, foreign)
+        raise FileProblem(Path(folder) / "report.json", f"not a demo run's report ({type(e).__name__}: {e})",
+                          f"rerun the run's analysis (`gift demo --out {folder}` continues it)") from None
+
+def _seed_row(folder: Path) -> dict:
     for f in SEED_FILES:
         if not (folder / f).is_file():
             raise FileProblem(folder / f, "missing: not a finished demo run", "finish the run (`gift demo --out "
