@@ -518,6 +518,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                            'gift.hand.TelemetryLoop.latency_ms': ('hand_driver.html#telemetryloop.latency_ms', 'gift/hand.py'),
                            'gift.hand.TelemetryLoop.start': ('hand_driver.html#telemetryloop.start', 'gift/hand.py'),
                            'gift.hand.TelemetryLoop.stop': ('hand_driver.html#telemetryloop.stop', 'gift/hand.py'),
+                           'gift.hand.limit_cause': ('hand_driver.html#limit_cause', 'gift/hand.py'),
                            'gift.hand.limit_violations': ('hand_driver.html#limit_violations', 'gift/hand.py')},
             'gift.lerobot.config_gift_aero_so101': { 'gift.lerobot.config_gift_aero_so101.GiftAeroSO101Config': ( 'lerobot_robot_config.html#giftaeroso101config',
                                                                                                                   'gift/lerobot/config_gift_aero_so101.py'),

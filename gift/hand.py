@@ -11,7 +11,8 @@ import numpy as np
 from .spec import ACT_LO, ACTUATORS, CURRENT_LSB_MA, SERVO_BASELINES, TENSION_SIGN, N_ACTUATORS
 
 # %% auto #0
-__all__ = ['WRITE_TIMEOUT_S', 'SafetyLimits', 'limit_violations', 'HandReading', 'HandError', 'HandDriver', 'TelemetryLoop']
+__all__ = ['WRITE_TIMEOUT_S', 'SafetyLimits', 'limit_violations', 'limit_cause', 'HandReading', 'HandError', 'HandDriver',
+           'TelemetryLoop']
 
 # %% ../nbs/15_hand_driver.ipynb #36520f5c
 @dataclass
@@ -43,6 +44,12 @@ def limit_violations(limits: SafetyLimits, current_ma, temp_c, force_n=None) -> 
         for i in np.flatnonzero(f > limits.max_force_n):
             out.append(f"finger {i} force {f[i]:.2f} N > {limits.max_force_n} N")
     return out
+
+def limit_cause(limits: SafetyLimits, current_ma, force_n=None) -> str:
+    ("Whose limit a tripping reading broke: `grip` where the squeeze itself did (a force or current over its limit: "
+     "the policy's doing), else `device` (a servo's temperature, say).")
+    cool = np.full(np.shape(current_ma), -np.inf)                  # temperature left out
+    return "grip" if limit_violations(limits, current_ma, cool, force_n) else "device"
 
 # %% ../nbs/15_hand_driver.ipynb #507747fb
 @dataclass
@@ -209,10 +216,7 @@ class HandDriver:
     def check(self, reading: HandReading, force_n=None) -> list[str]:
         "Check a reading (and optional force estimate) against the limits; trips on any violation."
         v = limit_violations(self.limits, reading.current_ma, reading.temp_c, force_n)
-        # the grip's own limits (force, current), temperature left out: a squeeze the policy made
-        cool = np.full(np.shape(reading.temp_c), -np.inf)
-        grip = bool(limit_violations(self.limits, reading.current_ma, cool, force_n))
-        if v: self.trip("; ".join(v), "grip" if grip else "device")
+        if v: self.trip("; ".join(v), limit_cause(self.limits, reading.current_ma, force_n))
         return v
 
     def arm_watchdog(self):

@@ -72,6 +72,7 @@ class FakeHand:
     def __init__(self, fail_read_at=None, open_fails=False):
         from gift.hand import SafetyLimits
         self.limits, self.tripped, self.cmd, self.opened, self.reads = SafetyLimits(), None, np.zeros(N_ACTUATORS), 0, 0
+        self.trip_cause = None
         self.fail_read_at, self.open_fails, self.current = fail_read_at, open_fails, np.zeros(N_ACTUATORS)
     def read(self):
         from gift.hand import HandReading
@@ -79,18 +80,18 @@ class FakeHand:
         if self.reads == self.fail_read_at: raise RuntimeError('USB cable pulled')
         return HandReading(0.0, self.cmd.copy(), self.current.copy(), np.zeros(N_ACTUATORS), np.full(N_ACTUATORS, 30.0))
     def check(self, r, force_n=None):
-        from gift.hand import limit_violations
+        from gift.hand import limit_cause, limit_violations
         v = limit_violations(self.limits, r.current_ma, r.temp_c, force_n)
-        if v: self.trip('; '.join(v))
+        if v: self.trip('; '.join(v), limit_cause(self.limits, r.current_ma, force_n))
         return v
     def command(self, a): self.cmd = np.asarray(a, float)
     def open_safely(self):
         if self.open_fails: raise OSError(5, 'Input/output error')
         self.opened += 1
-    def trip(self, reason):
-        self.tripped = self.tripped or reason
+    def trip(self, reason, cause='device'):
+        if not self.tripped: self.tripped, self.trip_cause = reason, cause
         return self.open_safely()
-    def reset_trip(self): self.tripped = None
+    def reset_trip(self): self.tripped = self.trip_cause = None
     def arm_watchdog(self): pass
     def disarm_watchdog(self): pass
 
