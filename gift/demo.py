@@ -355,7 +355,9 @@ def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     if report.get("dose_response"):
         from gift.dose import dose_figure
         figs["dose_response"] = out / "figures" / "dose_response.png"
-        dose_figure(report["dose_response"], p.force_target_n, figs["dose_response"])
+        from gift.stats import target_force
+        dose_figure(report["dose_response"], target_force(p), figs["dose_response"],
+                    "demonstrated hold" if p.target_reference == "demonstrated" else "target")
     return dict(report=report, figures={k: str(v) for k, v in figs.items()}, channel=channel)
 
 def force_channel_summary(ev: Path, report: dict, p) -> dict:

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import scipy.stats as sps
 from .files import write_figure
-from .protocol import counted_force
+from .protocol import counted_force, limit_failure
 
 # %% auto #0
 __all__ = ['slope_fit', 'row_stiffness', 'dose_response', 'dose_figure']
@@ -38,11 +38,13 @@ def row_stiffness(rows: pd.DataFrame, conditions: dict) -> pd.Series:
 
 # %% ../nbs/06b_dose_response.ipynb #4c74adfd
 def _arm_points(df, p):
-    "(stiffness, force) of the arm's rollouts in the force metrics: successes, and force-limit stops censored."
+    ("(stiffness, force, censored) of the arm's rollouts in the force metrics: successes, and force-limit stops "
+     "(censored at the limit).")
     status = df.status if "status" in df else pd.Series("completed", index=df.index)
     y = [counted_force(o, s, h, p) for o, s, h in zip(df.outcome, status, df.hold_median_n)]
     ok = np.array([v is not None for v in y], bool) & df.stiffness.notna().to_numpy()
-    return df.stiffness.to_numpy(float)[ok], np.array([v for v, k in zip(y, ok) if k], float)
+    cens = np.array([limit_failure(s, p) for s in status], bool)[ok]
+    return df.stiffness.to_numpy(float)[ok], np.array([v for v, k in zip(y, ok) if k], float), cens
 
 def _slope_difference(fa: dict, fb: dict) -> dict:
     "One-sided t test that slope a < slope b, from the two fits."
@@ -65,8 +67,9 @@ def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict 
     else: rows, source = rows.assign(stiffness=row_stiffness(rows, p.object_conditions)), "object conditions"
     fits = {}
     for name, df in rows.groupby("policy", sort=False):
-        k, g = _arm_points(df, p)
-        fits[name] = slope_fit(np.log(k), g) | dict(points=[[float(x), float(y)] for x, y in zip(k, g)])
+        k, g, cens = _arm_points(df, p)
+        fits[name] = slope_fit(np.log(k), g) | dict(points=[[float(x), float(y)] for x, y in zip(k, g)],
+                                                    censored=int(cens.sum()), censored_at=cens.tolist())
     none = slope_fit([], [])
     test = _slope_difference(fits.get(p.policy_a, none), fits.get(p.policy_b, none))
     return dict(source=source, conditions=dict(p.object_conditions) if source == "object conditions" else None,
@@ -74,8 +77,9 @@ def dose_response(rows: pd.DataFrame, p, stiffness: dict | None = None) -> dict 
 
 
 # %% ../nbs/06b_dose_response.ipynb #c50c9659
-def dose_figure(dr: dict, target_n: float | None = None, path=None):
-    "Hold-phase grip force against cup stiffness (log axis) per compared arm, with each arm's fitted line."
+def dose_figure(dr: dict, target_n: float | None = None, path=None, target_label: str = "target"):
+    ("Hold-phase grip force against cup stiffness (log axis) per compared arm, with each arm's fitted line; a "
+     "force-limit stop (censored at the limit) as a hollow triangle.")
     from matplotlib.figure import Figure
     fig = Figure(figsize=(5.5, 3.6), layout="constrained")
     ax = fig.subplots()
@@ -83,12 +87,15 @@ def dose_figure(dr: dict, target_n: float | None = None, path=None):
         f = dr["policies"].get(name)
         if not f or not f["points"]: continue
         k, g = np.array(f["points"]).T
-        dots = ax.scatter(k, g, s=14, label=name)
+        cens = np.array(f.get("censored_at") or [False] * len(k), bool)
+        dots = ax.scatter(k[~cens], g[~cens], s=14, label=name)
+        if cens.any(): ax.scatter(k[cens], g[cens], s=30, marker="^", facecolors="none",
+                                  edgecolors=dots.get_facecolor()[0], label=f"{name}: force-limit stop (censored)")
         if f["slope"] is not None:
             xs = np.linspace(np.log(k.min()), np.log(k.max()), 20)
             ax.plot(np.exp(xs), f["intercept"] + f["slope"] * xs, color=dots.get_facecolor()[0], lw=1.2,
                     label=f"{name}: {f['slope']:+.2f} N per ln(stiffness)")
-    if target_n is not None: ax.axhline(target_n, color="k", ls=":", lw=0.8, label=f"target {target_n:g} N")
+    if target_n is not None: ax.axhline(target_n, color="k", ls=":", lw=0.8, label=f"{target_label} {target_n:.2f} N")
     ax.set_xscale("log")
     ax.minorticks_off()
     lo, hi = ax.get_xlim()
