@@ -204,7 +204,8 @@ class HandDriver:
         return self.open_error
 
     def trip(self, reason: str, cause: str = "device") -> str | None:
-        ("Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed if it did not open. "
+        ("Stop: open the hand (retried) and refuse commands until reset_trip(); returns what failed "
+         "if it did not open. "
          "`cause`: `grip` when the grip itself broke a limit (force or current: the policy's doing), else `device`.")
         if not self.tripped: self.tripped, self.trip_cause = reason, cause
         return self.open_safely()

@@ -8,7 +8,7 @@ import json, math
 from pathlib import Path
 import numpy as np
 import scipy.stats as sps
-from .files import FileProblem, read_json_object, write_output
+from .files import FileProblem, claim_folder, read_json_object, write_output
 from .protocol import counted_force, load_protocol, schedule
 
 # %% auto #0
@@ -58,7 +58,8 @@ def _target_effect(report: dict, p) -> dict:
 def seed_row(folder) -> dict:
     "One seed's row: its settings, every verdict's numbers, and its two effects with their variances."
     try: return _seed_row(Path(folder))
-    except (KeyError, TypeError, IndexError, AttributeError) as e:      # a report.json of another shape (edited, foreign)
+    # a report.json of another shape (edited, foreign)
+    except (KeyError, TypeError, IndexError, AttributeError) as e:
         raise FileProblem(Path(folder) / "report.json", f"not a demo run's report ({type(e).__name__}: {e})",
                           f"rerun the run's analysis (`gift demo --out {folder}` continues it)") from None
 
@@ -134,9 +135,13 @@ def seeds_markdown(t: dict) -> str:
     return "\n".join(L) + "\n"
 
 def write_seeds(folders, out) -> dict:
-    "Write `seeds.json` and `seeds.md` for the run `folders` into `out`; returns the table."
-    t = seeds_table(folders)
+    ("Write `seeds.json` and `seeds.md` for the run `folders` into `out` (new, empty, or a seeds study's own folder; "
+     "never a link or a folder of the user's); returns the table.")
     out = Path(out)
+    claim_folder(out, (out / "seeds.json").is_file() or (out / "seeds_config.json").is_file(),
+                 "choose a new --out for the seeds table",
+                 "not a seeds study's folder, and the table would mix with them")
+    t = seeds_table(folders)
     out.mkdir(parents=True, exist_ok=True)
     write_output(out / "seeds.json", json.dumps(t, indent=1) + "\n", schema="gift.seeds")
     write_output(out / "seeds.md", seeds_markdown(t))

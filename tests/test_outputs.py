@@ -46,6 +46,8 @@ CASES = {
                                           "--retarget {ev}/x --deployment-calibration {ev}/x --no-probe"),
     ("rollout run", "logs"): ("folder", "rollout run --protocol {ev}/p.json --logs {out} --emulated"),
     ("rollout status", "logs"): ("read", "rollout status --protocol {ev}/p.json --logs {out}"),
+    ("rollout plan", "out"): ("file", "rollout plan --pilot {ev}/logs --protocol {ev}/p.json --reps 100 --out {out}"),
+    ("seeds", "out"): ("folder", "seeds {ev}/no-run --out {out}"),
 }
 
 def test_every_output_argument_has_a_case():
