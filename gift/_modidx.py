@@ -105,6 +105,7 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                   'gift.checkpoints.predicts_force': ('checkpoints.html#predicts_force', 'gift/checkpoints.py'),
                                   'gift.checkpoints.pretrained_dir': ('checkpoints.html#pretrained_dir', 'gift/checkpoints.py'),
                                   'gift.checkpoints.read_train_meta': ('checkpoints.html#read_train_meta', 'gift/checkpoints.py'),
+                                  'gift.checkpoints.sees_force': ('checkpoints.html#sees_force', 'gift/checkpoints.py'),
                                   'gift.checkpoints.vet_checkpoint': ('checkpoints.html#vet_checkpoint', 'gift/checkpoints.py')},
             'gift.cli': { 'gift.cli.Command': ('cli.html#command', 'gift/cli.py'),
                           'gift.cli._Parser': ('cli.html#_parser', 'gift/cli.py'),

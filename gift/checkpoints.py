@@ -10,11 +10,11 @@ import numpy as np
 from .dataset import check_dataset
 from .files import FileProblem, read_json, read_json_object, write_figure
 from .policy import _lerobot, force_target_series, fsr_baselines, preprocess_episodes
-from .spec import FLEX_DIMS, FINGERS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
+from .spec import FLEX_DIMS, FINGERS, FORCE_DIMS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROCESSOR_STEPS', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
-           'flex_targets', 'predicts_force', 'heldout_actions', 'heldout_figure']
+           'flex_targets', 'predicts_force', 'sees_force', 'heldout_actions', 'heldout_figure']
 
 # %% ../nbs/04b_checkpoints.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:
@@ -141,6 +141,10 @@ def flex_targets(meta: dict, actions, flex):
 def predicts_force(meta: dict) -> bool:
     "Does the checkpoint's action end with the grip fingers' force targets (a `force_target` policy)?"
     return meta["config"].get("variant") == FORCE_TARGET
+
+def sees_force(meta: dict) -> bool:
+    "Does the checkpoint read its force input (its normalizer does not mask the force dims, as a blind variant's does)?"
+    return FORCE_DIMS.start not in meta.get("masked_dims", [])
 
 
 # %% ../nbs/04b_checkpoints.ipynb #16598f15

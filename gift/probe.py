@@ -5,7 +5,7 @@
 # %% ../nbs/04c_force_probe.ipynb #d6db0709
 from __future__ import annotations
 import numpy as np
-from .checkpoints import flex_targets, load_policy, predicts_force
+from .checkpoints import flex_targets, load_policy, predicts_force, sees_force
 from .dataset import check_dataset
 from .files import FileProblem, write_figure
 from .spec import CONTACT_N
@@ -103,10 +103,8 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
     head = probes["grip pair"]["slope_flex_per_n"]["grip pair target"]
     extra = {}
     if predicts_force(meta): extra["force_reliance"] = probes["grip pair"]["slope_flex_per_n"]["predicted grip force"]
-    # whether it reads its force input at all (a masked input, as for a blind force-target policy, reads exactly 0)
-    sees = bool(set(range(FORCE_DIMS.start, FORCE_DIMS.stop)) - set(meta.get("masked_dims", ())))
     return dict(schema="gift.force_probe", version=1, checkpoint=str(ckpt), variant=meta["config"]["variant"],
-                sees_force=sees,
+                sees_force=sees_force(meta),
                 dataset=fr["dataset"], frames=n, force_range_n=[0.0, fr["force_hi_n"]], step=step, served=served,
                 reliance=head,
                 verdict=probe_verdict(head), probes=probes, **extra)

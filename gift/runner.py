@@ -8,8 +8,8 @@ import math, os, threading, time
 from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
-from .checkpoints import flex_targets, load_policy, predicts_force
-from .spec import FLEX_DIMS, FORCE_DIMS, N_FINGERS, CONTROL_HZ
+from .checkpoints import flex_targets, load_policy, predicts_force, sees_force
+from .spec import FLEX_DIMS, N_FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['PolicyRunner', 'realtime_priority']
@@ -23,7 +23,7 @@ class PolicyRunner:
         self.policy, self.pre, self.post, self.meta = load_policy(ckpt, device)
         self.variant, self.imu = self.meta["config"]["variant"], np.asarray(self.meta["imu_hold_deg"], np.float32)
         # a variant trained with its force dims masked is given zeros (its normalizer zeroes them anyway)
-        self.sees_force = FORCE_DIMS.start not in self.meta.get("masked_dims", [])
+        self.sees_force = sees_force(self.meta)
         # a force-target policy's chunk ends with the grip fingers' force targets (N): served beside the flex targets
         self.predicts_force = predicts_force(self.meta)
         trained, chunk = self.meta["config"]["n_action_steps"], self.meta["config"]["chunk_size"]
