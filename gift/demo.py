@@ -756,7 +756,9 @@ def run_seeds(cfg: DemoConfig, seeds, out, jobs: int | None = None, say=print) -
     out = claim_seeds_folder(out, cfg, seeds)
     folders = {s: out / f"seed-{s}" for s in seeds}
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(seeds)))
-    threads = max(1, (os.cpu_count() or 1) // jobs)
+    # each process's threads: OMP_NUM_THREADS where the caller set it (a test suite's one), else its share of the cores
+    own = os.environ.get("OMP_NUM_THREADS", "")
+    threads = int(own) if own.isdigit() and int(own) > 0 else max(1, (os.cpu_count() or 1) // jobs)
     say(f"gift demo: seeds {', '.join(map(str, seeds))} ({cfg.world} world, {cfg.policies[0]} against "
         f"{cfg.policies[1]}) on {jobs} process(es) of {threads} thread(s), into {out}")
     failed, t0 = {}, time.monotonic()
