@@ -324,16 +324,10 @@ def truth_dose_response(ev: Path, report: dict, p) -> dict | None:
     ("The dose-response of the compared session against each trial's cup stiffness, which the emulated lab knows "
      "(`evaluation/truth`); the positive control's cups vary per trial, so no condition need be declared.")
     import pandas as pd
-    from gift.dose import dose_response
+    from gift.dose import dose_response, truth_stiffness
     fs = report["force_comparison"]["session"]
     rows = pd.DataFrame([r for r in report["rollouts"] if r["excluded"] is None and r["session"] == fs])
-    stiffness = {}
-    for r in rows.itertuples():
-        q = ev / "truth" / f"rollout-{r.rollout:04d}.npz"
-        if not q.exists(): continue
-        with np.load(q) as z:
-            if "stiffness" in z: stiffness[int(r.rollout)] = float(z["stiffness"])
-    return dose_response(rows, p, stiffness=stiffness) if len(rows) else None
+    return dose_response(rows, p, stiffness=truth_stiffness(ev / "truth")) if len(rows) else None
 
 def stage_analysis(out: Path, cfg: DemoConfig) -> dict:
     from gift.protocol import load_protocol

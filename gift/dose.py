@@ -5,6 +5,7 @@
 # %% ../nbs/06b_dose_response.ipynb #f81c97c2
 from __future__ import annotations
 import math
+from pathlib import Path
 import numpy as np
 import pandas as pd
 import scipy.stats as sps
@@ -12,7 +13,7 @@ from .files import write_figure
 from .protocol import counted_force, limit_failure
 
 # %% auto #0
-__all__ = ['slope_fit', 'row_stiffness', 'dose_response', 'dose_figure']
+__all__ = ['slope_fit', 'row_stiffness', 'truth_stiffness', 'dose_response', 'dose_figure']
 
 # %% ../nbs/06b_dose_response.ipynb #6d29b907
 def slope_fit(log_stiffness, grip_n) -> dict:
@@ -35,6 +36,18 @@ def row_stiffness(rows: pd.DataFrame, conditions: dict) -> pd.Series:
         raise ValueError(f"condition(s) {unknown} are not the protocol's object_conditions {sorted(conditions)}: "
                          "analyse the logs under the protocol they were recorded with")
     return cond.map(lambda c: float(conditions[c]) if c is not None and not pd.isna(c) else math.nan)
+
+# %% ../nbs/06b_dose_response.ipynb #4c327023
+def truth_stiffness(truth) -> dict:
+    "{rollout: cup stiffness} from an emulated evaluation's `truth` folder (what the lab's world knew per trial)."
+    from gift.files import regular_file
+    out = {}
+    for q in sorted(Path(truth).glob("rollout-*.npz")):
+        regular_file(q, "point at an emulated evaluation's truth folder (evaluation/truth)")
+        with np.load(q) as z:
+            if "stiffness" in z: out[int(q.stem.split("-")[1])] = float(z["stiffness"])
+    return out
+
 
 # %% ../nbs/06b_dose_response.ipynb #4c74adfd
 def _arm_points(df, p):

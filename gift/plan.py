@@ -7,14 +7,14 @@ from __future__ import annotations
 import math
 import numpy as np
 import pandas as pd
-from .dose import _slope_difference, slope_fit
-from .protocol import Protocol, counted_force
-import dataclasses
-from .stats import mann_whitney, target_force
+from .dose import _slope_difference, row_stiffness, slope_fit, truth_stiffness
+from .protocol import Protocol, counted_force, load_protocol, protocol_hash, read_session_key
+from .stats import load_rows, mann_whitney, reporting_calibration, target_force
+
 
 # %% auto #0
 __all__ = ['SAMPLE_SIZE_KEYS', 'planned_tests', 'pilot_units', 'study_passes', 'simulated_power', 'plan_sample_size',
-           'truth_stiffness', 'sample_size_record', 'plan_from_pilot', 'PlanPanel']
+           'sample_size_record', 'plan_from_pilot', 'PlanPanel']
 
 # %% ../nbs/06d_plan.ipynb #eed38269
 def planned_tests(p: Protocol) -> tuple:
@@ -24,9 +24,8 @@ def planned_tests(p: Protocol) -> tuple:
 
 # %% ../nbs/06d_plan.ipynb #4be73033
 def pilot_units(rows: pd.DataFrame, p: Protocol, stiffness: dict | None = None) -> dict:
-    ("Per compared arm, its pilot rollouts (not excluded) as arrays: `force` (NaN: no value) and "
-     "`stiffness` (NaN: unknown).")
-    from gift.dose import row_stiffness
+    ("Per compared arm, its pilot rollouts (not excluded, in the compared session) as arrays: `force` (NaN: no "
+     "value) and `stiffness` (NaN: unknown).")
     inc = rows[rows.excluded.isna()] if "excluded" in rows else rows
     if "session" in inc:                           # the compared session: where the analysis compares the two arms
         pair = inc[inc.policy.isin([p.policy_a, p.policy_b])]
@@ -38,10 +37,10 @@ def pilot_units(rows: pd.DataFrame, p: Protocol, stiffness: dict | None = None) 
     out = {}
     for arm in (p.policy_a, p.policy_b):
         at = (inc.policy == arm).to_numpy()
+        if not at.any(): raise ValueError(f"the pilot has no rollout of {arm!r}: run a pilot of both compared arms")
         f = [counted_force(o, s, h, p) for o, s, h in zip(inc.outcome[at], status[at], inc.hold_median_n[at])]
         out[arm] = dict(force=np.array([math.nan if v is None else v for v in f], float),
                         stiffness=np.asarray(k[at], float))
-        if not at.any(): raise ValueError(f"the pilot has no rollout of {arm!r}: run a pilot of both compared arms")
     return out
 
 # %% ../nbs/06d_plan.ipynb #56793f1a
@@ -90,17 +89,6 @@ def plan_sample_size(units: dict, p: Protocol, power: float = 0.8, reps: int = 1
                 curve={int(k): float(v) for k, v in sorted(curve.items())})
 
 # %% ../nbs/06d_plan.ipynb #aa65eaf0
-def truth_stiffness(truth) -> dict:
-    "{rollout: cup stiffness} from an emulated evaluation's `truth` folder (what the lab's world knew per trial)."
-    from pathlib import Path
-    from gift.files import regular_file
-    out = {}
-    for q in sorted(Path(truth).glob("rollout-*.npz")):
-        regular_file(q, "point --truth at an emulated evaluation's truth folder")
-        with np.load(q) as z:
-            if "stiffness" in z: out[int(q.stem.split("-")[1])] = float(z["stiffness"])
-    return out
-
 SAMPLE_SIZE_KEYS = ("n", "power", "achieved", "alpha", "tests", "reps", "seed", "method", "pilot_source",
                     "pilot_protocol_sha256")
 
@@ -112,8 +100,6 @@ def sample_size_record(plan: dict) -> dict:
 def plan_from_pilot(pilot, pilot_protocol, p: Protocol | None = None, power: float = 0.8, reps: int = 1000,
                     seed: int = 0, truth=None) -> dict:
     "The plan for `p` (default: the pilot's protocol) from the pilot at `pilot` (logs folder or summary CSV)."
-    from gift.protocol import load_protocol, protocol_hash, read_session_key
-    from gift.stats import load_rows, reporting_calibration
     pp = load_protocol(pilot_protocol)
     rows = load_rows(pilot, pp, reporting_calibration(pp, pilot_protocol), read_session_key(pilot_protocol))
     p = p or pp
