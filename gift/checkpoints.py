@@ -4,17 +4,19 @@
 
 # %% ../nbs/04b_checkpoints.ipynb #69860c05
 from __future__ import annotations
-import contextlib, io
+import contextlib, dataclasses, io
 from pathlib import Path
 import numpy as np
 from .dataset import check_dataset
 from .files import FileProblem, read_json, read_json_object, write_figure
-from .policy import _lerobot, force_target_series, fsr_baselines, preprocess_episodes
-from .spec import FLEX_DIMS, FINGERS, FORCE_DIMS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
+from .lerobot.steps import FSR_BASELINE, ForceInputStep
+from .policy import TrainConfig, _lerobot, action_steps, force_input_step, force_target_series
+from .spec import FINGERS, FORCE_DIMS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROCESSOR_STEPS', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
-           'flex_targets', 'predicts_force', 'sees_force', 'heldout_actions', 'heldout_figure']
+           'train_config', 'force_input', 'recipe_steps_from_record', 'checkpoint_force_input', 'predicts_force',
+           'sees_force', 'heldout_actions', 'heldout_figure']
 
 # %% ../nbs/04b_checkpoints.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:
@@ -37,13 +39,17 @@ def read_train_meta(ckpt) -> dict:
     if not isinstance(d.get("step"), int): raise FileProblem(q, "no whole-number training step", fix, "step")
     return d
 
-# the steps an ACT checkpoint of this kit has, and their config keys
+# the steps an ACT checkpoint of this kit has, and their config keys: LeRobot's ACT steps, LeRobot's relative/absolute
+# action pair, and the kit's registered force input step (`04g_processor_steps`)
 PROCESSOR_STEPS = {
     "rename_observations_processor": dict(rename_map=dict),
     "to_batch_processor": {},
     "device_processor": dict(device=str, float_dtype=(str, type(None))),
     "normalizer_processor": dict(eps=float, features=dict, norm_map=dict),
     "unnormalizer_processor": dict(eps=float, features=dict, norm_map=dict),
+    "relative_actions_processor": dict(enabled=bool, exclude_joints=list, action_names=(list, type(None))),
+    "absolute_actions_processor": dict(enabled=bool),
+    "gift_force_input": ForceInputStep.config_types(),
 }
 
 def vet_checkpoint(ckpt) -> Path:
@@ -104,6 +110,7 @@ def load_policy(ckpt, device: str = "cpu"):
         policy.config.device = device
         policy.to(device).eval()
         pre, post = make_pp(policy.config, pretrained_path=str(pm))
+        if force_input(pre) is None: pre, post = recipe_steps_from_record(pre, post, meta)
     # a truncated or foreign safetensors file (safetensors' own error type too), bad offsets, wrong shapes, a
     # config LeRobot does not take: whatever the loader raises, the file is what is wrong
     except Exception as e:
@@ -128,16 +135,39 @@ def compare_checkpoints(a, b) -> dict:
                 constant_dims=[STATE_NAMES[d] for d in ma.get("constant_dims", [])])
 
 
-# %% ../nbs/04b_checkpoints.ipynb #127fcf6b
-def flex_targets(meta: dict, actions, flex):
-    ("Finger targets from a policy's output `actions` (..., chunk, 5): as they are, or, for a checkpoint trained with "
-     "relative actions, added to the observation's flex (..., 5); a force-target policy's force dims after them are "
-     "kept as they are (newtons).")
-    if not meta["config"].get("relative_actions", False): return actions
-    out = np.array(actions, copy=True)
-    out[..., :len(FINGERS)] += flex[..., None, :]
-    return out
+# %% ../nbs/04b_checkpoints.ipynb #ebb07594
+def train_config(meta: dict) -> TrainConfig:
+    "The TrainConfig a checkpoint's record holds, each field it lacks at its declared default (as it was trained)."
+    known = {f.name for f in dataclasses.fields(TrainConfig)}
+    return TrainConfig(**{k: v for k, v in meta["config"].items() if k in known})
 
+def force_input(pre) -> ForceInputStep | None:
+    "A preprocessor's force input step (None in a checkpoint from before the pipelines carried the recipe)."
+    return next((s for s in pre.steps if isinstance(s, ForceInputStep)), None)
+
+def recipe_steps_from_record(pre, post, meta: dict) -> tuple:
+    "An older checkpoint's pipelines with the recipe's steps put in from its gift_train record."
+    cfg = train_config(meta)
+    rel, absolute = action_steps(cfg)
+    at = next(i for i, s in enumerate(pre.steps) if type(s).__name__ == "AddBatchDimensionProcessorStep") + 1
+    pre.steps[at:at] = [force_input_step(cfg), rel]
+    post.steps.insert(1, absolute)
+    meta["processors"] = "from gift_train.json"
+    return pre, post
+
+def checkpoint_force_input(ckpt) -> ForceInputStep:
+    ("A checkpoint's force input step, read from its vetted `policy_preprocessor.json` without loading the policy (an "
+     "older checkpoint's from its gift_train record).")
+    pm = vet_checkpoint(ckpt)
+    steps = read_json_object(pm / "policy_preprocessor.json")["steps"]
+    saved = next((s for s in steps if s.get("registry_name") == "gift_force_input"), None)
+    if saved is None: return force_input_step(train_config(read_train_meta(pm)))
+    try: return ForceInputStep(**saved.get("config", {}))
+    except (TypeError, ValueError) as e:
+        raise FileProblem(pm / "policy_preprocessor.json", str(e), "use a checkpoint written by gift's training",
+                          "gift_force_input") from None
+
+# %% ../nbs/04b_checkpoints.ipynb #127fcf6b
 def predicts_force(meta: dict) -> bool:
     "Does the checkpoint's action end with the grip fingers' force targets (a `force_target` policy)?"
     return meta["config"].get("variant") == FORCE_TARGET
@@ -145,7 +175,6 @@ def predicts_force(meta: dict) -> bool:
 def sees_force(meta: dict) -> bool:
     "Does the checkpoint read its force input (its normalizer does not mask the force dims, as a blind variant's does)?"
     return FORCE_DIMS.start not in meta.get("masked_dims", [])
-
 
 # %% ../nbs/04b_checkpoints.ipynb #16598f15
 def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift_cup", every: int = 1) -> dict:
@@ -157,6 +186,9 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
     check_dataset(dataset_root)
     ds = LeRobotDataset(repo_id, root=dataset_root, episodes=[episode], video_backend="pyav")
     pred, demo, rows = [], [], list(range(0, len(ds), every))
+    states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
+    ep, inputs = np.array(ds.hf_dataset["episode_index"]), force_input(pre)
+    base = inputs.baselines(states, ep).get(episode)
     for i in rows:
         it = ds[i]
         obs = {
@@ -164,20 +196,17 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
             "observation.state": it["observation.state"],
             "task": it["task"],
         }
+        # the episode's FSR baseline, which the preprocessor subtracts as it did in training
+        if base is not None: obs[FSR_BASELINE] = torch.from_numpy(np.asarray(base, np.float64))
         with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))
-        pred.append(flex_targets(meta, a.numpy(), it["observation.state"][FLEX_DIMS].numpy())[0, 0])
+        pred.append(a.numpy()[0, 0])
         demo.append(it["action"].numpy())
     pred = np.array(pred)
     out = dict(predicted=pred[:, :len(FINGERS)], demonstrated=np.array(demo), variant=meta["config"]["variant"],
                frames=np.array(rows))
     if predicts_force(meta):
-        states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
-        ep, c = np.array(ds.hf_dataset["episode_index"]), meta["config"]
-        shift = c.get("fsr_baseline_shift", True)
-        s = preprocess_episodes(states, ep, fsr_baselines(states, ep) if shift else {}, shift,
-                                c.get("pinch_imputation", True))
         ahead = np.minimum(np.array(rows) + 1, len(states) - 1)
-        target = force_target_series(s, ep, c.get("force_target", "hold"))
+        target = force_target_series(inputs.episodes(states, ep), ep, train_config(meta).force_target)
         out |= dict(predicted_force=pred[:, len(FINGERS):], demonstrated_force=target[ahead])
     return out
 

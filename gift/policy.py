@@ -13,17 +13,18 @@ from .dataset import check_dataset, quiet_datasets
 from .features import feature_cache, features_as_images
 from .files import FileProblem, atomic_write, sha256_file, write_figure
 from .panel import progress as progress_bar
+from .lerobot.steps import FSR_BASELINE, ForceInputStep, preprocess_state
 from fastcore.basics import patch
-from .spec import (BACKBONES, VARIANTS, POLICY_KINDS, FORCE_TARGET, FORCE_TARGET_FINGERS,
+from .spec import (ACTION_NAMES, BACKBONES, VARIANTS, POLICY_KINDS, FORCE_TARGET, FORCE_TARGET_FINGERS,
                        FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, IMU_DIMS, STATE_NAMES,
                        N_FINGERS, STATE_DIM, CONTACT_N)
 
 # %% auto #0
-__all__ = ['MASKED_DIMS', 'FORCE_TARGET_KINDS', 'PINCH_DROPOUT_N', 'TrainConfig', 'fsr_baselines', 'grip_frames',
-           'preprocess_state', 'preprocess_episodes', 'preprocessing_figure', 'constant_dims', 'masked_stats',
-           'act_config', 'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series',
-           'future_grip_force', 'force_target_stats', 'hf_column', 'ItemTable', 'TrainingSet', 'dataset_identity',
-           'code_version', 'TrainRun', 'random_state', 'set_random_state', 'same_random_state', 'open_run',
+__all__ = ['MASKED_DIMS', 'FORCE_TARGET_KINDS', 'TrainConfig', 'grip_frames', 'preprocessing_figure', 'constant_dims',
+           'masked_stats', 'act_config', 'action_names', 'force_input_step', 'action_steps', 'make_processors',
+           'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series', 'future_grip_force',
+           'force_target_stats', 'hf_column', 'ItemTable', 'TrainingSet', 'dataset_identity', 'code_version',
+           'TrainRun', 'random_state', 'set_random_state', 'same_random_state', 'open_run', 'noisy_flex',
            'save_checkpoint', 'next_batches', 'train_together', 'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
@@ -75,7 +76,8 @@ class TrainConfig:
     cached_views: int = 2
     # the action as the change of each finger target from the state's flex (action - flex, normalised by the
     # dataset's stats of those changes): the force-driven part of a squeeze is then what the loss sees, not a copy of
-    # the fed-back pose; deployment adds the fed-back flex back (`gift.checkpoints.flex_targets`)
+    # the fed-back pose; the checkpoint's postprocessor adds the observed flex back (LeRobot's relative/absolute
+    # action steps)
     relative_actions: bool = False
     # std (flex units) of Gaussian noise on the state's fed-back flex in training (never at deployment): against
     # copying the pose (ChauffeurNet's dropout on the past action); 0: none
@@ -153,48 +155,9 @@ class TrainConfig:
         return cls(**(d | kw))
 
 # %% ../nbs/04_train_act.ipynb #13475409
-def fsr_baselines(state: np.ndarray, episode: np.ndarray, open_below: float = 0.2) -> dict:
-    "Per episode, per finger: the median force over open-hand frames (0 where there are none)."
-    out = {}
-    for e in np.unique(episode):
-        s = state[episode == e]
-        force = s[:, FORCE_DIMS]
-        out[int(e)] = np.array(
-            [np.median(force[s[:, f] < open_below, f]) if (s[:, f] < open_below).any() else 0.0
-             for f in range(N_FINGERS)]
-        )
-    return out
-
-PINCH_DROPOUT_N = 0.05   # below this a thumb or index reading is taken as dropped out while its partner presses
-
 def grip_frames(state: np.ndarray, threshold_n: float = CONTACT_N) -> np.ndarray:
     "Frames of (N, 13) states where the demonstrator grips: the grip pair's mean force above the contact threshold."
     return np.asarray(state)[:, FORCE_DIMS][:, list(GRIP_FINGERS)].mean(1) > threshold_n
-
-def preprocess_state(state: np.ndarray, baseline: np.ndarray | None, shift: bool = True,
-                     impute: bool = True) -> np.ndarray:
-    "Apply the baseline shift and the pinch imputation to (N, 13) or (13,) states."
-    s = np.array(state, np.float32, copy=True)
-    two = s.ndim == 1
-    s = s.reshape(-1, STATE_DIM)
-    if shift and baseline is not None: s[:, FORCE_DIMS] = np.maximum(0.0, s[:, FORCE_DIMS] - baseline)
-    if impute:
-        t, i = FORCE_DIMS.start + GRIP_FINGERS[0], FORCE_DIMS.start + GRIP_FINGERS[1]
-        th, ix = s[:, t].copy(), s[:, i].copy()
-        s[:, t] = np.where((th < PINCH_DROPOUT_N) & (ix > CONTACT_N), ix, th)
-        s[:, i] = np.where((ix < PINCH_DROPOUT_N) & (th > CONTACT_N), th, ix)
-    return s[0] if two else s
-
-def preprocess_episodes(states: np.ndarray, episode: np.ndarray, baselines: dict, shift: bool = True,
-                        impute: bool = True) -> np.ndarray:
-    ("`preprocess_state` episode by episode (each with its own FSR baseline from `baselines`) over a dataset's (N, 13) "
-     "states, in their row order.")
-    out = np.empty(np.shape(states), np.float32)
-    for e in np.unique(episode):
-        at = episode == e
-        out[at] = preprocess_state(states[at], baselines.get(int(e)), shift, impute)
-    return out
-
 
 # %% ../nbs/04_train_act.ipynb #aa41750c
 def preprocessing_figure(state: np.ndarray, baseline=None, path=None):
@@ -270,6 +233,32 @@ def act_config(cfg: TrainConfig, meta):
                      use_vae=cfg.use_vae, dropout=cfg.dropout,
                      optimizer_lr=cfg.lr, optimizer_lr_backbone=cfg.lr_backbone,
                      optimizer_weight_decay=cfg.weight_decay)
+
+# %% ../nbs/04_train_act.ipynb #8921f9f5
+def action_names(cfg: TrainConfig) -> list:
+    "The policy's action dims by name: the five flex targets, and a force-target policy's force targets after them."
+    force = [f"target_force_{FINGERS[g]}_n" for g in FORCE_TARGET_FINGERS] if cfg.predicts_force else []
+    return [*ACTION_NAMES, *force]
+
+def force_input_step(cfg: TrainConfig) -> ForceInputStep:
+    "The recipe's force input transform as the checkpoint's step."
+    return ForceInputStep(baseline_shift=cfg.fsr_baseline_shift, pinch_imputation=cfg.pinch_imputation)
+
+def action_steps(cfg: TrainConfig) -> tuple:
+    "LeRobot's (relative, absolute) action steps for the recipe: enabled with relative actions, on the flex targets."
+    from lerobot.processor.relative_action_processor import AbsoluteActionsProcessorStep, RelativeActionsProcessorStep
+    rel = RelativeActionsProcessorStep(enabled=cfg.relative_actions, action_names=action_names(cfg),
+                                       exclude_joints=["target_force"] if cfg.predicts_force else [])
+    return rel, AbsoluteActionsProcessorStep(enabled=cfg.relative_actions, relative_step=rel)
+
+def make_processors(cfg: TrainConfig, pcfg, stats: dict | None) -> tuple:
+    "(preprocessor, postprocessor): LeRobot's ACT pipelines with the recipe's steps inside, normalised by `stats`."
+    from lerobot.processor.factory import make_default_policy_processor_steps, make_policy_processor_pipelines
+    s = make_default_policy_processor_steps(pcfg, stats, normalizer_device=pcfg.device)
+    rel, absolute = action_steps(cfg)
+    return make_policy_processor_pipelines(
+        input_steps=[s.rename_observations, s.add_batch_dim, force_input_step(cfg), rel, s.to_device, s.normalize],
+        output_steps=[s.unnormalize, absolute, s.to_cpu])
 
 # %% ../nbs/04_train_act.ipynb #f5e0f981
 def relative_action_stats(flex: np.ndarray, actions: np.ndarray, episode: np.ndarray, chunk: int) -> dict:
@@ -370,7 +359,8 @@ class ItemTable:
         return item
 
 class TrainingSet:
-    "A LeRobotDataset with the kit's preprocessing applied to observation.state."
+    ("A LeRobotDataset's items for training: action chunks (and a force-target policy's force targets), each item's "
+     "state as recorded with its episode's FSR baseline beside it, for the policy's preprocessor.")
     def __init__(self, cfg: TrainConfig, augment: bool | None = None):
         torch, LeRobotDataset, LeRobotDatasetMetadata, *_ = _lerobot()
         from lerobot.transforms.transforms import ImageTransforms, ImageTransformsConfig
@@ -387,13 +377,15 @@ class TrainingSet:
         states = hf_column(self.ds.hf_dataset, "observation.state").astype(np.float32)
         self.episode = hf_column(self.ds.hf_dataset, "episode_index")
         self.timestamps = hf_column(self.ds.hf_dataset, "timestamp").astype(np.float64)
-        self.baselines = fsr_baselines(states, self.episode) if cfg.fsr_baseline_shift else {}
+        self.inputs = force_input_step(cfg)
+        self.baselines = self.inputs.baselines(states, self.episode)
         self.cfg = cfg
         # what decides an item (the variant does not): runs with equal keys load equal items from equal random states
         self.item_key = (*self._dataset_key(), cfg.repo_id, cfg.chunk_size, cfg.fsr_baseline_shift,
                          cfg.pinch_imputation, aug, cfg.backbone, cfg.feature_cache, cfg.cached_views,
                          cfg.relative_actions, cfg.flex_state_noise, cfg.predicts_force and cfg.force_target)
-        pre = preprocess_episodes(states, self.episode, self.baselines, cfg.fsr_baseline_shift, cfg.pinch_imputation)
+        # the states as the policy's preprocessor hands them on: what its normaliser's statistics are of
+        pre = self.inputs.episodes(states, self.episode)
         self.state_stats = dict(mean=pre.mean(0), std=pre.std(0), min=pre.min(0), max=pre.max(0))
         self.constant = constant_dims(self.state_stats["std"], cfg.constant_std_floor)
         self.stats = masked_stats(self.meta.stats, cfg.masked_dims, self.state_stats, self.constant)
@@ -474,17 +466,12 @@ class TrainingSet:
         if self.transforms is not None and self.features is None:
             for cam in self.meta.camera_keys:
                 if cam not in getattr(self.meta, "depth_keys", []): item[cam] = self.transforms(item[cam])
-        e = int(item["episode_index"])
-        s = preprocess_state(item["observation.state"].numpy(), self.baselines.get(e), self.cfg.fsr_baseline_shift,
-                             self.cfg.pinch_imputation)
-        # the change from the recorded flex, before any noise: deployment adds the fed-back flex to the same change
-        if self.cfg.relative_actions: item["action"] = item["action"] - torch.from_numpy(s[FLEX_DIMS])
+        # the episode's baseline, which the preprocessor's force input step subtracts (and consumes)
+        base = self.baselines.get(int(item["episode_index"]))
+        if base is not None: item[FSR_BASELINE] = torch.from_numpy(np.asarray(base, np.float64))
         if self.cfg.predicts_force:
             ahead = future_grip_force(self.grip_force, self.ends, self.row_of[int(item["index"])], self.cfg.chunk_size)
             item["action"] = torch.cat([item["action"], torch.from_numpy(ahead)], 1)
-        if self.cfg.flex_state_noise > 0:
-            s[FLEX_DIMS] += self.cfg.flex_state_noise * torch.randn(len(FINGERS)).numpy()
-        item["observation.state"] = torch.from_numpy(s)
         return item
 
     def batch(self, idx: list, shard: tuple = (0, 1)) -> dict:
@@ -613,7 +600,7 @@ def _resume(run: TrainRun):
 
 def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     "Seed and build `cfg`'s policy, processors and optimizer under `acc` (an `accelerate.Accelerator`), or resume them."
-    torch, _, _, _, ACTPolicy, make_pp, *_ = _lerobot()
+    torch, _, _, _, ACTPolicy, *_ = _lerobot()
     torch.manual_seed(cfg.seed)
     np.random.seed(cfg.seed)
     tset = TrainingSet(cfg)
@@ -621,7 +608,7 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     pcfg.device = str(acc.device)
     policy = ACTPolicy(pcfg)
     if cfg.backbone == "frozen": policy.model.backbone.requires_grad_(False)
-    pre, post = make_pp(pcfg, dataset_stats=tset.stats)
+    pre, post = make_processors(cfg, pcfg, tset.stats)
     opt = pcfg.get_optimizer_preset().build(policy.get_optim_params())
     gen = torch.Generator().manual_seed(cfg.seed)
     if cfg.feature_cache: tset.features = feature_cache(tset, policy, pre)
@@ -632,6 +619,15 @@ def open_run(cfg: TrainConfig, out, acc, resume: bool = False) -> TrainRun:
     run.rng = random_state()
     return run
 
+# %% ../nbs/04_train_act.ipynb #80b7a03a
+def noisy_flex(state, cfg: TrainConfig, tset: TrainingSet):
+    "A normalised batch of states with Gaussian noise of `cfg.flex_state_noise` (flex units) on the flex dims alone."
+    import torch
+    std = torch.as_tensor(np.asarray(tset.stats["observation.state"]["std"], np.float32)[FLEX_DIMS])
+    out = state.clone()
+    out[..., FLEX_DIMS] += cfg.flex_state_noise * torch.randn(*state.shape[:-1], len(FINGERS)) / std.to(state.device)
+    return out
+
 # %% ../nbs/04_train_act.ipynb #9e9833e9
 @patch
 def loss(self: TrainRun, batch: dict, acc) -> tuple:
@@ -639,6 +635,7 @@ def loss(self: TrainRun, batch: dict, acc) -> tuple:
     b = dict(batch)
     feats = b.pop("image_features", None)
     b = self.pre(b)
+    if self.cfg.flex_state_noise > 0: b["observation.state"] = noisy_flex(b["observation.state"], self.cfg, self.tset)
     if feats is None: return self.policy.forward(b)
     b.update({cam: f.to(acc.device) for cam, f in feats.items()})
     with features_as_images(acc.unwrap_model(self.policy)): return self.policy.forward(b)

@@ -5,12 +5,13 @@
 # %% ../nbs/04c_force_probe.ipynb #d6db0709
 from __future__ import annotations
 import numpy as np
-from .checkpoints import flex_targets, load_policy, predicts_force, sees_force
+from .checkpoints import force_input, load_policy, predicts_force, sees_force
 from .dataset import check_dataset
 from .files import FileProblem, write_figure
 from .spec import CONTACT_N
-from .policy import _lerobot, fsr_baselines, grip_frames, preprocess_episodes
-from .spec import FINGERS, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
+from .lerobot.steps import ForceInputStep
+from .policy import _lerobot, grip_frames
+from .spec import FINGERS, FORCE_DIMS, GRIP_FINGERS, STATE_NAMES
 
 # %% auto #0
 __all__ = ['PROBE_FINGERS', 'probe_frames', 'force_probe', 'probe_verdict', 'probe_line', 'probe_figure', 'transmission']
@@ -20,17 +21,16 @@ PROBE_FINGERS = {"grip pair": list(GRIP_FINGERS), **{f: [k] for k, f in enumerat
 
 def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n: float = CONTACT_N,
                  repo_id: str = "local/gift_cup",
-                 cfg: dict | None = None) -> dict:
-    ("Grip frames of a dataset, preprocessed as `cfg` (a checkpoint's TrainConfig dict) trained: states, "
-     "frames' indices, images.")
+                 inputs: ForceInputStep | None = None) -> dict:
+    ("Grip frames of a dataset, their states as the force input step `inputs` (a checkpoint's; by default the step's "
+     "declared recipe) hands them to the policy: states, frames' indices, images.")
     torch, LeRobotDataset, *_ = _lerobot()
     check_dataset(dataset_root)
     ds = LeRobotDataset(repo_id, root=dataset_root, episodes=episodes, video_backend="pyav")
     states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
     episode = np.array(ds.hf_dataset["episode_index"])
-    shift, impute = (cfg or {}).get("fsr_baseline_shift", True), (cfg or {}).get("pinch_imputation", True)
-    base = fsr_baselines(states, episode) if shift else {}
-    pre = preprocess_episodes(states, episode, base, shift, impute)
+    # baseline-shifted here, as each episode's own: the probe then sets the forces it moves in those newtons
+    pre = (inputs or ForceInputStep()).episodes(states, episode)
     idx = np.flatnonzero(grip_frames(pre, threshold_n))
     if not len(idx): raise FileProblem(dataset_root,
                                        "no frame where the grip pair's force exceeds the contact threshold",
@@ -43,18 +43,17 @@ def probe_frames(dataset_root, episodes=None, max_frames: int = 48, threshold_n:
 
 # %% ../nbs/04c_force_probe.ipynb #6f3030e7
 def _chunk_actions(policy, pre, post, obs: dict, frame: np.ndarray, step: int = 0,
-                   meta: dict | None = None, served: int | None = None) -> np.ndarray:
+                   served: int | None = None) -> np.ndarray:
     ("Action `step` of each observation's chunk, or the mean of its first `served` actions; observations that "
      "normalise to the same input are computed once (same input, same output).")
     import torch
-    b = pre(obs)
-    key = np.concatenate([frame[:, None], b["observation.state"].cpu().numpy()], 1)
+    key = np.concatenate([frame[:, None], pre(dict(obs))["observation.state"].cpu().numpy()], 1)
     _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in b.items()}
+    # the distinct observations through the whole pipeline: its postprocessor adds back the states its preprocessor saw
+    sub = {k: (v[torch.from_numpy(first)] if torch.is_tensor(v) and len(v) == len(key) else v) for k, v in obs.items()}
     read = slice(step, step + 1) if served is None else slice(0, served)
-    with torch.no_grad(): a = post(policy.predict_action_chunk(sub))[:, read].cpu().numpy()
-    flex = obs["observation.state"][:, FLEX_DIMS].cpu().numpy()
-    return flex_targets(meta or {"config": {}}, a[inv.ravel()], flex).mean(1)
+    with torch.no_grad(): a = post(policy.predict_action_chunk(pre(sub)))[:, read].cpu().numpy()
+    return a[inv.ravel()].mean(1)
 
 def _slopes(levels, y) -> np.ndarray:
     "Per frame, the least-squares slope of y (frames, levels) against levels."
@@ -81,7 +80,7 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
         raise ValueError("give step (one action) or served (the mean of the first N), not both")
     if served is not None and not 1 <= served <= chunk:
         raise ValueError(f"served {served} is outside 1..{chunk}: the actions served from one chunk")
-    fr = frames or probe_frames(dataset_root, cfg=meta["config"], **frame_kw)
+    fr = frames or probe_frames(dataset_root, inputs=force_input(pre), **frame_kw)
     levels = np.linspace(0.0, fr["force_hi_n"], n_levels)
     n, rng, probes = fr["frames"], np.random.default_rng(seed), {}
     for name, fingers in PROBE_FINGERS.items():
@@ -89,7 +88,7 @@ def force_probe(ckpt, dataset_root=None, frames: dict | None = None, n_levels: i
         for f in fingers: st[:, :, FORCE_DIMS.start + f] = levels         # ... but the probed force inputs
         obs = {"observation.images.head": fr["images"].repeat_interleave(n_levels, 0),
                "observation.state": torch.from_numpy(st.reshape(-1, len(STATE_NAMES)).astype(np.float32))}
-        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step, meta, served)
+        a = _chunk_actions(policy, pre, post, obs, np.repeat(np.arange(n), n_levels), step, served)
         a = a.reshape(n, n_levels, -1)
         grip = a[:, :, list(GRIP_FINGERS)].mean(2)
         s = {

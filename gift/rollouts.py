@@ -151,10 +151,11 @@ def force_preflight(checkpoints: dict, dataset, out, served: int | None = None) 
     ("The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the "
      "plain-words warnings. It reads what the robot is commanded: the mean of the `served` actions of a chunk (the "
      "protocol's n_action_steps; by default as trained).")
-    from gift.checkpoints import read_train_meta
+    from gift.checkpoints import checkpoint_force_input, read_train_meta
     from gift.probe import force_probe, probe_frames
-    cfg = read_train_meta(next(iter(checkpoints.values())))["config"]
-    frames = probe_frames(dataset, cfg=cfg)
+    first_ckpt = next(iter(checkpoints.values()))
+    cfg = read_train_meta(first_ckpt)["config"]
+    frames = probe_frames(dataset, inputs=checkpoint_force_input(first_ckpt))
     served = served or cfg["n_action_steps"]
     results = {k: force_probe(ck, frames=frames, served=served) for k, ck in checkpoints.items()}
     first = next(iter(results))

@@ -8,8 +8,8 @@ import math, os, threading, time
 from contextlib import contextmanager
 from concurrent.futures import ThreadPoolExecutor
 import numpy as np
-from .checkpoints import flex_targets, load_policy, predicts_force, sees_force
-from .spec import FLEX_DIMS, N_FINGERS, CONTROL_HZ
+from .checkpoints import load_policy, predicts_force, sees_force
+from .spec import N_FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['PolicyRunner', 'realtime_priority']
@@ -35,6 +35,7 @@ class PolicyRunner:
         # (C, H, W) it was trained on
         self.image_shape = tuple(self.policy.config.input_features["observation.images.head"].shape)
         self.pool = ThreadPoolExecutor(1, thread_name_prefix="policy-refill")
+        self._lock = threading.Lock()
         self.reset()
 
     def reset(self):
@@ -55,11 +56,13 @@ class PolicyRunner:
                 "task": "grasp and hold the cup"}
 
     def _predict(self, obs, t0):
+        ("A chunk from `obs` through the checkpoint's own pipelines (its recipe's transforms are in them: the force "
+         "input, relative actions), one prediction at a time: the preprocessor keeps the state the postprocessor adds.")
         import torch
         t = time.perf_counter()
-        with torch.no_grad(): a = self.post(self.policy.predict_action_chunk(self.pre(dict(obs))))
+        with self._lock, torch.no_grad(): a = self.post(self.policy.predict_action_chunk(self.pre(dict(obs))))
         self.infer_ms.append((time.perf_counter() - t) * 1000)
-        return t0, flex_targets(self.meta, a[0, :self.n].cpu().numpy(), obs["observation.state"][FLEX_DIMS].numpy())
+        return t0, a[0, :self.n].cpu().numpy()
 
 # %% ../nbs/04a_policy_runner.ipynb #3242e85c
 from fastcore.basics import patch

@@ -20,6 +20,7 @@ def main(argv=None) -> int:
     from gift.dataset import build_dataset
     from gift.demo import DemoConfig
     from gift.policy import train
+    from gift.policy import force_input_step
     from gift.probe import force_probe, probe_frames
     cfg = DemoConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in json.loads((args.run / "demo_config.json").read_text()).items()})
     sessions = sorted((args.run / "sessions").glob("session-*"))
@@ -37,7 +38,7 @@ def main(argv=None) -> int:
             folder = work / f"with_force-{k}-{n}"
             r = train(dataclasses.replace(base, steps=n, save_every=n), folder, resume=(folder / "checkpoints" / "last").exists(), progress=False)
             secs = time.monotonic() - t
-            frames = frames or probe_frames(args.run / "probe_dataset", cfg=dataclasses.asdict(base))
+            frames = frames or probe_frames(args.run / "probe_dataset", inputs=force_input_step(base))
             p = force_probe(r["checkpoint"], frames=frames)
             m, lo, hi = p["reliance"]
             rows.append(dict(sessions=k, steps=n, reliance=p["reliance"], verdict=p["verdict"], train_s=secs))

@@ -78,3 +78,57 @@ def test_gift_teleop_emulated(lab, gift):
 def test_gift_teleop_needs_its_ports(gift, tmp_path):
     r = gift("teleop", "--glove", "/dev/null", check=False)
     assert r.returncode == 2 and "--hand" in r.stderr
+
+@pytest.fixture(scope="module")
+def kit_policies(lab):
+    "Two kit checkpoints on demonstrations from this lab's world at its camera's size: absolute targets (LeRobot can serve them) and relative ones."
+    from gift.dataset import build_dataset
+    from gift.policy import TrainConfig, train_together
+    from gift.sim.operator import capture_emulated
+    d = lab["dir"] / "policies"
+    sessions = [capture_emulated(d / f"s{k}", seed=SEED + k, seconds=8.0, calibration_path=lab["kit"]["glove"]) for k in range(2)]
+    build_dataset(sessions, d / "ds", progress=False)
+    small = dict(dataset_root=str(d / "ds"), chunk_size=10, n_action_steps=10, batch_size=8)
+    cfgs = {"absolute": TrainConfig.small(**small, steps=400, save_every=400, relative_actions=False),
+            "relative": TrainConfig.small(**small, steps=2, save_every=2)}
+    trained = train_together(list(cfgs.values()), [d / k for k in cfgs], progress=False)
+    return {k: Path(r["checkpoint"]) / "pretrained_model" for k, r in zip(cfgs, trained)}
+
+def rollout_args(lab, ckpt, root):
+    robot = [a for a in device_args(lab) if a.startswith("--robot.")]
+    return [*robot, "--robot.observation_space=policy", f"--robot.policy_path={ckpt}", f"--policy.path={ckpt}", "--device=cpu",
+            "--strategy.type=episodic", "--dataset.repo_id=local/rollout_gift", f"--dataset.root={root}", "--dataset.num_episodes=1",
+            "--dataset.episode_time_s=6", "--dataset.reset_time_s=0", "--dataset.fps=30", "--dataset.video=false", "--fps=30",
+            "--dataset.single_task=grasp and hold the cup", "--dataset.push_to_hub=false", "--play_sounds=false"]
+
+def test_lerobot_rollout_serves_a_kit_checkpoint_as_the_kit_does(lab, kit_policies):
+    "LeRobot's own rollout loop on the kit's robot: the hand closes on the cup, and every action is the one the kit's runner serves for the same observation."
+    import torch
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+    from gift.runner import PolicyRunner
+    from gift.spec import CONTACT_N, FLEX_DIMS, FORCE_DIMS, GRIP_FINGERS
+    root = lab["dir"] / "rolled"
+    r = lerobot("lerobot-rollout", *rollout_args(lab, kit_policies["absolute"], root), home=lab["dir"] / "home")
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert "Could not return to initial position" in r.stderr           # the observation sent back as an action: refused
+    ds = LeRobotDataset("local/rollout_gift", root=root)
+    items = [ds[i] for i in range(len(ds))]
+    state = np.stack([it["observation.state"].numpy() for it in items])
+    action = np.stack([it["action"].numpy() for it in items])
+    assert len(ds) > 100, len(ds)
+    np.testing.assert_allclose(state[1:, FLEX_DIMS], action[:-1], atol=1e-6)             # it observes the command it was sent
+    runner = PolicyRunner(kit_policies["absolute"], synchronous=True)
+    served = []
+    for it in items:
+        image = (it["observation.images.head"] * 255).round().to(torch.uint8).permute(1, 2, 0).numpy()
+        served.append(runner.step(image, it["observation.state"][FORCE_DIMS].numpy()))
+    runner.close()
+    np.testing.assert_allclose(np.stack(served), action, atol=1e-5)
+    grip = state[:, FORCE_DIMS][:, list(GRIP_FINGERS)].mean(1)
+    assert grip.max() > CONTACT_N, (action.max(0), action.mean(0), grip.max())          # the hand closed on the cup
+
+def test_lerobot_rollout_refuses_a_relative_action_checkpoint(lab, kit_policies):
+    "The CPU recipe's relative actions: LeRobot's synchronous engine would re-anchor a cached chunk each tick, and says so."
+    r = lerobot("lerobot-rollout", *rollout_args(lab, kit_policies["relative"], lab["dir"] / "refused"), home=lab["dir"] / "home")
+    assert r.returncode != 0
+    assert "SyncInferenceEngine does not support policies with relative actions" in r.stdout + r.stderr

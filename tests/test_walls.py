@@ -155,7 +155,7 @@ LAYERS = (
      "the hardware facts, artefact I/O (FileProblem, atomic writes, hashes), the file schemas, the panels' frame"),
     ("drivers", "gift.glove_protocol gift.glove gift.hand gift.arm gift.camera",
      "one class per device, over the real transport"),
-    ("stages", "gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
+    ("stages", "gift.lerobot.steps gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
      "gift.features gift.probe gift.runner gift.grip gift.train_panel "
      "gift.protocol gift.rollout_log gift.rig gift.rollouts gift.dose gift.stats gift.seeds gift.plan gift.figures",
      "a lab's deployment path and its analysis: no simulation in it"),

@@ -13,7 +13,7 @@ from lerobot.cameras.zmq import ZMQCameraConfig  # noqa: F401  (registers `type:
 from lerobot.robots.config import RobotConfig
 
 # %% auto #0
-__all__ = ['ACTION_SPACES', 'ARM_POSES', 'register', 'GiftAeroSO101Config']
+__all__ = ['ACTION_SPACES', 'OBSERVATION_SPACES', 'ARM_POSES', 'register', 'GiftAeroSO101Config']
 
 # %% ../../nbs/19_lerobot_robot_config.ipynb #25830193
 def register(base, name: str):
@@ -26,6 +26,7 @@ def register(base, name: str):
 
 # %% ../../nbs/19_lerobot_robot_config.ipynb #c1c98ae9
 ACTION_SPACES = ("glove", "actuators")
+OBSERVATION_SPACES = ("robot", "policy")
 ARM_POSES = ("hold", "start", "grasp")
 
 @register(RobotConfig, "gift_aero_so101")
@@ -42,11 +43,20 @@ class GiftAeroSO101Config(RobotConfig):
     control_hz: float = CONTROL_HZ                # the loop's rate (LeRobot's --fps): the force filter is tuned to it
     max_relative_target_deg: float | None = None  # cap on how far any actuator target moves in one step
     hand_side: str = "right"
+    observation_space: str = "robot"
+    policy_path: Path | None = None               # the kit checkpoint whose state the "policy" observation is
 
     def __post_init__(self):
         super().__post_init__()
         if self.action_space not in ACTION_SPACES:
             raise ValueError(f"action_space must be one of {ACTION_SPACES}, got {self.action_space!r}")
+        if self.observation_space not in OBSERVATION_SPACES:
+            raise ValueError(f"observation_space must be one of {OBSERVATION_SPACES}, got {self.observation_space!r}")
+        if self.observation_space == "policy" and self.action_space != "glove":
+            raise ValueError("observation_space='policy' commands glove-space targets: set action_space='glove'")
+        if self.observation_space == "policy" and self.policy_path is None:
+            raise ValueError("observation_space='policy' needs the checkpoint: pass --robot.policy_path=CKPT "
+                             "(the one --policy.path serves)")
         if self.arm_pose not in ARM_POSES:
             raise ValueError(f"arm_pose must be one of {ARM_POSES}, got {self.arm_pose!r}")
         if not self.control_hz > 0: raise ValueError(f"control_hz must be positive, got {self.control_hz}")

@@ -11,7 +11,7 @@ from lerobot.robots.robot import Robot
 from lerobot.cameras.utils import make_cameras_from_configs
 from lerobot.utils.errors import DeviceAlreadyConnectedError, DeviceNotConnectedError
 from .config_gift_aero_so101 import GiftAeroSO101Config
-from ..spec import ACTUATORS, ARM_MOTORS, ACTION_NAMES, FINGERS, N_FINGERS, CONTROL_HZ
+from ..spec import ACTUATORS, ARM_MOTORS, ACTION_NAMES, FINGERS, N_FINGERS, CONTROL_HZ, STATE_NAMES
 from ..hand import HandDriver, SafetyLimits
 
 log = logging.getLogger(__name__)
@@ -20,10 +20,13 @@ POS_KEYS = [f"{a}.pos" for a in ACTUATORS]
 CURRENT_KEYS = [f"{a}.current_ma" for a in ACTUATORS]
 FORCE_KEYS = [f"{f}.force_n" for f in FINGERS]
 ARM_KEYS = [f"{m}.pos" for m in ARM_MOTORS]
+# observation_space="policy": a kit policy's state and action, as LeRobot's rollout loop takes them (`.pos` keys)
+POLICY_STATE_KEYS = [f"{n}.pos" for n in STATE_NAMES]
+POLICY_ACTION_KEYS = [f"{n}.pos" for n in ACTION_NAMES]
 
 # %% auto #0
-__all__ = ['log', 'POS_KEYS', 'CURRENT_KEYS', 'FORCE_KEYS', 'ARM_KEYS', 'GiftAeroSO101', 'TypedScale',
-           'calibrate_force_at_terminal']
+__all__ = ['log', 'POS_KEYS', 'CURRENT_KEYS', 'FORCE_KEYS', 'ARM_KEYS', 'POLICY_STATE_KEYS', 'POLICY_ACTION_KEYS',
+           'GiftAeroSO101', 'TypedScale', 'calibrate_force_at_terminal']
 
 # %% ../../nbs/19a_lerobot_robot.ipynb #603a9112
 class GiftAeroSO101(Robot):
@@ -39,6 +42,8 @@ class GiftAeroSO101(Robot):
         self.hand = self.arm = self.estimator = self.retargeter = None
         # the arm's held goal, the last hand reading, the last command
         self.arm_goal, self.reading, self.sent = None, None, None
+        # observation_space="policy": the checkpoint's representative IMU and the fed-back glove-space command
+        self.imu, self.fed_back = None, np.zeros(N_FINGERS)
 
     @property
     def retarget_path(self) -> Path:
@@ -48,13 +53,28 @@ class GiftAeroSO101(Robot):
         return Path(self.config.force_calibration_path or self.calibration_dir / f"{self.id}.force.json")
 
     @property
+    def for_policy(self) -> bool: return self.config.observation_space == "policy"
+
+    @property
     def observation_features(self) -> dict:
-        return {k: float for k in POS_KEYS + CURRENT_KEYS + FORCE_KEYS + ARM_KEYS} | {
-            k: (c.height, c.width, 3) for k, c in self.config.cameras.items()}
+        keys = POLICY_STATE_KEYS if self.for_policy else POS_KEYS + CURRENT_KEYS + FORCE_KEYS + ARM_KEYS
+        return {k: float for k in keys} | {k: (c.height, c.width, 3) for k, c in self.config.cameras.items()}
 
     @property
     def action_features(self) -> dict:
+        if self.for_policy: return {k: float for k in POLICY_ACTION_KEYS}
         return {k: float for k in (ACTION_NAMES if self.config.action_space == "glove" else POS_KEYS)}
+
+    def _load_policy_record(self):
+        ("The checkpoint's record of its state (its preprocessor's `gift_force_input` names, checked against this "
+         "observation's order) and its representative IMU.")
+        from gift.checkpoints import checkpoint_force_input, read_train_meta
+        names = [k.removesuffix(".pos") for k in POLICY_STATE_KEYS]
+        trained = list(checkpoint_force_input(self.config.policy_path).state_names)
+        if trained != names:
+            raise ValueError(f"{self}: {self.config.policy_path} was trained on the state {trained}, this robot "
+                             f"observes {names}. Fix: serve it with the kit's runner, or retrain it on this state")
+        self.imu = np.asarray(read_train_meta(self.config.policy_path)["imu_hold_deg"], float)
 
     @property
     def is_connected(self) -> bool:
@@ -117,6 +137,7 @@ class GiftAeroSO101(Robot):
             if self.is_calibrated: self._load_adapters()
             else: log.warning(f"{self} is connected but not calibrated: {self.retarget_path} or "
                               f"{self.force_path} is missing")
+            if self.for_policy: self._load_policy_record()
             self.configure()
         except BaseException:
             self._close_devices()
@@ -131,6 +152,7 @@ class GiftAeroSO101(Robot):
             tr = load_trajectory()
             self.move_arm(tr.start if self.config.arm_pose == "start" else tr.grasp_pose)
         if self.estimator is not None: self.estimator.reset()
+        self.fed_back = np.zeros(N_FINGERS)
         self.hand.arm_watchdog()
 
     def move_arm(self, goal, rate_hz: float = CONTROL_HZ):
@@ -173,13 +195,22 @@ class GiftAeroSO101(Robot):
         force, _ = self.estimator.update(r.position_deg, r.current_ma)
         self.hand.check(r, force)
         q = self.arm.pose()
-        obs = dict(zip(POS_KEYS, map(float, r.position_deg))) | dict(zip(CURRENT_KEYS, map(float, r.current_ma)))
-        obs |= dict(zip(FORCE_KEYS, map(float, force))) | dict(zip(ARM_KEYS, map(float, q)))
+        if self.for_policy:
+            # the state a kit policy reads, in its training order: the fed-back command, the force, the IMU
+            obs = dict(zip(POLICY_STATE_KEYS, map(float, [*self.fed_back, *force, *self.imu])))
+        else:
+            obs = dict(zip(POS_KEYS, map(float, r.position_deg))) | dict(zip(CURRENT_KEYS, map(float, r.current_ma)))
+            obs |= dict(zip(FORCE_KEYS, map(float, force))) | dict(zip(ARM_KEYS, map(float, q)))
         for k, cam in self.cameras.items(): obs[k] = cam.read_latest()
         return obs
 
     def _targets(self, action: dict) -> np.ndarray:
         keys = list(self.action_features)
+        # LeRobot's rollout sends the observation back as an action on its way out: a policy robot commands only
+        # its action keys, and refuses the rest rather than read a state as a command
+        extra = sorted(set(action) - set(keys)) if self.for_policy else []
+        if extra: raise ValueError(f"{self}: refusing an action with keys {extra}: with observation_space='policy' "
+                                   f"it commands only {keys}")
         missing = [k for k in keys if k not in action]
         if missing: raise ValueError(f"{self}: the action lacks {missing} "
                                      f"(action_space={self.config.action_space!r} expects {keys})")
@@ -203,6 +234,8 @@ class GiftAeroSO101(Robot):
         self.hand.command(cmd)
         self.arm.move(self.arm_goal)
         self.sent = cmd
+        # the glove-space command as the policy gave it: the flex it observes next (as the kit's runner feeds back)
+        if self.for_policy: self.fed_back = np.array([float(action[k]) for k in POLICY_ACTION_KEYS])
         if self.config.action_space == "glove":
             return {k: float(np.clip(action[k], 0.0, 1.0)) for k in self.action_features}
         return dict(zip(POS_KEYS, map(float, cmd)))
