@@ -8,15 +8,16 @@ import contextlib, dataclasses, io
 from pathlib import Path
 import numpy as np
 from .dataset import check_dataset
-from .files import FileProblem, read_json, read_json_object, write_figure
+from .files import MAX_JSON_BYTES, FileProblem, loads_strict, read_json, read_json_object, regular_file, write_figure
 from .lerobot.steps import FSR_BASELINE, ForceInputStep
-from .policy import TrainConfig, _lerobot, action_steps, force_input_step, force_target_series
+from .policy import TRAIN_RANGES, TrainConfig, _lerobot, action_steps, force_input_step, force_target_series
 from .spec import FINGERS, FORCE_DIMS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
 
 # %% auto #0
-__all__ = ['PROCESSOR_STEPS', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'load_policy', 'compare_checkpoints',
-           'train_config', 'force_input', 'recipe_steps_from_record', 'checkpoint_force_input', 'predicts_force',
-           'sees_force', 'heldout_actions', 'heldout_figure']
+__all__ = ['PROCESSOR_STEPS', 'ARCHITECTURE', 'pretrained_dir', 'read_train_meta', 'vet_checkpoint', 'check_architecture',
+           'tensor_header', 'check_tensors', 'check_finite', 'load_policy', 'compare_checkpoints', 'train_config',
+           'force_input', 'recipe_steps_from_record', 'checkpoint_force_input', 'predicts_force', 'sees_force',
+           'heldout_actions', 'heldout_figure']
 
 # %% ../nbs/04b_checkpoints.ipynb #b13c2562
 def pretrained_dir(ckpt) -> Path:
@@ -67,6 +68,8 @@ def vet_checkpoint(ckpt) -> Path:
     cfg = read_json_object(pm / "config.json", fix)
     if cfg.get("type") != "act":
         raise FileProblem(pm / "config.json", f"policy type {cfg.get('type')!r} is not 'act'", fix, "type")
+    check_architecture(cfg, pm / "config.json", fix)
+    check_tensors(pm, fix)
     for name in ("policy_preprocessor", "policy_postprocessor"):
         q = pm / f"{name}.json"
         d = read_json_object(q, fix)
@@ -98,6 +101,54 @@ def vet_checkpoint(ckpt) -> Path:
                                   f"{fld}.state_file")
     return pm
 
+# the sizes of an ACT's config.json, each bounded as TrainConfig bounds it before the model is built
+ARCHITECTURE = ("dim_model", "n_heads", "dim_feedforward", "n_encoder_layers", "n_decoder_layers", "n_vae_encoder_layers",
+                "latent_dim", "chunk_size", "n_action_steps")
+
+def check_architecture(cfg: dict, path, fix: str):
+    "A checkpoint's ACT sizes, each a whole number in its declared range (a crafted config cannot ask to fill memory)."
+    for k in ARCHITECTURE:
+        lo, hi = TRAIN_RANGES[k]
+        v = cfg.get(k)
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise FileProblem(path, f"{k} is {v!r}: an ACT of this kit has a whole number in [{lo}, {hi}]", fix, k)
+
+def tensor_header(path, fix: str) -> dict:
+    "A safetensors file's header (each tensor's dtype, shape and offsets), read bounded, without loading a tensor."
+    import struct
+    path = regular_file(path, fix)
+    size = path.stat().st_size
+    with open(path, "rb") as f:
+        head = f.read(8)
+        n = struct.unpack("<Q", head)[0] if len(head) == 8 else -1
+        if not 0 < n <= min(size - 8, MAX_JSON_BYTES): raise FileProblem(path, "not a safetensors file (no header)", fix)
+        h = loads_strict(f.read(n), path, fix)
+    if not isinstance(h, dict): raise FileProblem(path, "not a safetensors file (its header is not an object)", fix)
+    return {k: v for k, v in h.items() if k != "__metadata__"}
+
+def check_tensors(pm: Path, fix: str):
+    ("Every tensor of a checkpoint's safetensors files float32, and its processors' statistics finite (a masked dim's "
+     "std is infinite; none is NaN or negative): checked before LeRobot reads them.")
+    from safetensors.numpy import load_file
+    for q in sorted(pm.glob("*.safetensors")):
+        for k, t in tensor_header(q, fix).items():
+            if not isinstance(t, dict) or t.get("dtype") != "F32":
+                raise FileProblem(q, f"tensor {k} is {t.get('dtype') if isinstance(t, dict) else t!r}, not float32", fix, k)
+        if q.name == "model.safetensors": continue
+        try: stats = load_file(str(q))
+        except Exception as e: raise FileProblem(q, f"not a whole safetensors file ({type(e).__name__})", fix) from None
+        for k, v in stats.items():
+            std = k.endswith(".std")
+            if np.isnan(v).any() or (std and (v < 0).any()) or (not std and not np.isfinite(v).all()):
+                raise FileProblem(q, f"statistic {k} holds {v.tolist()!r}: NaN, infinite or a negative std", fix, k)
+
+def check_finite(policy, path, fix: str):
+    "Every weight of a loaded policy finite (a NaN weight would crash the first rollout, or command nonsense)."
+    import torch
+    for k, t in policy.state_dict().items():
+        if t.is_floating_point() and not torch.isfinite(t).all():
+            raise FileProblem(path, f"tensor {k} holds NaN or infinite values", fix, k)
+
 def load_policy(ckpt, device: str = "cpu"):
     ("(policy, preprocessor, postprocessor, gift_train metadata) from a checkpoint, through plain LeRobot, once "
      "its files are vetted.")
@@ -116,6 +167,7 @@ def load_policy(ckpt, device: str = "cpu"):
     except Exception as e:
         raise FileProblem(pm, f"LeRobot cannot load this checkpoint ({type(e).__name__}: {e})",
                           "use a checkpoint written by gift's training, whole (copy it again, or retrain)") from None
+    check_finite(policy, pm / "model.safetensors", "retrain the policy, or copy its checkpoint again")
     return policy, pre, post, meta
 
 def compare_checkpoints(a, b) -> dict:

@@ -114,7 +114,9 @@ def _fmt(x, spec=".3g"): return "n/a" if x is None else format(x, spec)
 
 def summary_text(r: dict) -> str:
     "A few lines a person reads after a run."
-    lines = [f"protocol {r['protocol']['name']} sha256 {r['protocol']['sha256'][:12]}"]
+    from collections import Counter
+    from gift.files import printable
+    lines = [f"protocol {printable(r['protocol']['name'])} sha256 {r['protocol']['sha256'][:12]}"]
     for name, s in r["policies"].items():
         lines.append(f"  {name:<14} n={s['n']:<3} grasp {s['grasps']}/{s['n']}  hold {s['successes']}/{s['n']}  "
                      f"median {_fmt(s['median_n'], '.2f')} N (IQR {_fmt(s['q1_n'], '.2f')}-{_fmt(s['q3_n'], '.2f')})")
@@ -130,9 +132,10 @@ def summary_text(r: dict) -> str:
                      f"{a['control_successes']}/{a['control_n']}: Fisher p={_fmt(a['fisher_p'], '.2g')}")
     lines.append(f"drift corr(run, median) = {_fmt(r['drift']['corr'], '.2f')}")
     lines.append(f"headline: {r['headline']}")
-    lines.append(
-        f"excluded: {len(r['excluded'])}" + "".join(f"\n  rollout {x['rollout']}: {x['reason']}" for x in r["excluded"])
-    )
+    by_rule = Counter(x["reason"].split(":")[0].split(" (")[0] for x in r["excluded"])
+    lines.append(f"excluded: {len(r['excluded'])}" + (f" ({', '.join(f'{k} {v}' for k, v in by_rule.items())})"
+                                                      if by_rule else "")
+                 + "".join(f"\n  rollout {x['rollout']}: {printable(x['reason'])}" for x in r["excluded"]))
     if r["protocol_mismatch"]:
         lines.append(f"WARNING: {len(r['protocol_mismatch'])} log(s) were recorded under another protocol")
     return "\n".join(lines)
@@ -144,7 +147,8 @@ def _stats_arguments(p):
     p.add_argument("--json", dest="json_out", help="where to write the JSON report (default: OUT/report.json)")
     p.add_argument("--out", help="folder for the figures and tables (default: none, unless --example)")
     p.add_argument("--allow-other-protocol", action="store_true",
-                    help="report logs recorded under another protocol (listed as protocol_mismatch), not refuse them")
+                    help="report logs recorded under another protocol (listed as protocol_mismatch and excluded from "
+                         "the test), not refuse them")
     p.add_argument("--expect-sha256", metavar="HEX",
                     help="the protocol's sha256 from its registration receipt: refuse any other protocol")
     p.add_argument("--count-unverified", action="store_true",

@@ -9,7 +9,8 @@ from pathlib import Path
 from .cli import _at_least, command, group
 
 # %% auto #0
-__all__ = ['cmd_rollout_register', 'cmd_rollout_plan', 'cmd_rollout_run', 'cmd_rollout_status', 'cmd_rollout_seal']
+__all__ = ['cmd_rollout_register', 'cmd_rollout_plan', 'emulated_lab_seed', 'cmd_rollout_run', 'cmd_rollout_status',
+           'cmd_rollout_seal']
 
 # %% ../nbs/09a_cli_rollout.ipynb #cb5efdd0
 group("rollout",
@@ -50,7 +51,7 @@ def cmd_rollout_register(args) -> int:
     "`gift rollout register`: Freeze a protocol that names and hashes every artefact."
     from gift.protocol import Protocol
     from gift.rollouts import register_protocol
-    ck = dict(_pair(kv, "--checkpoint", "POLICY=PATH") for kv in args.checkpoint)
+    ck = _pairs(args.checkpoint, "--checkpoint", "POLICY=PATH")
     fields = _protocol_fields(args.set)
     if args.plan: fields |= _plan_fields(args.plan, fields)
     proto = Protocol(**fields)
@@ -67,7 +68,8 @@ def cmd_rollout_register(args) -> int:
     if probe is not None:
         from gift.probe import probe_line
         from gift.protocol import probe_path
-        pre = json.loads(probe_path(args.out).read_text())
+        from gift.files import read_json_object
+        pre = read_json_object(probe_path(args.out))
         for r in pre["probes"].values(): print("force reliance, " + probe_line(r))
         for w in pre["warnings"]: print("WARNING: " + w)
     return 0
@@ -77,13 +79,21 @@ def _pair(kv: str, flag: str, form: str) -> tuple[str, str]:
     if not eq or not k: raise ValueError(f"{flag} {kv!r} is not {form}")
     return k, v
 
+def _pairs(kvs, flag: str, form: str) -> dict:
+    "`KEY=VALUE` arguments as a dict; a key given twice is refused (the last would silently win)."
+    out = {}
+    for kv in kvs:
+        k, v = _pair(kv, flag, form)
+        if k in out: raise ValueError(f"{flag} {k}= is given twice ({out[k]!r} and {v!r}): give each once")
+        out[k] = v
+    return out
+
 def _protocol_fields(pairs) -> dict:
     "Protocol fields from `--set FIELD=VALUE` (a JSON value, else a string); an unknown field is refused by name."
     import dataclasses
     from gift.protocol import TUPLE_FIELDS, Protocol
     known, fields = {f.name for f in dataclasses.fields(Protocol)} - {"frozen_at", "checkpoints", "artefacts"}, {}
-    for kv in pairs:
-        k, v = _pair(kv, "--set", "FIELD=VALUE")
+    for k, v in _pairs(pairs, "--set", "FIELD=VALUE").items():
         if k not in known: raise ValueError(f"--set {k}: not a protocol field (known: {', '.join(sorted(known))})")
         try: fields[k] = json.loads(v)
         except ValueError: fields[k] = v
@@ -158,13 +168,26 @@ def _ask_label(r):
             except EOFError: return o, ""
         print(f"  {o!r} is not one of {OUTCOMES}")
 
+def emulated_lab_seed(seed: int, protocol_sha256: str, rollout: int) -> int:
+    ("The emulated lab's seed for a session that starts (or resumes) at `rollout`: from the operator's `--seed`, the "
+     "protocol and the rollout number, so a resumed session continues with new trials, never a replay of earlier ones.")
+    import hashlib
+    return int(hashlib.sha256(f"{seed}:{protocol_sha256}:{rollout}".encode()).hexdigest()[:8], 16)
+
+def _next_rollout(args) -> int:
+    "The number the session's next rollout takes (1 for a new log folder)."
+    from gift.rollouts import RolloutSession
+    return RolloutSession.for_reading(args.protocol, args.logs).next_rollout if Path(args.logs).is_dir() else 1
+
 def _emulated_rig(args, p, stack):
     from gift.sim.lab import Lab, lab_rig
     from gift.hand import HandDriver
     from gift.arm import ArmDriver
+    from gift.protocol import protocol_hash
     from gift.rollouts import artefact_path, checkpoint_image_shape
     size = checkpoint_image_shape(artefact_path(args.protocol, next(iter(p.checkpoints.values()))))
-    lab = stack.enter_context(Lab(seed=args.seed, camera_size=size, glove=False))         # deployment: no glove
+    seed = emulated_lab_seed(args.seed, protocol_hash(p), _next_rollout(args))
+    lab = stack.enter_context(Lab(seed=seed, camera_size=size, glove=False))              # deployment: no glove
     hand, arm = stack.enter_context(HandDriver(lab.ports["hand"])), stack.enter_context(ArmDriver(lab.ports["arm"]))
     rig = lab_rig(lab, hand, arm)
     rig.realtime = args.realtime
@@ -189,7 +212,9 @@ def _rollout_run_arguments(p):
     p.add_argument("--protocol", required=True)
     p.add_argument("--logs", required=True, help="the session's log folder (resumed if it has logs)")
     p.add_argument("--emulated", action="store_true", help="on the emulated lab in lockstep (labels from its physics)")
-    p.add_argument("--seed", type=_at_least(0), default=0, help="the emulated lab's seed")
+    p.add_argument("--seed", type=_at_least(0), default=0,
+                   help="the emulated lab's seed (with the protocol and the next rollout's number: a resumed session "
+                        "gets new trials)")
     p.add_argument("--hand", help="the Aero Hand's serial port")
     p.add_argument("--arm", help="the SO-101's serial port")
     p.add_argument("--camera", default="0", help="the head camera: device index, file or URL (default 0)")
@@ -260,12 +285,13 @@ def _rollout_status_arguments(p):
          arguments=_rollout_status_arguments)
 def cmd_rollout_status(args) -> int:
     "`gift rollout status`: Where a session stands: tallies, exclusions, what comes next."
+    from gift.files import printable
     from gift.rollouts import RolloutSession
     from gift.rollouts import verify_artefacts
     ses = RolloutSession.for_reading(args.protocol, args.logs)
     t = ses.tallies()
     bad = verify_artefacts(ses.p, args.protocol)
-    print(f"protocol {ses.p.name} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout "
+    print(f"protocol {printable(ses.p.name)} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout "
           f"{t['next_rollout']}"
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
     for k, v in t["policies"].items():

@@ -9,10 +9,12 @@ from dataclasses import dataclass, asdict
 from pathlib import Path
 from typing import NamedTuple
 import numpy as np
-from .files import atomic_write, claim_folder, output_lock, read_json_object, write_figure, write_output
+from .files import (atomic_write, claim_folder, load_arrays, output_lock, printable, read_json_object, write_figure,
+                        write_output)
 from .schemas import DemoConfigFile, validate
 from .spec import FINGERS
 from .protocol import probe_path
+from .sim.lab import TRUTH_KEYS
 
 # %% auto #0
 __all__ = ['ARM_WORDS', 'STAGES', 'RECOMMENDED', 'SeedPlan', 'DemoConfig', 'StageLog', 'stage_glove_calibration', 'stage_capture',
@@ -105,6 +107,9 @@ class DemoConfig:
         known = {f.name for f in dataclasses.fields(TrainConfig)} - own
         bad = sorted(set(self.train) - known)
         if bad: raise ValueError(f"train overrides {bad} are not TrainConfig fields the demo may set: {sorted(known)}")
+        # their values too, by TrainConfig's declared types and ranges: before any stage runs or the folder is taken
+        try: self.train_config("")
+        except (TypeError, ValueError) as e: raise ValueError(f"--train: {e}") from None
         from gift.spec import POLICY_KINDS
         a, b = self.policies if len(self.policies) == 2 else (None, None)
         if a is None or a == b or {a, b} - set(POLICY_KINDS) or "vision_only" in (a, b):
@@ -198,7 +203,7 @@ def stage_glove_calibration(out: Path, cfg: DemoConfig) -> Path:
 # %% ../nbs/07_demo.ipynb #5f246ccf
 def _capture(d: Path, cfg: DemoConfig, cal: Path, seed: int) -> Path:
     from gift.sim.operator import capture_emulated
-    if not (d / "session.json").exists() or not json.loads((d / "session.json").read_text()).get("complete"):
+    if not (d / "session.json").exists() or not read_json_object(d / "session.json").get("complete"):
         if d.exists():
             import shutil
             shutil.rmtree(d)
@@ -252,7 +257,7 @@ def stage_train(out: Path, cfg: DemoConfig, say=print, progress: bool | None = N
     runs = {v: out / "policies" / v / "checkpoints" / "last" for v in cfg.trained}
     def done(v):
         meta = runs[v] / "pretrained_model" / "gift_train.json"
-        return runs[v].exists() and json.loads(meta.read_text())["step"] >= base.steps
+        return runs[v].exists() and read_json_object(meta)["step"] >= base.steps
     todo = [v for v in cfg.trained if not done(v)]
     if todo:
         t = time.monotonic()
@@ -263,7 +268,7 @@ def stage_train(out: Path, cfg: DemoConfig, say=print, progress: bool | None = N
     cmp = compare_checkpoints(*(runs[v] for v in cfg.policies))
     if not cmp["same_except_variant"]:
         raise RuntimeError(f"the variants differ in more than the variant: {cmp['differences']}")
-    losses = {v: json.loads((runs[v] / "training_state.json").read_text())["losses"] for v in cfg.trained}
+    losses = {v: read_json_object(runs[v] / "training_state.json")["losses"] for v in cfg.trained}
     (out / "figures").mkdir(parents=True, exist_ok=True)
     if all(losses.values()): loss_figure(losses, out / "figures" / "loss.png")
     return runs
@@ -283,7 +288,7 @@ def stage_protocol(out: Path, cfg: DemoConfig, runs: dict, dep: Path, rep: Path,
     if frozen.demonstrated_hold:
         say(f"  demonstrated hold: {frozen.demonstrated_hold['n']:.2f} N (the median of "
             f"{len(frozen.demonstrated_hold['per_episode_n'])} training episodes' grip medians), frozen")
-    pre = json.loads((probe_path(out / "evaluation" / "protocol.json")).read_text())
+    pre = read_json_object(probe_path(out / "evaluation" / "protocol.json"))
     for r in pre["probes"].values(): say("  force reliance, " + probe_line(r))
     for w in pre["warnings"]: say("  WARNING: " + w)
     return frozen
@@ -363,7 +368,7 @@ def force_channel_summary(ev: Path, report: dict, p) -> dict:
         q = ev / "truth" / f"rollout-{r['rollout']:04d}.npz"
         compared = r["excluded"] is None and r["outcome"] == "held" and r["policy"] in (p.policy_a, p.policy_b)
         if not compared or not q.exists(): continue
-        z, log = np.load(q), read_rollout_log(ev / "logs" / log_name(r["rollout"]))
+        z, log = load_arrays(q, keys=TRUTH_KEYS), read_rollout_log(ev / "logs" / log_name(r["rollout"]))
         n = min(len(z["t"]), log.n_steps)
         true = z["true"][:n, grip].mean(1)
         hold = np.isin(log.steps["phase"][:n], list(p.hold_phases)) & (true > p.contact_threshold_n)
@@ -382,7 +387,7 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     figs, fd = {}, out / "figures"
     fd.mkdir(parents=True, exist_ok=True)
     pf = probe_path(ev / "protocol.json")
-    probe = json.loads(pf.read_text()) if pf.exists() else None
+    probe = read_json_object(pf) if pf.exists() else None
     if probe:
         probe_figure(list(probe["probes"].values()), fd / "force_reliance.png")
         figs["force_reliance"] = fd / "force_reliance.png"
@@ -391,7 +396,8 @@ def force_channel_figures(out: Path, ev: Path, report: dict, p, channel: dict) -
     a1, a2 = fig.subplots(1, 2)
     rep = report.get("representative", {}).get(p.policy_a)
     if rep is not None and (ev / "truth" / f"rollout-{rep:04d}.npz").exists():
-        z, grip = np.load(ev / "truth" / f"rollout-{rep:04d}.npz"), [FINGERS.index(f) for f in p.grip_fingers]
+        z = load_arrays(ev / "truth" / f"rollout-{rep:04d}.npz", keys=TRUTH_KEYS)
+        grip = [FINGERS.index(f) for f in p.grip_fingers]
         t = z["t"] - z["t"][0]
         for k, lab_ in (("true", "world's true force"), ("estimate", "estimate"), ("input", "policy's input")):
             a1.plot(t, z[k][:, grip].mean(1), lw=1, label=lab_)
@@ -640,7 +646,7 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
             ("JSON report", out / "report.json"), ("figures and tables", out / "figures"),
             ("log of this run", out / "demo.log")]
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]
-    L += [f"Protocol `{p.name}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: "
+    L += [f"Protocol `{printable(p.name)}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: "
           f"{r['force_source']}.", ""]
     return write_output(out / "report.md", "\n".join(L))
 

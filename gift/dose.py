@@ -40,12 +40,11 @@ def row_stiffness(rows: pd.DataFrame, conditions: dict) -> pd.Series:
 # %% ../nbs/06b_dose_response.ipynb #4c327023
 def truth_stiffness(truth) -> dict:
     "{rollout: cup stiffness} from an emulated evaluation's `truth` folder (what the lab's world knew per trial)."
-    from gift.files import regular_file
+    from gift.files import load_arrays
     out = {}
     for q in sorted(Path(truth).glob("rollout-*.npz")):
-        regular_file(q, "point at an emulated evaluation's truth folder (evaluation/truth)")
-        with np.load(q) as z:
-            if "stiffness" in z: out[int(q.stem.split("-")[1])] = float(z["stiffness"])
+        z = load_arrays(q, "point at an emulated evaluation's truth folder (evaluation/truth)")
+        if "stiffness" in z: out[int(q.stem.split("-")[1])] = float(z["stiffness"])
     return out
 
 

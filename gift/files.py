@@ -8,10 +8,11 @@ import hashlib, json, math, os, tempfile
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'OUTPUTS_FILE', 'printable', 'FileProblem', 'fsync_dir', 'atomic_write',
-           'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file', 'read_json_object',
-           'read_json', 'require_number', 'owned_files', 'refuse_link', 'safe_output', 'write_output', 'claim_folder',
-           'check_outputs', 'write_figure', 'output_lock', 'dataset_columns']
+__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'MAX_ARRAY_BYTES', 'OUTPUTS_FILE', 'printable', 'FileProblem', 'fsync_dir',
+           'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file',
+           'read_json_object', 'read_json', 'require_number', 'load_arrays', 'owned_files', 'refuse_link',
+           'safe_output', 'write_output', 'claim_folder', 'check_outputs', 'write_figure', 'output_lock',
+           'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
 import re
@@ -66,9 +67,9 @@ def atomic_write(path, data: str | bytes) -> Path:
 def sha256_bytes(data: bytes) -> str: return hashlib.sha256(data).hexdigest()
 
 def sha256_file(path) -> str:
-    "Hex SHA-256 of a file's bytes, read in blocks."
+    "Hex SHA-256 of a regular file's bytes, read in blocks (a FIFO or a device is refused: its read could never end)."
     h = hashlib.sha256()
-    with open(path, "rb") as f:
+    with open(regular_file(path), "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""): h.update(block)
     return h.hexdigest()
 
@@ -153,6 +154,22 @@ def require_number(d: dict, field: str, path, lo=-math.inf, hi=math.inf, fix="co
     if not math.isfinite(v) or not lo <= v <= hi:
         raise FileProblem(path, f"value {v!r} is outside [{lo}, {hi}]", fix, field)
     return float(v)
+
+# %% ../nbs/000_files.ipynb #95944ece
+MAX_ARRAY_BYTES = 512 * 2 ** 20              # no archive the kit writes (a probe reference, a trial's truth) is near this
+
+def load_arrays(path, fix: str = "regenerate the file with this version of the kit", keys=None,
+                max_bytes: int = MAX_ARRAY_BYTES) -> dict:
+    "The arrays of a regular `.npz` file (no pickles), read whole, or a FileProblem naming it; `keys`: those it must hold."
+    import numpy as np, zipfile
+    path = regular_file(path, fix, max_bytes)
+    try:
+        with np.load(path, allow_pickle=False) as z: out = {k: z[k] for k in z.files}
+    except (zipfile.BadZipFile, ValueError, OSError, EOFError, KeyError) as e:
+        raise FileProblem(path, f"not a whole numpy archive ({type(e).__name__}: {e})", fix) from None
+    missing = [k for k in (keys or ()) if k not in out]
+    if missing: raise FileProblem(path, f"holds no {missing}", fix, missing[0])
+    return out
 
 # %% ../nbs/000_files.ipynb #5882cc12
 def _same(a: Path, b: Path) -> bool:
@@ -253,7 +270,8 @@ def output_lock(path):
     ("Hold `path`'s output lock while a command writes it (a lock file beside it, released when the command ends, "
      "however it ends); a second command writing the same output is refused by name, not interleaved.")
     import fcntl
-    path = Path(path)
+    # the folder itself, however it is spelt (`M/x/..`, a link to it): one output, one lock
+    path = Path(os.path.realpath(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     lock = path.parent / f".{path.name}.lock"
     fd = os.open(lock, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o644)

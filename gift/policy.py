@@ -11,7 +11,7 @@ import numpy as np
 from . import __version__
 from .dataset import check_dataset, quiet_datasets
 from .features import feature_cache, features_as_images
-from .files import FileProblem, atomic_write, sha256_file, write_figure
+from .files import FileProblem, atomic_write, read_json_object, sha256_file, write_figure
 from .panel import progress as progress_bar
 from .lerobot.steps import FSR_BASELINE, ForceInputStep, preprocess_state
 from fastcore.basics import patch
@@ -20,12 +20,12 @@ from .spec import (ACTION_NAMES, BACKBONES, VARIANTS, POLICY_KINDS, FORCE_TARGET
                        N_FINGERS, STATE_DIM, CONTACT_N)
 
 # %% auto #0
-__all__ = ['MASKED_DIMS', 'FORCE_TARGET_KINDS', 'TrainConfig', 'grip_frames', 'preprocessing_figure', 'constant_dims',
-           'masked_stats', 'act_config', 'action_names', 'force_input_step', 'action_steps', 'make_processors',
-           'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series', 'future_grip_force',
-           'force_target_stats', 'hf_column', 'ItemTable', 'TrainingSet', 'dataset_identity', 'code_version',
-           'TrainRun', 'random_state', 'set_random_state', 'same_random_state', 'open_run', 'noisy_flex',
-           'save_checkpoint', 'next_batches', 'train_together', 'train', 'loss_figure']
+__all__ = ['MASKED_DIMS', 'FORCE_TARGET_KINDS', 'TRAIN_RANGES', 'TrainConfig', 'grip_frames', 'preprocessing_figure',
+           'constant_dims', 'masked_stats', 'act_config', 'action_names', 'force_input_step', 'action_steps',
+           'make_processors', 'relative_action_stats', 'chunk_contact_weights', 'episode_ends', 'force_target_series',
+           'future_grip_force', 'force_target_stats', 'hf_column', 'ItemTable', 'TrainingSet', 'dataset_identity',
+           'code_version', 'TrainRun', 'random_state', 'set_random_state', 'same_random_state', 'open_run',
+           'noisy_flex', 'save_checkpoint', 'next_batches', 'train_together', 'train', 'loss_figure']
 
 # %% ../nbs/04_train_act.ipynb #71bcda39
 MASKED_DIMS = {
@@ -37,6 +37,16 @@ MASKED_DIMS = {
 }
 
 FORCE_TARGET_KINDS = ("hold", "future")
+
+# each number's range (inclusive), checked when a config is made: a NaN, infinite, negative or absurd value stops
+# there, before any stage runs (and a checkpoint's config asking for a model that fills memory is refused)
+TRAIN_RANGES = dict(
+    steps=(1, 10_000_000), batch_size=(1, 4096), chunk_size=(1, 1000), n_action_steps=(1, 1000),
+    lr=(1e-12, 1.0), lr_backbone=(0.0, 1.0), weight_decay=(0.0, 1.0), grad_clip_norm=(1e-9, 1e6), seed=(0, 2 ** 32 - 1),
+    dim_model=(1, 4096), n_heads=(1, 64), dim_feedforward=(1, 32768), n_encoder_layers=(1, 64), n_decoder_layers=(1, 64),
+    n_vae_encoder_layers=(1, 64), latent_dim=(1, 1024), kl_weight=(0.0, 1e6), cached_views=(1, 64),
+    flex_state_noise=(0.0, 1.0), dropout=(0.0, 0.99), grip_oversampling=(1.0, 1000.0), save_every=(1, 10_000_000),
+)
 
 @dataclass
 class TrainConfig:
@@ -103,6 +113,7 @@ class TrainConfig:
 
     def __post_init__(self):
         self._check_types()
+        self._check_ranges()
         if self.variant not in POLICY_KINDS:
             raise ValueError(f"variant {self.variant!r} is not one of {POLICY_KINDS}")
         if self.n_action_steps > self.chunk_size: raise ValueError("n_action_steps cannot exceed chunk_size")
@@ -130,6 +141,20 @@ class TrainConfig:
             if ok is not None and not (isinstance(v, ok) and (ok is bool or not isinstance(v, bool))):
                 article = "an" if want == "int" else "a"
                 raise TypeError(f"TrainConfig.{f.name} is {v!r} ({type(v).__name__}): give {article} {want}")
+
+    def _check_ranges(self):
+        "Each number within its declared range (`TRAIN_RANGES`), finite; the heads dividing the model's width."
+        import math
+        for f, (lo, hi) in TRAIN_RANGES.items():
+            v = getattr(self, f)
+            if not (math.isfinite(v) and lo <= v <= hi):
+                raise ValueError(f"TrainConfig.{f} is {v!r}: give a finite value in [{lo}, {hi}]")
+        if self.dim_model % self.n_heads:
+            raise ValueError(f"TrainConfig.dim_model {self.dim_model} is not a multiple of n_heads {self.n_heads}")
+        if len(self.constant_std_floor) != 3 or not all(isinstance(x, (int, float)) and math.isfinite(x) and x >= 0
+                                                        for x in self.constant_std_floor):
+            raise ValueError(f"TrainConfig.constant_std_floor is {self.constant_std_floor!r}: three finite floors >= 0 "
+                             "(flex, N, deg)")
 
     def with_variant(self, v: str) -> "TrainConfig": return dataclasses.replace(self, variant=v)
 
@@ -366,7 +391,7 @@ class TrainingSet:
         from lerobot.transforms.transforms import ImageTransforms, ImageTransformsConfig
         root = Path(cfg.dataset_root)
         check_dataset(root)                                  # damage named by file and field, before LeRobot reads it
-        fps = json.loads((root / "meta" / "info.json").read_text())["fps"]
+        fps = read_json_object(root / "meta" / "info.json")["fps"]
         aug = cfg.image_augmentation if augment is None else augment
         quiet_datasets()
         # LeRobot's own augmentation, applied here to its un-augmented items (which can then be kept: `item_cache`)
@@ -499,7 +524,7 @@ def dataset_identity(root) -> dict:
     for f in files:
         h.update(f.relative_to(root).as_posix().encode())
         h.update(sha256_file(f).encode())
-    info = json.loads((root / "meta" / "info.json").read_text())
+    info = read_json_object(root / "meta" / "info.json")
     return dict(
         root=str(root),
         sha256=h.hexdigest(),
@@ -582,7 +607,7 @@ def _resume(run: TrainRun):
     last = run.out / "checkpoints" / "last"
     if not last.exists():
         raise FileProblem(run.out, "nothing to resume (no checkpoints/last)", "train without --resume first")
-    prev = json.loads((last / "pretrained_model" / "gift_train.json").read_text())
+    prev = read_json_object(last / "pretrained_model" / "gift_train.json")
     # as the checkpoint stores it (tuples as lists)
     now = json.loads(json.dumps(asdict(run.cfg)))
     # fields added since the checkpoint was written count at their defaults (what it was trained with)
@@ -592,7 +617,7 @@ def _resume(run: TrainRun):
                          "(steps may grow)")
     load_model(run.policy, str(last / "pretrained_model" / "model.safetensors"))
     ts = load_file(str(last / "training_state.safetensors"))
-    st = json.loads((last / "training_state.json").read_text())
+    st = read_json_object(last / "training_state.json")
     run.gen.set_state(ts.pop("_generator"))
     torch.set_rng_state(ts.pop("_torch_rng"))
     _load_optimizer_state(run.opt, ts, st["optimizer"])

@@ -78,6 +78,12 @@ class Protocol:
     # `limit_force_n`, censored); "rerun" (excluded and its slot run again, the rule of protocols before this field)
     limit_stops: str = "failure"
     limit_force_n: float = 4.5
+    # a rollout's outcome against its force record (`gift.stats.implausible`): a `no_grasp` whose hold median is above
+    # this grip (N) contradicts its label, as a `held` with no hold-phase contact does; excluded as implausible
+    outcome_force_n: float = 1.0
+    # how many sessions (log folders) may run the schedule: a second session after a completed one is refused unless
+    # the protocol declares it (a lab cannot run the study twice and report the better folder)
+    replications: int = 1
     # what the target deviation is measured from: "declared" (`force_target_n`) or "demonstrated" (the median hold of
     # the training episodes, computed at registration from the dataset into `demonstrated_hold`, with their hashes)
     target_reference: str = "declared"
@@ -106,7 +112,8 @@ def protocol_dict(p: Protocol) -> dict:
 # added after version 1's first files, each at the value a file without it means (its hash leaves it out)
 LATER_FIELDS = dict(force_normalisation="clip", primary_metric="grip_force", force_target_n=None, n_action_steps=None,
                     object_conditions={}, grip_loop=None, limit_stops="rerun", limit_force_n=4.5,
-                    target_reference="declared", demonstrated_hold=None, verdict_tests=[], sample_size=None)
+                    target_reference="declared", demonstrated_hold=None, verdict_tests=[], sample_size=None,
+                    outcome_force_n=1.0, replications=1)
 TUPLE_FIELDS = ("grip_fingers", "hold_phases", "probe_roi", "verdict_tests")     # lists in the file, tuples in memory
 
 def protocol_hash(p: Protocol) -> str:
@@ -185,11 +192,18 @@ def _check_fields(d, path, model=ProtocolFile):
         )
     if d.get("policy_a") is not None and d.get("policy_a") == d.get("policy_b"):
         raise FileProblem(path, "policy_a and policy_b are the same", "name the two compared policies", "policy_b")
+    if d.get("vision_only") is not None and d.get("vision_only") in (d.get("policy_a"), d.get("policy_b")):
+        raise FileProblem(path, f"the floor {d['vision_only']!r} is also a compared policy",
+                          "name a vision-only floor apart from policy_a and policy_b", "vision_only")
     gl = d.get("grip_loop")
     if gl is not None and gl.get("policy") not in (d.get("policy_a"), d.get("policy_b")):
         raise FileProblem(path, f"the grip loop follows {gl.get('policy')!r}, which is not a compared policy",
                           "name policy_a or policy_b (the force-target arm) as the grip loop's policy",
                           "grip_loop.policy")
+    if gl is not None and gl.get("min_target_n", 0) > gl.get("max_target_n", 0):
+        raise FileProblem(path, f"the grip loop's min_target_n {gl['min_target_n']} N is above its max_target_n "
+                          f"{gl['max_target_n']} N: every target would be clipped out of range",
+                          "declare min_target_n <= max_target_n", "grip_loop.min_target_n")
     if gl is not None and gl.get("max_target_n", 0) >= d.get("estimator_ceiling_n", Protocol.estimator_ceiling_n):
         raise FileProblem(path, f"the grip loop's max_target_n {gl['max_target_n']} N is not below the estimator's "
                           f"ceiling", "declare a force target the estimate can show (below estimator_ceiling_n)",
@@ -289,6 +303,7 @@ def seal_registered(path, expected_sha256: str) -> Path:
         raise FileProblem(key_path(path), "no session key: nothing to seal with", "restore the key registration wrote")
     if seal is not None:
         load_protocol(path)                                                # sealed already: valid, or tampered
+        check_receipt(p, path, expected_sha256)                            # and the receipt given is its own
         return Path(path)
     check_receipt(p, path, expected_sha256)
     return seal_protocol(path)

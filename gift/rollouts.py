@@ -4,11 +4,11 @@
 
 # %% ../nbs/05_rollouts.ipynb #ce8a8f0b
 from __future__ import annotations
-import dataclasses, hashlib, json, os, time
+import dataclasses, hashlib, html, json, os, time
 from dataclasses import asdict
 from pathlib import Path
 import numpy as np
-from .files import (MAX_JSON_BYTES, FileProblem, loads_strict, refuse_link, regular_file, safe_output,
+from .files import (MAX_JSON_BYTES, FileProblem, load_arrays, loads_strict, refuse_link, regular_file, safe_output,
                          sha256_file, write_output)
 from .protocol import (Protocol, probe_path, check_fields, controller_mismatch, create_session_key, freeze_protocol,
                            grip_loop_for, key_path, refuse_frozen,
@@ -20,9 +20,10 @@ from .panel import Panel, Ticker, progress, show_figure
 from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, run_probe, run_rollout
 
 # %% auto #0
-__all__ = ['COPY_FORCE_N_PER_N', 'PROBES_FILE', 'artefact_sha256', 'check_arm', 'register_protocol', 'artefact_path',
-           'verify_artefacts', 'demonstrated_hold', 'force_preflight', 'preflight_warnings', 'SessionError',
-           'RolloutSession', 'read_probes', 'append_probe', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+__all__ = ['COPY_FORCE_N_PER_N', 'PROBES_FILE', 'artefact_sha256', 'check_arm', 'check_distinct_arms', 'check_adapters',
+           'register_protocol', 'artefact_path', 'verify_artefacts', 'demonstrated_hold', 'force_preflight',
+           'preflight_warnings', 'SessionError', 'sessions_path', 'read_sessions', 'claim_session', 'RolloutSession',
+           'read_probes', 'append_probe', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -51,6 +52,23 @@ def check_arm(name: str, ckpt) -> dict:
         raise FileProblem(ckpt, f"is a {variant} policy, but the protocol runs it as {name}",
                           f"give the {name} arm the checkpoint trained as {name}")
     return meta
+
+def check_distinct_arms(checkpoints: dict):
+    "Each arm its own policy: no two arms on one checkpoint folder, or on two copies of one (the same files' hashes)."
+    seen = {}
+    for arm, ck in checkpoints.items():
+        key = artefact_sha256(ck)
+        if key in seen: raise FileProblem(ck, f"arms {seen[key]!r} and {arm!r} run the same policy (the same checkpoint "
+                                          "files)", "give each arm its own trained checkpoint")
+        seen[key] = arm
+
+def check_adapters(retarget, deployment_calibration, reporting_calibration=None):
+    "Each adapter a protocol freezes loaded by its own loader now (a file it would refuse at rollout 1 is refused here)."
+    from gift.force import load_force_calibration
+    from gift.retarget import load_retarget
+    load_retarget(retarget)
+    for cal in (deployment_calibration, reporting_calibration):
+        if cal is not None: load_force_calibration(cal)
 
 def _training_dataset(metas: dict, p: Protocol, checkpoints: dict) -> Path:
     "The one dataset both compared policies were trained on (their `gift_train` metadata)."
@@ -85,6 +103,8 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     # every checkpoint loaded whole, here, not at rollout 1
     from gift.checkpoints import predicts_force
     metas = {k: check_arm(k, checkpoints[k]) for k in needed}
+    check_distinct_arms({k: checkpoints[k] for k in needed})
+    check_adapters(retarget, deployment_calibration, reporting_calibration)
     if p.grip_loop and not predicts_force(metas[p.grip_loop["policy"]]):
         raise FileProblem(checkpoints[p.grip_loop["policy"]],
                           f"the grip loop follows {p.grip_loop['policy']!r}, whose checkpoint does not predict force "
@@ -102,8 +122,13 @@ def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment
     if p.target_reference == "demonstrated":
         named["demonstrated_hold"] = demonstrated_hold(demonstrations or _training_dataset(metas, p, checkpoints), p,
                                                        base)
-    frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
-    create_session_key(path)                                           # seals the session's logs (05a: the session key)
+    try:
+        frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
+        create_session_key(path)                                       # seals the session's logs (05a: the session key)
+    except BaseException:
+        # a full disk, an interrupt: nothing half-registered is left (a protocol without its key would be "tampered")
+        for q in (path, key_path(path), probe_path(path)): q.unlink(missing_ok=True)
+        raise
     return frozen
 
 def artefact_path(protocol_path, rel) -> Path: return Path(protocol_path).parent / rel
@@ -192,6 +217,43 @@ def preflight_warnings(results: dict, policy_a: str) -> list[str]:
 # %% ../nbs/05_rollouts.ipynb #e52e2cd7
 class SessionError(RuntimeError): "The session cannot go on as asked; the message says why and what to do."
 
+def sessions_path(protocol_path) -> Path:
+    "The record of a protocol's sessions: `NAME.sessions.json` beside it."
+    q = Path(protocol_path)
+    return q.with_name(q.stem + ".sessions.json")
+
+def _sessions_seal(key: bytes, folders: list) -> str:
+    import hmac
+    return hmac.new(key, b"gift.sessions\0" + json.dumps(folders).encode(), hashlib.sha256).hexdigest()
+
+def read_sessions(protocol_path, key: bytes) -> list:
+    "The log folders that have run the protocol (resolved paths), their record checked against its seal."
+    from gift.files import read_json
+    q = sessions_path(protocol_path)
+    if not q.exists(): return []
+    d = read_json(q, "gift.sessions", fix="restore it from the lab's copy: it is sealed with the session key")
+    folders = d.get("folders")
+    if not isinstance(folders, list) or not all(isinstance(f, str) for f in folders) or \
+            d.get("seal") != _sessions_seal(key, folders):
+        raise FileProblem(q, "the record of the protocol's sessions was edited (its seal does not match)",
+                          "restore it from the lab's copy; never edit it", "seal")
+    return folders
+
+def claim_session(protocol_path, p: Protocol, folder, key: bytes):
+    ("Record `folder` as a session of the protocol (sealed beside it); a new folder is refused once a session has "
+     "completed the schedule, unless the protocol declares more `replications`.")
+    mine, known = str(Path(folder).resolve()), read_sessions(protocol_path, key)
+    if mine in known: return
+    done = [f for f in known if Path(f).is_dir() and RolloutSession.for_reading(protocol_path, f).next_slot is None]
+    if done and len(known) >= p.replications:
+        raise FileProblem(folder, f"the protocol already ran its schedule to the end in {done[0]} ({len(known)} of its "
+                          f"{p.replications} declared session(s))", "report that session; to run the study again, "
+                          "register a new protocol (or one that declares replications)")
+    folders = [*known, mine]
+    write_output(sessions_path(protocol_path), json.dumps(dict(schema="gift.sessions", version=1, folders=folders,
+                                                               seal=_sessions_seal(key, folders)), indent=1) + "\n",
+                 schema="gift.sessions")
+
 class RolloutSession:
     "Run a frozen protocol on a rig, rollout by rollout, resuming where a folder of logs left off."
     def __init__(self, protocol_path, folder, rig: Rig, operator: str = "", device: str = "cpu",
@@ -221,6 +283,7 @@ class RolloutSession:
                               "restore protocol.key from where the protocol was registered, or "
                               "register the protocol again")
         self.folder = Path(folder)
+        claim_session(self.protocol_path, self.p, self.folder, self.key)
         self.folder.mkdir(parents=True, exist_ok=True)
         self.rig, self.operator, self.device, self.estop = rig, operator, device, EStop()
         self.retargeter = load_retarget(artefact_path(self.protocol_path, self.p.retarget))
@@ -286,6 +349,16 @@ def append_probe(folder, record: dict):
         os.fsync(f.fileno())
 
 # %% ../nbs/05_rollouts.ipynb #60076027
+def _video_numbers(folder: Path) -> list:
+    "The rollout numbers the folder's `video/` holds recordings of."
+    names = (q.name.split("-", 1)[1] for q in (Path(folder) / "video").glob("rollout-*"))
+    return [int(n) for n in names if n.isdigit()]
+
+def _video_folder(folder: Path, rollout: int) -> Path:
+    "Where rollout `rollout`'s video goes: never through a linked `video/` (it would be written elsewhere, unseen)."
+    refuse_link(Path(folder) / "video", "make video/ a real folder inside the log folder")
+    return Path(folder) / "video" / f"rollout-{rollout:04d}"
+
 from fastcore.basics import patch
 
 def _check_identity(log, verify: bool, p: Protocol | None = None):
@@ -348,7 +421,8 @@ def scan(self: RolloutSession):
             "the order is pre-registered: report the deviation; do not fill it in afterwards",
         )
     self.done, self.interrupted_rollouts = done, interrupted
-    self.next_rollout = max(numbers, default=0) + 1
+    # a number is never reused: a log moved out of the folder leaves its video, which a new rollout must not overwrite
+    self.next_rollout = max([*numbers, *_video_numbers(self.folder)], default=0) + 1
     self.n_done = len(done)
     self.next_slot = self.slots[self.n_done] if self.n_done < len(self.slots) else None
     self.probes = read_probes(self.folder)
@@ -357,13 +431,27 @@ def scan(self: RolloutSession):
 # %% ../nbs/05_rollouts.ipynb #1c1b8527
 @patch
 def runner(self: RolloutSession, policy: str):
+    ("The policy's runner, loaded at its first slot; its checkpoint's files checked against the registered hash at "
+     "every slot, before and after loading (weights swapped on disk after the session's start never run unseen).")
+    ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
+    self.check_checkpoint(policy)
     if policy not in self._runners:
         from gift.runner import PolicyRunner
-        ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
         self._runners[policy] = PolicyRunner(
             ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps
         )
+        self.check_checkpoint(policy)
     return self._runners[policy]
+
+@patch
+def check_checkpoint(self: RolloutSession, policy: str):
+    "Refuse to go on when `policy`'s checkpoint files are not the ones the protocol froze."
+    rel = self.p.checkpoints[policy]
+    want, ck = self.p.artefacts.get(rel), artefact_path(self.protocol_path, rel)
+    if want is not None and artefact_sha256(ck) != want:
+        raise SessionError(f"{ck}: the checkpoint's files changed since the protocol was frozen (sha256 "
+                           f"{artefact_sha256(ck)[:12]} != {want[:12]}): restore the registered checkpoint; never "
+                           "run a policy the protocol did not freeze")
 
 def _check_image(runner, frame, policy):
     c, h, w = runner.image_shape
@@ -383,7 +471,8 @@ def probe_due(self: RolloutSession) -> bool:
 def probe(self: RolloutSession) -> ProbeResult:
     "Run the probe now and record it; a failure pauses the session."
     ref_path = self.folder / "probe-reference.npz"
-    ref = np.load(ref_path)["image"] if ref_path.exists() else None
+    ref = load_arrays(ref_path, "delete it: the next probe takes a new reference", keys=["image"])["image"] \
+        if ref_path.exists() else None
     res, image = run_probe(self.rig, self.trajectory, self.p, self.next_rollout, ref)
     if ref is None and res.passed:
         with open(safe_output(ref_path), "xb") as f: np.savez_compressed(f, image=image, pose=self.trajectory.start)
@@ -422,7 +511,7 @@ def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
                          condition=slot.condition, stiffness_relative=stiffness,
                          # the grip loop this arm runs (a force-target arm's), recorded where there is one
                          **({"grip_loop": gl} if (gl := grip_loop_for(self.p, slot.policy)) else {}))
-    video = RolloutVideo(self.folder / "video" / f"rollout-{self.next_rollout:04d}", self.rig.rate_hz)
+    video = RolloutVideo(_video_folder(self.folder, self.next_rollout), self.rig.rate_hz)
     self.next_rollout += 1
     res = run_rollout(self.rig, runner, self.estimator, self.retargeter, self.trajectory, self.p, w, self.estop, video)
     self.pending = (w, res)
@@ -542,8 +631,8 @@ def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     "(height, width) of the images a checkpoint was trained on (read from its config, without loading it)."
     from gift.checkpoints import pretrained_dir
     pm = pretrained_dir(ckpt)
-    try: shape = json.loads((pm / "config.json").read_text())["input_features"]["observation.images.head"]["shape"]
-    except (OSError, ValueError, KeyError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})",
+    try: shape = read_json_object(pm / "config.json")["input_features"]["observation.images.head"]["shape"]
+    except (OSError, ValueError, KeyError, TypeError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})",
                                                                    "point at a checkpoint trained by "
                                                                    "gift (04_train_act)") from None
     return int(shape[1]), int(shape[2])
@@ -614,12 +703,15 @@ def refresh(self: RolloutPanel):
                              + (f", cup <b>{s.next_slot.condition}</b>" if s.next_slot.condition else ""))
     else: nxt = "the protocol is complete"
     flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
-    self.info.value = f"<b>{s.p.name}</b> (sha256 {s.hash[:12]}, frozen {s.p.frozen_at}) · next: {nxt}{flags}"
+    self.info.value = (f"<b>{html.escape(s.p.name)}</b> (sha256 {s.hash[:12]}, frozen {html.escape(str(s.p.frozen_at))}) · "
+                       f"next: {nxt}{flags}")
     rows = "".join(
-        f"<tr><td>{k}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td><td>{v['excluded']}</td></tr>"
+        f"<tr><td>{html.escape(k)}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td>"
+        f"<td>{v['excluded']}</td></tr>"
         for k, v in t["policies"].items()
     )
-    ex = "".join(f"<li>rollout {x['rollout']} ({x['policy']}): {x['reason']}</li>" for x in t["excluded"])
+    ex = "".join(f"<li>rollout {x['rollout']} ({html.escape(x['policy'])}): {html.escape(x['reason'])}</li>"
+                 for x in t["excluded"])
     head = "<tr><th>policy</th><th>run</th><th>completed</th><th>held</th><th>excluded</th></tr>"
     self.tally.value = f"<table>{head}{rows}</table><ul>{ex}</ul>"
     self.label_btn.disabled = s.pending is None

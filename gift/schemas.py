@@ -10,20 +10,24 @@ from .files import FileProblem
 from .spec import ACTUATORS, FINGERS, NORMALISATIONS, POLICY_KINDS, WORLD_NAMES, CONTROL_HZ, CAMERA_FPS, CONTACT_N
 
 # %% auto #0
-__all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Count',
-           'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate', 'FSRFitFile',
-           'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile',
-           'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'GripLoopFields',
-           'DemonstratedHoldFields', 'SampleSizeFields', 'ProtocolFields', 'ProtocolFile', 'LogHeaderFile',
-           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'BenchTableFile',
-           'BenchRowFile', 'DemoConfigFile']
+__all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'PRINTABLE', 'Text', 'Name', 'Sha256', 'PerFinger', 'PerActuator',
+           'Table', 'Count', 'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed',
+           'validate', 'FSRFitFile', 'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile',
+           'AnchorFile', 'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile',
+           'GripLoopFields', 'DemonstratedHoldFields', 'SampleSizeFields', 'ProtocolFields', 'ProtocolFile',
+           'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile',
+           'BenchTableFile', 'BenchRowFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
-Name = Annotated[str, Field(min_length=1)]
+# a string a person gave (a name, a note, a task): shown on terminals and pages, so no control character in it (an
+# escape sequence could retitle the window, clear the screen or forge a line); checked where it enters, by its schema
+PRINTABLE = r"^[^\x00-\x1f\x7f-\x9f]*$"
+Text = Annotated[str, Field(pattern=PRINTABLE, max_length=2000)]
+Name = Annotated[str, Field(min_length=1, max_length=200, pattern=PRINTABLE)]
 Sha256 = Annotated[str, Field(pattern="^[0-9a-f]{64}$")]
 
 def vec(n: int, item=Finite):
@@ -45,6 +49,8 @@ def _where(loc) -> str: return ".".join(str(x) for x in loc) or "(top level)"
 
 def _problem(err: dict) -> str:
     got = err.get("input")
+    if err["type"] == "string_pattern_mismatch" and err.get("ctx", {}).get("pattern") == PRINTABLE:
+        return "holds a control character (a terminal escape, a newline or a tab): give it as plain printable text"
     shown = repr(got) if not isinstance(got, (dict, list)) or len(repr(got)) < 60 else type(got).__name__
     more = "" if err["type"] == "missing" else f" (got {shown})"
     return err["msg"][0].lower() + err["msg"][1:] + more
@@ -92,8 +98,8 @@ class GloveFSRFile(Closed):
 
 class GloveCalibrationFile(Schema):
     glove_id: Name
-    user: str
-    date: str = ""
+    user: Text
+    date: Text = ""
     divider: DividerFile
     fsr: GloveFSRFile
     flex: FlexFile
@@ -108,8 +114,8 @@ class SessionFile(Schema):
     glove_rate_hz: Positive | None = None
     camera_fps: Positive = CAMERA_FPS
     cue_ms: Annotated[int, Field(ge=0)] = 200
-    operator: str = ""
-    task: str = ""
+    operator: Text = ""
+    task: Text = ""
     counts: dict[str, Annotated[int, Field(ge=0)]] | None = None
 
 # %% ../nbs/000a_schemas.ipynb #92727c82
@@ -234,6 +240,8 @@ class ProtocolFields(Closed):
     grip_loop: GripLoopFields | None = None
     limit_stops: Literal["failure", "rerun"] = "failure"
     limit_force_n: Range(0, 100) = 4.5
+    outcome_force_n: Range(0, 100) = 1.0
+    replications: Annotated[int, Field(ge=1, le=100)] = 1
     target_reference: Literal["declared", "demonstrated"] = "declared"
     demonstrated_hold: DemonstratedHoldFields | None = None
     verdict_tests: list[Literal["target_deviation", "slope", "reliance"]] = []
@@ -256,7 +264,7 @@ Status = Literal["completed", "estop", "watchdog", "limit", "crashed"]    # how 
 class LogHeaderFile(Schema):
     kind: Literal["header"]
     rollout: Annotated[int, Field(ge=1)]
-    session: str
+    session: Text
     policy: Name
     protocol_sha256: Sha256 | None = None
     fps: Positive
@@ -269,14 +277,14 @@ class LogHeaderFile(Schema):
 class LogEndFile(Schema):
     kind: Literal["end"]
     status: Status
-    note: str
+    note: Text
     n_steps: Annotated[int, Field(ge=0)]
     sha256: Sha256
 
 class LogLabelFile(Schema):
     kind: Literal["label"]
     outcome: Outcome
-    note: str
+    note: Text
     sha256: Sha256
 
 class SummaryRowFile(Schema):

@@ -5,12 +5,13 @@
 # %% ../nbs/06_stats.ipynb #68b3b88c
 from __future__ import annotations
 import json, math, re
+from collections import Counter
 from pathlib import Path
 import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .dose import dose_response
-from .files import FileProblem, printable, write_output
+from .files import FileProblem, printable, read_json_object, write_output
 from .schemas import SummaryRowFile, validate
 from .protocol import (Protocol, check_receipt, controller_mismatch, load_protocol, probe_path, protocol_hash,
                            read_session_key, schedule, counted_force, counted_success, limit_failure)
@@ -22,8 +23,9 @@ __all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES
            'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason',
            'ceiling_fractions', 'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv',
            'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline', 'target_force',
-           'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir', 'declared_verdict', 'load_rows',
-           'reporting_calibration', 'analyse_input', 'verification', 'force_reliance', 'write_report']
+           'schedule_deviations', 'implausible', 'design_exclusion', 'enforce_design', 'analyse',
+           'paper_consistent_rows', 'example_dir', 'declared_verdict', 'load_rows', 'reporting_calibration',
+           'analyse_input', 'verification', 'force_reliance', 'write_report']
 
 # %% ../nbs/06_stats.ipynb #bdf4c867
 from .rollout_log import RolloutLogWriter
@@ -45,7 +47,8 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
             elif phase == "grasp" and k < n // 2: g = peak * math.sin(math.pi * k / max(n - 1, 1)) ** 2
             elif phase == "grasp": g = h + (peak - h) * math.exp(-(k - n // 2) / 5)
             else: g = h
-            g = max(0.0, g + rng.normal(0, noise)) if g else 0.0
+            # a deployment estimate: clipped at the estimator's ceiling, as the kit's is
+            g = min(Protocol.estimator_ceiling_n, max(0.0, g + rng.normal(0, noise))) if g else 0.0
             f = [g, g, 0.4 * g, 0.2 * g, 0.0]
             w.step(t, phase, [min(1, g / 3)] * N_FINGERS, [0] * N_ACTUATORS, [0] * N_ACTUATORS,
                    [40 * g] * N_ACTUATORS, f, frame_t=t - frame_age,
@@ -162,6 +165,12 @@ def _run_order(logs) -> dict:
         else: last = (log.rollout, t)
     return out
 
+def _logged_peak(log: RolloutLog, p: Protocol) -> float | None:
+    "The grip pair's peak in the log's own deployment estimate (what the hand's limit acted on), N."
+    est = log.steps.get("force_est", log.steps["force"])
+    if not log.n_steps or not np.isfinite(est).any(): return None
+    return float(np.nanmax(est[:, [FINGERS.index(f) for f in p.grip_fingers]].mean(1)))
+
 def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None,
                    count_unverified: bool = False) -> pd.DataFrame:
     "One row per rollout log in `folder` (`key`: the session key that verifies their seals)."
@@ -192,12 +201,13 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
             raise FileProblem(log.path, why, "analyse it with the protocol it was run under, or move it out of the "
                               "folder", "grip_loop")
         ceiling = ceiling_fractions(log, p)
+        logged_peak = _logged_peak(log, p)
         usable = log.n_steps and np.isfinite(log.steps["current"]).all() and np.isfinite(log.steps["pos"]).all()
         if reporting is not None and usable:
             log.steps["force"] = reporting_forces(log, reporting)
         # the estimate in N, not the policy's normalised input
         elif "force_est" in log.steps: log.steps["force"] = log.steps["force_est"]
-        row = summarise_log(log, p, ceiling, count_unverified)
+        row = summarise_log(log, p, ceiling, count_unverified) | dict(logged_peak_n=logged_peak)
         rows.append(row | dict(excluded=row["excluded"] or order.get(log.rollout)))
     return pd.DataFrame(rows).sort_values("rollout", ignore_index=True)
 
@@ -219,15 +229,18 @@ def _num(v, path, line, col, fix):
 EXCLUSION_RULES = ("truncated log", "log edited after recording", "misfiled", "impossible records", "unverified",
                    "interrupted", "unlabelled",
                    # the declared rules (exclusion_reason); a CSV may name only these
-                   "stale frames", "out of run order")
+                   "stale frames", "out of run order",
+                   # the design's and physics' (`enforce_design`): applied to logs and CSV rows alike
+                   "not scheduled", "another protocol's rollout", "implausible")
 
 def _csv_excluded(v: str, path, line) -> str | None:
+    "An analyst's exclusion: one of the declared rules, by its name and nothing else (the vocabulary is the kit's)."
     v = (v or "").strip()
     if not v: return None
-    if not v.lower().startswith(EXCLUSION_RULES):
-        raise FileProblem(path, f"line {line}: excluded {v!r} does not name a declared exclusion rule",
-                          f"leave it empty, or start it with one of {list(EXCLUSION_RULES)}", "excluded")
-    return v
+    if v.lower() not in EXCLUSION_RULES:
+        raise FileProblem(path, f"line {line}: excluded {v!r} is not one of the declared exclusion rules",
+                          f"leave it empty, or give one of {list(EXCLUSION_RULES)} exactly", "excluded")
+    return v.lower()
 
 def _csv_condition(r: dict, p: Protocol | None, path, line) -> str | None:
     "The optional `condition` cell: empty, or one of the protocol's object conditions."
@@ -495,6 +508,60 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
         done.setdefault(k, int(r.rollout))
     return out
 
+def implausible(r: dict, p: Protocol) -> str | None:
+    ("Why a row's values cannot be a recording (the declared plausibility rules, for logs and CSV rows alike), or "
+     "None: a force that is not finite or negative, above the hand's limit and the estimator's range with no limit "
+     "event, a hold above its peak, an outcome its force record contradicts.")
+    hold, peak, outcome = r.get("hold_median_n"), r.get("peak_n"), r.get("outcome")
+    top = max(p.limit_force_n, p.estimator_ceiling_n)
+    for col, v in (("hold_median_n", hold), ("peak_n", peak)):
+        if v is not None and (not math.isfinite(v) or v < 0): return f"implausible: {col} {v!r} is not a force"
+    # the range the hand's limit and the estimator bound: a log's own deployment estimate (its reported forces are
+    # recomputed by another calibration), a CSV row's values
+    logged = r.get("logged_peak_n")
+    ranged = [("the logged deployment estimate", logged)] if logged is not None else [("hold_median_n", hold),
+                                                                                      ("peak_n", peak)]
+    for col, v in ranged:
+        if v is not None and v > top and not limit_failure(r.get("status"), p):
+            return (f"implausible: {col} reaches {v:g} N, above the hand's limit ({p.limit_force_n:g} N) and the "
+                    f"estimator's range ({p.estimator_ceiling_n:g} N), with no limit event")
+    if hold is not None and peak is not None and hold > peak + 1e-9:
+        return f"implausible: the hold ({hold:g} N) is above its peak ({peak:g} N)"
+    if outcome == "held" and hold is None: return "implausible: held, with no grip in its hold phases"
+    if outcome == "no_grasp" and hold is not None and hold > p.outcome_force_n:
+        return f"implausible: no_grasp, with a {hold:g} N grip (above outcome_force_n {p.outcome_force_n:g} N)"
+    return None
+
+def design_exclusion(r: dict, p: Protocol, phash: str, slots: list, taken: dict, used: Counter) -> str | None:
+    ("Why a row is not one of the protocol's scheduled rollouts, or None (then it takes its slot): another protocol's, "
+     "a slot of another policy or past the schedule, a slot already completed (an extension), a row beyond the "
+     "rollouts the schedule gives its policy (a row without a slot number: a CSV's).")
+    if r.get("protocol_sha256") is not None and r["protocol_sha256"] != phash:
+        return f"another protocol's rollout (recorded under sha256 {str(r['protocol_sha256'])[:12]}): reported, not tested"
+    k = r.get("slot")
+    if k is None:
+        used[r["policy"]] += 1
+        n = sum(s.policy == r["policy"] for s in slots)
+        return None if used[r["policy"]] <= n else f"not scheduled: beyond the {n} rollouts scheduled for {r['policy']!r}"
+    k = int(k)
+    if not 1 <= k <= len(slots) or slots[k - 1].policy != r["policy"]:
+        return f"not scheduled: slot {k} is not {r['policy']!r}'s in the schedule"
+    if k in taken: return f"not scheduled: an extension (slot {k} was completed by rollout {taken[k]})"
+    taken[k] = int(r["rollout"])
+    return None
+
+def enforce_design(rows: pd.DataFrame, p: Protocol) -> pd.DataFrame:
+    ("The rows with the design enforced where they enter the analysis: each row the schedule did not give a slot, and "
+     "each implausible one, excluded by its declared rule (a row already excluded keeps its reason).")
+    slots, taken, used, phash = schedule(p), {}, Counter(), protocol_hash(p)
+    out = rows.sort_values("rollout", kind="stable").copy()
+    reasons = []
+    for r in out.to_dict("records"):
+        if r["excluded"] is not None: reasons.append(r["excluded"])
+        else: reasons.append(implausible(r, p) or design_exclusion(r, p, phash, slots, taken, used))
+    out["excluded"] = reasons
+    return out.sort_index()
+
 # a column rows may leave out, and what its absence means
 OPTIONAL_ROW_DEFAULTS = dict(peak_n=None, peak_censored=False, status="completed", excluded=None, source="",
                              protocol_sha256=None, condition=None)
@@ -512,7 +579,7 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
     "The evaluation report (a JSON-ready dict) for per-rollout `rows` under protocol `p`."
     p = p or Protocol()
     rows = rows.astype(object).where(rows.notna(), None)
-    rows = _complete_rows(rows)
+    rows = enforce_design(_complete_rows(rows), p)
     inc = rows[rows.excluded.isna()].copy()
     fs = _force_session(inc, p)
     policies = _policies(inc, p, fs)
@@ -633,7 +700,8 @@ def reporting_calibration(p: Protocol, protocol_path) -> Path | None:
 def analyse_input(path, protocol_path=None, count_unverified: bool = False,
                   allow_other_protocol: bool = False, expect_sha256: str | None = None) -> dict:
     ("Load `path` (logs folder or summary CSV) under the protocol file, if given; its session key verifies the logs. "
-     "Logs recorded under another protocol are refused unless `allow_other_protocol` (then listed in the report).")
+     "Logs recorded under another protocol are refused unless `allow_other_protocol` (then listed in the report and "
+     "excluded from the test: `enforce_design`).")
     p = load_protocol(protocol_path) if protocol_path else Protocol()
     if expect_sha256 is not None: check_receipt(p, protocol_path or "the default protocol", expect_sha256)
     key = read_session_key(protocol_path) if protocol_path else None
@@ -677,7 +745,7 @@ def force_reliance(p: Protocol, protocol_path) -> dict | None:
             "the force-reliance probe is missing or changed after the protocol was frozen",
             "restore the file registration wrote",
         )
-    d = json.loads(q.read_text())
+    d = read_json_object(q)
     return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []), served=d.get("served"),
                 policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"],
                                   sees_force=v.get("sees_force"),

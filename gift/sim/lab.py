@@ -16,7 +16,7 @@ from ..arm import load_trajectory
 from .camera import Scene, SimCamera
 
 # %% auto #0
-__all__ = ['Lab', 'lab_rig', 'TruthLog', 'physics_outcome']
+__all__ = ['TRUTH_KEYS', 'Lab', 'lab_rig', 'TruthLog', 'physics_outcome']
 
 # %% ../../nbs/18_lab.ipynb #965c7937
 class Lab:
@@ -119,6 +119,9 @@ def lab_rig(lab: Lab, hand, arm, rate_hz: float = CONTROL_HZ, truth=None):
     return Rig(hand, arm, frames, lambda: lab.world.t, lab.advance, lab.world.new_trial, rate_hz, lockstep=True,
                on_step=truth.on_step if truth is not None else None)
 
+# the arrays of a trial's truth file (`evaluation/truth/rollout-NNNN.npz`), beside its cup's `stiffness`
+TRUTH_KEYS = ("t", "input", "estimate", "true")
+
 class TruthLog:
     ("What only a simulation knows: per control step, the world's true fingertip forces beside the policy's force "
      "input and the estimate.")
@@ -138,8 +141,8 @@ class TruthLog:
         cup = self.world.cup
         # the trial's cup wall stiffness relative to the nominal (what a dose-response is fitted against)
         stiffness = cup.stiffness / self.world.p.cup_stiffness_n_per_u if cup is not None else np.nan
-        np.savez_compressed(q, t=a[:, 0], input=a[:, 1:6], estimate=a[:, 6:11], true=a[:, 11:16],
-                            stiffness=np.float64(stiffness))
+        arrays = dict(zip(TRUTH_KEYS, (a[:, 0], a[:, 1:6], a[:, 6:11], a[:, 11:16])))
+        np.savez_compressed(q, **arrays, stiffness=np.float64(stiffness))
         return q
 
 def physics_outcome(world, contact_n: float = 0.3) -> tuple[str, str]:
