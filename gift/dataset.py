@@ -351,11 +351,13 @@ def check_dataset(root) -> dict:
                                "fps")
     ep = pd.concat([pd.read_parquet(f) for f in episodes])
     template = info.get("video_path") or ""
+    if not isinstance(template, str): raise _dataset_problem(info_path, f"video_path is {template!r}, not a path "
+                                                             "template", "video_path")
     for _, r in ep.iterrows():
         try: video = root / template.format(video_key=IMAGE_KEY, chunk_index=int(r[f"videos/{IMAGE_KEY}/chunk_index"]),
                                             file_index=int(r[f"videos/{IMAGE_KEY}/file_index"]))
-        except (KeyError, IndexError, ValueError): raise _dataset_problem(info_path, "no usable video_path",
-                                                                          "video_path") from None
+        except (KeyError, IndexError, ValueError, TypeError): raise _dataset_problem(info_path, "no usable video_path",
+                                                                                     "video_path") from None
         if not video.is_file():
             raise _dataset_problem(video, f"missing: episode {int(r['episode_index'])}'s video")
     return info

@@ -11,7 +11,7 @@ import numpy as np
 from . import __version__
 from .dataset import check_dataset, quiet_datasets
 from .features import feature_cache, features_as_images
-from .files import FileProblem, atomic_write, read_json_object, sha256_file, write_figure
+from .files import FileProblem, atomic_write, read_json_object, regular_file, sha256_file, write_figure
 from .panel import progress as progress_bar
 from .lerobot.steps import FSR_BASELINE, ForceInputStep, preprocess_state
 from fastcore.basics import patch
@@ -615,8 +615,13 @@ def _resume(run: TrainRun):
     if {k: v for k, v in was.items() if k != "steps"} != {k: v for k, v in now.items() if k != "steps"}:
         raise ValueError(f"{last}: the checkpoint was trained with another config; resume only with the same config "
                          "(steps may grow)")
-    load_model(run.policy, str(last / "pretrained_model" / "model.safetensors"))
-    ts = load_file(str(last / "training_state.safetensors"))
+    try:
+        load_model(run.policy, str(regular_file(last / "pretrained_model" / "model.safetensors")))
+        ts = load_file(str(regular_file(last / "training_state.safetensors")))
+    except FileProblem: raise
+    except Exception as e:
+        raise FileProblem(last, f"its weights or training state cannot be read ({type(e).__name__}: {e})",
+                          "train again without --resume (into a new --out), or restore the checkpoint whole") from None
     st = read_json_object(last / "training_state.json")
     run.gen.set_state(ts.pop("_generator"))
     torch.set_rng_state(ts.pop("_torch_rng"))

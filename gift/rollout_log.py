@@ -15,8 +15,8 @@ from .spec import ACTUATORS, FINGERS, FORCE_TARGET_FINGERS, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PHASES', 'STATUSES', 'OUTCOMES', 'GRASPED', 'VECTORS', 'OPTIONAL_VECTORS', 'SEAL_PLAIN',
-           'SEAL_KEYED', 'MAX_STEP_GAP_S', 'is_success', 'is_grasp', 'log_name', 'RolloutLogWriter', 'RolloutLog',
-           'impossible_records', 'read_rollout_log', 'one_recording_once']
+           'SEAL_KEYED', 'MAX_STEP_GAP_S', 'MAX_LOG_BYTES', 'is_success', 'is_grasp', 'log_name', 'RolloutLogWriter',
+           'RolloutLog', 'impossible_records', 'read_rollout_log', 'one_recording_once']
 
 # %% ../nbs/05b_rollout_log.ipynb #f77b908a
 SCHEMA, VERSION = "gift.rollout_log", 1
@@ -171,6 +171,7 @@ _NAME = re.compile(r"^rollout-(\d+)\.jsonl(\.part)?$")
 
 # %% ../nbs/05b_rollout_log.ipynb #4a7cc75f
 MAX_STEP_GAP_S = 0.6     # the hand's watchdog (0.5 s) and a control period: a step that takes longer ends its rollout
+MAX_LOG_BYTES = 256 * 2 ** 20    # a rollout log is a few MB (a minute at 30 Hz); larger is not one, and never read whole
 
 def impossible_records(steps: dict, status: str | None) -> str | None:
     ("What no recording can hold, or None: step times that do not increase, negative frame ages or frames from after "
@@ -224,7 +225,7 @@ def read_rollout_log(path, key: bytes | None = None) -> RolloutLog:
         raise FileProblem(
             path, "not a rollout log name (rollout-NNNN.jsonl)", "point at a folder of rollout logs written by gift"
         )
-    data = regular_file(path, "point at a folder of rollout logs written by gift").read_bytes()
+    data = regular_file(path, "point at a folder of rollout logs written by gift", MAX_LOG_BYTES).read_bytes()
     header = dict(rollout=int(m.group(1)), session="", policy="")
     log = RolloutLog(path, header, _empty_steps(), truncated=bool(m.group(2)))
     if m.group(2): log.problems.append("not finalised (.part): the recording stopped before the label was written")

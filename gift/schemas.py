@@ -273,6 +273,9 @@ class LogHeaderFile(Schema):
     started_at: str
     seal: Literal["sha256", "hmac-sha256"] = "sha256"
     slot: Annotated[int, Field(ge=1)] | None = None
+    # per finger, the deployment estimate's ceiling (N), where it has one; the grip loop the arm ran, where it ran one
+    force_ceiling_n: PerFinger | None = None
+    grip_loop: GripLoopFields | None = None
 
 class LogEndFile(Schema):
     kind: Literal["end"]

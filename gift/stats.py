@@ -32,7 +32,8 @@ from .rollout_log import RolloutLogWriter
 
 def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held", peak_n=None,
                         seconds=(1.0, 2.0, 1.0, 3.0),
-                        fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None):
+                        fps=30, frame_age=0.01, noise=0.05, seed=0, protocol_sha256=None, finalise=True, key=None,
+                        ceiling_n: float | None = Protocol.estimator_ceiling_n):
     "A plausible rollout log with a given hold force (for tests, examples and benchmarks; not a simulation)."
     rng = np.random.default_rng(seed)
     w = RolloutLogWriter(
@@ -47,8 +48,8 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
             elif phase == "grasp" and k < n // 2: g = peak * math.sin(math.pi * k / max(n - 1, 1)) ** 2
             elif phase == "grasp": g = h + (peak - h) * math.exp(-(k - n // 2) / 5)
             else: g = h
-            # a deployment estimate: clipped at the estimator's ceiling, as the kit's is
-            g = min(Protocol.estimator_ceiling_n, max(0.0, g + rng.normal(0, noise))) if g else 0.0
+            # a deployment estimate: clipped at the estimator's ceiling, as the kit's is (None: a crafted log)
+            g = min(ceiling_n or math.inf, max(0.0, g + rng.normal(0, noise))) if g else 0.0
             f = [g, g, 0.4 * g, 0.2 * g, 0.0]
             w.step(t, phase, [min(1, g / 3)] * N_FINGERS, [0] * N_ACTUATORS, [0] * N_ACTUATORS,
                    [40 * g] * N_ACTUATORS, f, frame_t=t - frame_age,

@@ -530,13 +530,15 @@ def test_no_reader_blocks_on_a_fifo(tiny_kit, tmp_path):
                "session key": "read_session_key(F.with_suffix('.json'))", "rollout log": "read_rollout_log(F)",
                "summary CSV": "read_summary_csv(F)", "probes.jsonl": "read_probes(F.parent)",
                "session.json": "load_session(F.parent)", "streams.mcap": "load_session(F.parent)",
-               "a dataset's data file": "check_dataset(F.parent.parent.parent)", "wrist trajectory": "load_trajectory(F)"}
+               "a dataset's data file": "check_dataset(F.parent.parent.parent)", "wrist trajectory": "load_trajectory(F)",
+               "a hashed artefact": "sha256_file(F)", "the probe reference": "load_arrays(F)"}
     paths = {"glove calibration": tmp_path / "glove.json", "retargeting fit": tmp_path / "rt.json",
              "force calibration": tmp_path / "force.json", "protocol": tmp_path / "p.json", "session key": tmp_path / "p.key",
              "rollout log": tmp_path / "logs" / "rollout-0001.jsonl", "summary CSV": tmp_path / "s.csv",
              "probes.jsonl": tmp_path / "logs" / "probes.jsonl", "session.json": sess / "session.json",
              "streams.mcap": None, "a dataset's data file": next(ds.glob("data/*/*.parquet")),
-             "wrist trajectory": tmp_path / "traj.json"}
+             "wrist trajectory": tmp_path / "traj.json", "a hashed artefact": tmp_path / "cal.json",
+             "the probe reference": tmp_path / "probe-reference.npz"}
     code = textwrap.dedent("""
         import signal, sys, json
         from pathlib import Path
@@ -551,6 +553,7 @@ def test_no_reader_blocks_on_a_fifo(tiny_kit, tmp_path):
         from gift.capture import load_session
         from gift.dataset import check_dataset
         from gift.arm import load_trajectory
+        from gift.files import load_arrays, sha256_file
         def stuck(*a): raise TimeoutError("blocked")
         signal.signal(signal.SIGALRM, stuck)
         out = {}
@@ -577,9 +580,15 @@ def test_no_reader_blocks_on_a_fifo(tiny_kit, tmp_path):
     r = subprocess.run([sys.executable, "-c", code, json.dumps(jobs)], capture_output=True, text=True, timeout=300)
     got = json.loads(r.stdout.strip().splitlines()[-1])
     assert got == {k: "FileProblem" for k in targets}, got
-    record("bad files", "a FIFO in place of each of 12 files the kit reads (calibrations, protocol, key, log, CSV, "
-           "probes, session.json, streams.mcap, a dataset's data file, trajectory)", len(got), len(got), 0,
-           "a FileProblem naming the file, at once: no read blocks")
+    # /dev/zero (a read that never ends, at full CPU) where a file is hashed, parsed or loaded
+    zero = subprocess.run([sys.executable, "-c", "from gift.files import *\nfor f in (sha256_file, read_json_object, load_arrays):\n"
+                           "    try: f('/dev/zero'); print('read')\n    except FileProblem: print('FileProblem')"],
+                          capture_output=True, text=True, timeout=60).stdout.split()
+    assert zero == ["FileProblem"] * 3, zero
+    record("bad files", f"a FIFO in place of each of {len(got)} files the kit reads (calibrations, protocol, key, log, CSV, "
+           "probes, session.json, streams.mcap, a dataset's data file, trajectory, a hashed artefact, the probe "
+           "reference); /dev/zero hashed, parsed, loaded", len(got) + 3, len(got) + 3, 0,
+           "a FileProblem naming the file, at once: no read blocks (one reader: the regular-file check first)")
 
 def test_dataset_build_owns_only_its_scratch(tiny_kit, tmp_path):
     "A user's X.building kept, a second build to the same --out refused while the first runs, one session once."
@@ -687,3 +696,95 @@ def test_fuzz_summary():
     record("decoders", "hypothesis fuzz: glove frames, hand firmware frames, Feetech packets, recorded MCAP messages, "
            "probe records", len(FUZZED), len(FUZZED), 0,
            f"{sum(FUZZED):,} random bytes: no crash, no hang, bounded buffers")
+
+def test_a_study_no_input_can_bend(tiny_kit, tmp_path, capsys):
+    "The design enforced where data enters, impossible values excluded by declared rules, registrations that mean nothing refused."
+    import dataclasses, shutil
+    import pandas as pd
+    from gift.cli import main
+    from gift.files import FileProblem
+    from gift.protocol import Protocol, check_fields, protocol_hash, read_session_key, seal_registered, load_protocol
+    from gift.rollouts import register_protocol
+    from gift.stats import analyse, analyse_input, write_synthetic_log
+    import gift.rollouts as R
+    kit, ck = tiny_kit, dict(tiny_kit["checkpoints"])
+    ev = tmp_path / "ev" / "protocol.json"
+    # no reporting calibration: a synthetic log's forces are its logged estimate (its currents are not a hand's)
+    p = register_protocol(Protocol(rollouts_per_policy=5, vision_only_rollouts=0), ev, ck, kit["retarget"], kit["deployment"])
+    sha, key = protocol_hash(p), read_session_key(ev)
+    # the design: 40 sealed logs for a 5-per-arm protocol, 100 CSV rows, another protocol's logs
+    logs = tmp_path / "logs40"
+    for k in range(1, 41): write_synthetic_log(logs, k, "S1", ["with_force", "without_force"][k % 2], 1.0 + (k % 2), seed=k, protocol_sha256=sha, key=key)
+    r = analyse_input(logs, ev)
+    assert (r["policies"]["with_force"]["n"], r["policies"]["without_force"]["n"], len(r["excluded"])) == (5, 5, 30), r["policies"]
+    csv = tmp_path / "rows.csv"
+    csv.write_text("rollout,session,policy,outcome,hold_median_n\n" + "".join(f"{k},S1,{['with_force', 'without_force'][k % 2]},held,1.5\n" for k in range(1, 101)))
+    r = analyse_input(csv, ev)
+    assert sum(x["n"] for x in r["policies"].values()) == 10 and len(r["excluded"]) == 90
+    other = tmp_path / "other"
+    for k in (1, 2): write_synthetic_log(other, k, "S1", ["with_force", "without_force"][k - 1], 1.5, seed=k, protocol_sha256="e" * 64, key=key)
+    r = analyse_input(other, ev, allow_other_protocol=True)
+    assert all(x["reason"].startswith("another protocol's rollout") for x in r["excluded"]) and len(r["excluded"]) == 2
+    record("design", "40 sealed logs for a 5-per-arm protocol, a 100-row summary CSV, another protocol's logs under "
+           "--allow-other-protocol", 3, 3, 0, "only the scheduled slots are tested; the rest excluded by a declared rule "
+           "(`not scheduled`, `another protocol's rollout`), counted in the summary")
+    # impossible values: a sealed log at 8 N with no limit event; CSV rows that no recording can hold
+    bad = tmp_path / "bad"
+    write_synthetic_log(bad, 1, "S1", "with_force", 8.0, peak_n=8.0, seed=1, protocol_sha256=sha, key=key, ceiling_n=None)
+    write_synthetic_log(bad, 2, "S1", "without_force", 1.5, seed=2, protocol_sha256=sha, key=key)
+    r = analyse_input(bad, ev)
+    assert [x["rollout"] for x in r["excluded"]] == [1] and "above the hand's limit" in r["excluded"][0]["reason"], r["excluded"]
+    head = "rollout,session,policy,outcome,hold_median_n,peak_n\n"
+    for cell in ("1,S1,with_force,held,1e400,", "1,S1,with_force,held,-50,"):           # refused by the reader, by line
+        csv.write_text(head + cell + "\n")
+        with pytest.raises(FileProblem, match="line 2: .* is not a finite non-negative number"): analyse_input(csv, ev)
+    cells = ["3,S1,with_force,held,1000000,1000000", "4,S1,with_force,held,2.0,1.5", "5,S1,with_force,held,,3",
+             "6,S1,with_force,no_grasp,2.0,3"]
+    csv.write_text(head + "\n".join(cells) + "\n")
+    r = analyse_input(csv, ev)
+    assert len(r["excluded"]) == 4 and all(x["reason"].startswith("implausible") for x in r["excluded"]), r["excluded"]
+    record("values", "a sealed log at 8 N with no limit event; CSV rows at 1e400, -50 and 1,000,000 N, a hold above its "
+           "peak, `held` with no grip, `no_grasp` with a 2 N grip", 7, 7, 0, "excluded as `implausible` by the declared "
+           "rules, logs and CSVs alike (a CSV's non-finite or negative cell refused by line)")
+    # registrations that mean nothing
+    n = 0
+    twin = tmp_path / "twin"
+    shutil.copytree(ck["with_force"], twin, symlinks=True)
+    for call, want in [
+        (lambda: register_protocol(Protocol(policy_a="a", policy_b="b", vision_only_rollouts=0), tmp_path / "r1" / "p.json",
+                                   {"a": ck["with_force"], "b": twin}, kit["retarget"], kit["deployment"]), "run the same policy"),
+        (lambda: check_fields(Protocol(policy_b="with_force"), "p.json"), "policy_a and policy_b are the same"),
+        (lambda: check_fields(Protocol(vision_only="with_force"), "p.json"), "is also a compared policy"),
+        (lambda: check_fields(Protocol(name="pilot\x1b]0;pwned\x07\x1b[2J"), "p.json"), "holds a control character"),
+        (lambda: seal_registered(ev, "0" * 12), "is not the receipt's")]:
+        with pytest.raises(FileProblem, match=None) as e: call()
+        assert want in str(e.value), (want, str(e.value)); n += 1
+    rc = main(["rollout", "register", "--out", str(tmp_path / "r2" / "p.json"), "--retarget", str(kit["retarget"]),
+               "--deployment-calibration", str(kit["deployment"]), "--no-probe", "--checkpoint", f"with_force={ck['with_force']}",
+               "--checkpoint", f"with_force={ck['without_force']}", "--checkpoint", f"without_force={ck['without_force']}"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "given twice" in err and not (tmp_path / "r2" / "p.json").exists(), err; n += 1
+    real = R.create_session_key
+    R.create_session_key = lambda path: (_ for _ in ()).throw(OSError(28, "No space left on device"))
+    try:
+        with pytest.raises(OSError): register_protocol(Protocol(), tmp_path / "r3" / "p.json", ck, kit["retarget"], kit["deployment"])
+    finally: R.create_session_key = real
+    assert not any((tmp_path / "r3").iterdir()); n += 1
+    record("registration", "arms on one policy (a copy of it), a policy compared with itself, the floor as a compared arm, "
+           "a name with terminal escapes, a wrong receipt for a sealed protocol, two `--checkpoint with_force=`, a full disk "
+           "as the key is written", n, n, 0, "refused by name before anything is written; a cut-short registration leaves "
+           "nothing")
+    # --train values and checkpoints that ask for too much
+    from gift.demo import DemoConfig
+    from gift.checkpoints import vet_checkpoint, pretrained_dir
+    for t in ({"relative_actions": "yes"}, {"lr": float("nan")}, {"kl_weight": -1.0}, {"dim_feedforward": 10 ** 9}):
+        with pytest.raises(ValueError, match="--train: TrainConfig"): DemoConfig.quick(train=t)
+    huge = tmp_path / "huge"
+    shutil.copytree(pretrained_dir(ck["with_force"]), huge / "pretrained_model")
+    cfg = json.loads((huge / "pretrained_model" / "config.json").read_text())
+    cfg["dim_model"] = 10 ** 6
+    (huge / "pretrained_model" / "config.json").write_text(json.dumps(cfg))
+    with pytest.raises(FileProblem, match="dim_model is 1000000"): vet_checkpoint(huge)
+    record("bad input", "`--train` relative_actions=yes, a NaN learning rate, a negative KL weight, a 10^9-wide layer; a "
+           "checkpoint config asking for a 10^6-wide model", 5, 5, 0, "refused by the declared types and ranges before any "
+           "stage runs or any model is built")
