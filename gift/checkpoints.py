@@ -8,7 +8,8 @@ import contextlib, dataclasses, io
 from pathlib import Path
 import numpy as np
 from .dataset import check_dataset
-from .files import MAX_JSON_BYTES, FileProblem, loads_strict, read_json, read_json_object, regular_file, write_figure
+from .files import (MAX_JSON_BYTES, FileProblem, loads_strict, read_json, read_json_object, regular_file,
+                        write_figure)
 from .lerobot.steps import FSR_BASELINE, ForceInputStep
 from .policy import TRAIN_RANGES, TrainConfig, _lerobot, action_steps, force_input_step, force_target_series
 from .spec import FINGERS, FORCE_DIMS, FORCE_TARGET, POLICY_KINDS, STATE_NAMES
@@ -102,7 +103,8 @@ def vet_checkpoint(ckpt) -> Path:
     return pm
 
 # the sizes of an ACT's config.json, each bounded as TrainConfig bounds it before the model is built
-ARCHITECTURE = ("dim_model", "n_heads", "dim_feedforward", "n_encoder_layers", "n_decoder_layers", "n_vae_encoder_layers",
+ARCHITECTURE = ("dim_model", "n_heads", "dim_feedforward", "n_encoder_layers", "n_decoder_layers",
+                "n_vae_encoder_layers",
                 "latent_dim", "chunk_size", "n_action_steps")
 
 def check_architecture(cfg: dict, path, fix: str):
@@ -121,7 +123,8 @@ def tensor_header(path, fix: str) -> dict:
     with open(path, "rb") as f:
         head = f.read(8)
         n = struct.unpack("<Q", head)[0] if len(head) == 8 else -1
-        if not 0 < n <= min(size - 8, MAX_JSON_BYTES): raise FileProblem(path, "not a safetensors file (no header)", fix)
+        if not 0 < n <= min(size - 8, MAX_JSON_BYTES):
+            raise FileProblem(path, "not a safetensors file (no header)", fix)
         h = loads_strict(f.read(n), path, fix)
     if not isinstance(h, dict): raise FileProblem(path, "not a safetensors file (its header is not an object)", fix)
     return {k: v for k, v in h.items() if k != "__metadata__"}
@@ -133,7 +136,8 @@ def check_tensors(pm: Path, fix: str):
     for q in sorted(pm.glob("*.safetensors")):
         for k, t in tensor_header(q, fix).items():
             if not isinstance(t, dict) or t.get("dtype") != "F32":
-                raise FileProblem(q, f"tensor {k} is {t.get('dtype') if isinstance(t, dict) else t!r}, not float32", fix, k)
+                raise FileProblem(q, f"tensor {k} is {t.get('dtype') if isinstance(t, dict) else t!r}, not float32",
+                                  fix, k)
         if q.name == "model.safetensors": continue
         try: stats = load_file(str(q))
         except Exception as e: raise FileProblem(q, f"not a whole safetensors file ({type(e).__name__})", fix) from None

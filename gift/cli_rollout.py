@@ -291,7 +291,8 @@ def cmd_rollout_status(args) -> int:
     ses = RolloutSession.for_reading(args.protocol, args.logs)
     t = ses.tallies()
     bad = verify_artefacts(ses.p, args.protocol)
-    print(f"protocol {printable(ses.p.name)} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots done; next rollout "
+    print(f"protocol {printable(ses.p.name)} sha256 {ses.hash[:12]}: {t['slots_done']}/{t['slots']} slots "
+          "done; next rollout "
           f"{t['next_rollout']}"
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
     for k, v in t["policies"].items():

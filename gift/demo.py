@@ -646,7 +646,8 @@ def write_markdown_report(out: Path, cfg: DemoConfig, analysis: dict, times: dic
             ("JSON report", out / "report.json"), ("figures and tables", out / "figures"),
             ("log of this run", out / "demo.log")]
     L += ["## Artefacts", ""] + [f"- {name}: [`{rel(q)}`]({rel(q)})" for name, q in arts if q.exists()] + [""]
-    L += [f"Protocol `{printable(p.name)}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen {p.frozen_at}; reported forces: "
+    L += [f"Protocol `{printable(p.name)}`, sha256 `{r['protocol']['sha256'][:16]}`, frozen "
+          f"{p.frozen_at}; reported forces: "
           f"{r['force_source']}.", ""]
     return write_output(out / "report.md", "\n".join(L))
 

@@ -156,11 +156,13 @@ def require_number(d: dict, field: str, path, lo=-math.inf, hi=math.inf, fix="co
     return float(v)
 
 # %% ../nbs/000_files.ipynb #95944ece
-MAX_ARRAY_BYTES = 512 * 2 ** 20              # no archive the kit writes (a probe reference, a trial's truth) is near this
+# no archive the kit writes (a probe reference, a trial's truth) is near this
+MAX_ARRAY_BYTES = 512 * 2 ** 20
 
 def load_arrays(path, fix: str = "regenerate the file with this version of the kit", keys=None,
                 max_bytes: int = MAX_ARRAY_BYTES) -> dict:
-    "The arrays of a regular `.npz` file (no pickles), read whole, or a FileProblem naming it; `keys`: those it must hold."
+    ("The arrays of a regular `.npz` file (no pickles), read whole, or a FileProblem naming it; `keys`: "
+     "those it must hold.")
     import numpy as np, zipfile
     path = regular_file(path, fix, max_bytes)
     try:

@@ -43,7 +43,8 @@ FORCE_TARGET_KINDS = ("hold", "future")
 TRAIN_RANGES = dict(
     steps=(1, 10_000_000), batch_size=(1, 4096), chunk_size=(1, 1000), n_action_steps=(1, 1000),
     lr=(1e-12, 1.0), lr_backbone=(0.0, 1.0), weight_decay=(0.0, 1.0), grad_clip_norm=(1e-9, 1e6), seed=(0, 2 ** 32 - 1),
-    dim_model=(1, 4096), n_heads=(1, 64), dim_feedforward=(1, 32768), n_encoder_layers=(1, 64), n_decoder_layers=(1, 64),
+    dim_model=(1, 4096), n_heads=(1, 64), dim_feedforward=(1, 32768), n_encoder_layers=(1, 64),
+                    n_decoder_layers=(1, 64),
     n_vae_encoder_layers=(1, 64), latent_dim=(1, 1024), kl_weight=(0.0, 1e6), cached_views=(1, 64),
     flex_state_noise=(0.0, 1.0), dropout=(0.0, 0.99), grip_oversampling=(1.0, 1000.0), save_every=(1, 10_000_000),
 )

@@ -171,7 +171,8 @@ _NAME = re.compile(r"^rollout-(\d+)\.jsonl(\.part)?$")
 
 # %% ../nbs/05b_rollout_log.ipynb #4a7cc75f
 MAX_STEP_GAP_S = 0.6     # the hand's watchdog (0.5 s) and a control period: a step that takes longer ends its rollout
-MAX_LOG_BYTES = 256 * 2 ** 20    # a rollout log is a few MB (a minute at 30 Hz); larger is not one, and never read whole
+# a rollout log is a few MB (a minute at 30 Hz); larger is not one, and never read whole
+MAX_LOG_BYTES = 256 * 2 ** 20
 
 def impossible_records(steps: dict, status: str | None) -> str | None:
     ("What no recording can hold, or None: step times that do not increase, negative frame ages or frames from after "

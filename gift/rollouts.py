@@ -58,12 +58,14 @@ def check_distinct_arms(checkpoints: dict):
     seen = {}
     for arm, ck in checkpoints.items():
         key = artefact_sha256(ck)
-        if key in seen: raise FileProblem(ck, f"arms {seen[key]!r} and {arm!r} run the same policy (the same checkpoint "
+        if key in seen: raise FileProblem(ck,
+                                          f"arms {seen[key]!r} and {arm!r} run the same policy (the same checkpoint "
                                           "files)", "give each arm its own trained checkpoint")
         seen[key] = arm
 
 def check_adapters(retarget, deployment_calibration, reporting_calibration=None):
-    "Each adapter a protocol freezes loaded by its own loader now (a file it would refuse at rollout 1 is refused here)."
+    ("Each adapter a protocol freezes loaded by its own loader now (a file it would refuse at rollout "
+     "1 is refused here).")
     from gift.force import load_force_calibration
     from gift.retarget import load_retarget
     load_retarget(retarget)
@@ -632,9 +634,9 @@ def checkpoint_image_shape(ckpt) -> tuple[int, int]:
     from gift.checkpoints import pretrained_dir
     pm = pretrained_dir(ckpt)
     try: shape = read_json_object(pm / "config.json")["input_features"]["observation.images.head"]["shape"]
-    except (OSError, ValueError, KeyError, TypeError) as e: raise FileProblem(pm / "config.json", f"no image feature shape ({e})",
-                                                                   "point at a checkpoint trained by "
-                                                                   "gift (04_train_act)") from None
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise FileProblem(pm / "config.json", f"no image feature shape ({e})",
+                          "point at a checkpoint trained by gift (04_train_act)") from None
     return int(shape[1]), int(shape[2])
 
 # %% ../nbs/05_rollouts.ipynb #e019ad87
@@ -703,7 +705,8 @@ def refresh(self: RolloutPanel):
                              + (f", cup <b>{s.next_slot.condition}</b>" if s.next_slot.condition else ""))
     else: nxt = "the protocol is complete"
     flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
-    self.info.value = (f"<b>{html.escape(s.p.name)}</b> (sha256 {s.hash[:12]}, frozen {html.escape(str(s.p.frozen_at))}) · "
+    self.info.value = (f"<b>{html.escape(s.p.name)}</b> (sha256 {s.hash[:12]}, frozen "
+                       f"{html.escape(str(s.p.frozen_at))}) · "
                        f"next: {nxt}{flags}")
     rows = "".join(
         f"<tr><td>{html.escape(k)}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td>"

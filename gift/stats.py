@@ -538,12 +538,14 @@ def design_exclusion(r: dict, p: Protocol, phash: str, slots: list, taken: dict,
      "a slot of another policy or past the schedule, a slot already completed (an extension), a row beyond the "
      "rollouts the schedule gives its policy (a row without a slot number: a CSV's).")
     if r.get("protocol_sha256") is not None and r["protocol_sha256"] != phash:
-        return f"another protocol's rollout (recorded under sha256 {str(r['protocol_sha256'])[:12]}): reported, not tested"
+        return (f"another protocol's rollout (recorded under sha256 {str(r['protocol_sha256'])[:12]}): "
+                "reported, not tested")
     k = r.get("slot")
     if k is None:
         used[r["policy"]] += 1
         n = sum(s.policy == r["policy"] for s in slots)
-        return None if used[r["policy"]] <= n else f"not scheduled: beyond the {n} rollouts scheduled for {r['policy']!r}"
+        return None if used[r["policy"]] <= n else (f"not scheduled: beyond the {n} rollouts scheduled "
+                                                    f"for {r['policy']!r}")
     k = int(k)
     if not 1 <= k <= len(slots) or slots[k - 1].policy != r["policy"]:
         return f"not scheduled: slot {k} is not {r['policy']!r}'s in the schedule"
