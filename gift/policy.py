@@ -46,7 +46,7 @@ TRAIN_RANGES = dict(
     dim_model=(1, 4096), n_heads=(1, 64), dim_feedforward=(1, 32768), n_encoder_layers=(1, 64),
                     n_decoder_layers=(1, 64),
     n_vae_encoder_layers=(1, 64), latent_dim=(1, 1024), kl_weight=(0.0, 1e6), cached_views=(1, 64),
-    flex_state_noise=(0.0, 1.0), dropout=(0.0, 0.99), grip_oversampling=(1.0, 1000.0), save_every=(1, 10_000_000),
+    flex_state_noise=(0.0, 1.0), dropout=(0.0, 0.99), grip_oversampling=(1.0, 1000.0), save_every=(1, 10 ** 12),
 )
 
 @dataclass

@@ -68,13 +68,18 @@ class GiftAeroSO101(Robot):
     def _load_policy_record(self):
         ("The checkpoint's record of its state (its preprocessor's `gift_force_input` names, checked against this "
          "observation's order) and its representative IMU.")
-        from gift.checkpoints import checkpoint_force_input, read_train_meta
+        from gift.checkpoints import checkpoint_force_input, predicts_force, read_train_meta
+        meta = read_train_meta(self.config.policy_path)
+        if predicts_force(meta):
+            raise ValueError(f"{self}: {self.config.policy_path} is a force-target policy: its force targets are followed "
+                             "by the kit's grip loop, which LeRobot's loop does not run. Fix: serve it with `gift rollout "
+                             "run` (05_rollouts)")
         names = [k.removesuffix(".pos") for k in POLICY_STATE_KEYS]
         trained = list(checkpoint_force_input(self.config.policy_path).state_names)
         if trained != names:
             raise ValueError(f"{self}: {self.config.policy_path} was trained on the state {trained}, this robot "
                              f"observes {names}. Fix: serve it with the kit's runner, or retrain it on this state")
-        self.imu = np.asarray(read_train_meta(self.config.policy_path)["imu_hold_deg"], float)
+        self.imu = np.asarray(meta["imu_hold_deg"], float)
 
     @property
     def is_connected(self) -> bool:
