@@ -9,7 +9,8 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from . import __version__
-from .files import FileProblem, atomic_write, fsync_dir, read_json, regular_file, sha256_file, write_figure
+from .files import (FileProblem, atomic_write, fsync_dir, plain_text, read_json, regular_file, sha256_file,
+                        write_figure)
 from .schemas import SessionFile, validate
 from .spec import ADC_CHANNELS, ADC_MAX, CAMERA_FPS, IMU_AXES
 from .glove_protocol import FLAG_CUE
@@ -153,6 +154,9 @@ class CaptureSession:
                  task: str = "grasp and hold the cup",
                  fps: float = CAMERA_FPS, cue_ms: int = 200, clock=time.monotonic, advance=None):
         self.glove, self.frames, self.clock, self.advance, self.cue_ms = glove, frames, clock, advance, cue_ms
+        # a person's words, in session.json: checked before the recording starts (a control character would make it
+        # a file the kit refuses to read back)
+        operator, task = plain_text(operator, "operator"), plain_text(task, "task")
         cal = dict(calibration=str(calibration_path) if calibration_path else None,
                    calibration_sha256=sha256_file(calibration_path) if calibration_path else None)
         self.meta = dict(glove_id=glove.identity["glove_id"] if glove.identity else None,

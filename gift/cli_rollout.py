@@ -155,6 +155,7 @@ def _training_dataset(ckpt) -> str | None:
     return root if (Path(root) / "meta" / "info.json").exists() else None
 
 def _ask_label(r):
+    from gift.files import plain_text
     from gift.rollout_log import OUTCOMES
     from gift.rollouts import SessionError
     while True:
@@ -164,8 +165,10 @@ def _ask_label(r):
                                "is excluded as truncated. "
                                "Fix: label every rollout; run again to continue with the next slot") from None
         if o in OUTCOMES:
-            try: return o, input("note (optional): ").strip()
+            try: note = input("note (optional): ").strip()
             except EOFError: return o, ""
+            try: return o, plain_text(note, "note")
+            except ValueError as e: print(f"  {e}")
         print(f"  {o!r} is not one of {OUTCOMES}")
 
 def emulated_lab_seed(seed: int, protocol_sha256: str, rollout: int) -> int:
@@ -297,7 +300,7 @@ def cmd_rollout_status(args) -> int:
           + (f", slot {t['next_slot']['slot']} ({t['next_slot']['policy']})" if t["next_slot"] else " (complete)"))
     for k, v in t["policies"].items():
         print(f"  {k}: run {v['run']}, completed {v['completed']}, held {v['held']}, excluded {v['excluded']}")
-    for x in t["excluded"]: print(f"  excluded rollout {x['rollout']} ({x['policy']}): {x['reason']}")
+    for x in t["excluded"]: print(f"  excluded rollout {x['rollout']} ({x['policy']}): {printable(x['reason'])}")
     for b in bad:
         print(
             f"gift rollout status: error: {b}. Fix: restore the registered file; the session cannot run with it",

@@ -8,8 +8,8 @@ import hashlib, json, math, os, tempfile
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'MAX_ARRAY_BYTES', 'OUTPUTS_FILE', 'printable', 'FileProblem', 'fsync_dir',
-           'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file',
+__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'MAX_ARRAY_BYTES', 'OUTPUTS_FILE', 'printable', 'plain_text', 'FileProblem',
+           'fsync_dir', 'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file',
            'read_json_object', 'read_json', 'require_number', 'load_arrays', 'owned_files', 'refuse_link',
            'safe_output', 'write_output', 'claim_folder', 'check_outputs', 'write_figure', 'output_lock',
            'dataset_columns']
@@ -24,6 +24,15 @@ def printable(text, limit: int = 300) -> str:
     "`text` on one line, control characters as '?', cut to `limit` characters (a message never echoes a whole field)."
     s = _CONTROL.sub("?", re.sub(r"\s*[\t\r\n]\s*", " ", str(text)))        # one line, always
     return s if len(s) <= limit else s[:limit] + f"... ({len(s) - limit} more characters)"
+
+def plain_text(value, field: str) -> str:
+    ("`value` if it is text a terminal or a page can show as it is (no control character: no escape sequence, newline "
+     "or tab); else a ValueError naming the field. Where a person's text enters the kit (a name, a note, a task).")
+    s = str(value)
+    if _CONTROL.search(s) or "\n" in s or "\t" in s or "\r" in s:
+        raise ValueError(f"{field} {printable(s, 80)!r} holds a control character (a terminal escape, a newline or a "
+                         "tab): give it as plain printable text")
+    return s
 
 class FileProblem(ValueError):
     "A file the kit reads is missing or malformed; the message names the file, the field, the problem and the fix."

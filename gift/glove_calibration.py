@@ -8,7 +8,7 @@ import datetime as dt, json, time
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, read_json, write_output
+from .files import FileProblem, plain_text, read_json, write_output
 from .schemas import GloveCalibrationFile, validate
 from .spec import ADC_MAX, FINGERS, IMU_AXES, N_FINGERS
 from .panel import Panel, Ticker, show_figure
@@ -180,6 +180,8 @@ class GloveCalibration:
     divider: Divider = field(default_factory=Divider)
     date: str = ""
 
+    def __post_init__(self): plain_text(self.user, "user")
+
     def to_dict(self) -> dict:
         return dict(schema=SCHEMA, version=VERSION, glove_id=self.glove_id, user=self.user,
                     date=self.date or dt.date.today().isoformat(),
@@ -270,6 +272,7 @@ def fsr_count(samples, finger: int) -> float:
 def run_calibration(driver, pose, press, lift, user: str, levels=LEVELS_N, advance=None) -> GloveCalibration:
     ("The procedure, whoever performs it: `pose(name)` for 'open', 'fist', 'neutral'; `press(finger, newtons)` holds a "
      "press and returns the scale's reading; `lift(finger)`.")
+    plain_text(user, "user")                                   # before the procedure, not after its last press
     pose("open")
     open_s = collect(driver, 1.0, advance)
     pose("fist")

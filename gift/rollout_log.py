@@ -8,7 +8,7 @@ import datetime as dt, hashlib, hmac, json, math, os, re, time
 from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
-from .files import FileProblem, fsync_dir, loads_strict, regular_file
+from .files import FileProblem, fsync_dir, loads_strict, plain_text, printable, regular_file
 from typing import get_args
 from .schemas import LogEndFile, LogHeaderFile, LogLabelFile, Outcome, Status, validate
 from .spec import ACTUATORS, FINGERS, FORCE_TARGET_FINGERS, CONTROL_HZ
@@ -111,7 +111,8 @@ def end(self: RolloutLogWriter, status: str = "completed", note: str = "", **ext
     "Close the run: how it ended (`completed`, or why it was interrupted), plus any facts of the run (`extra`)."
     if status not in STATUSES: raise ValueError(f"status {status!r} is not one of {STATUSES}")
     if self.state != "running": raise RuntimeError(f"{self.part}: end() was already called")
-    self._write(dict(kind="end", status=status, note=str(note), n_steps=self.n_steps, **extra), seal=True)
+    # the kit's own words (an exception's message may span lines): one printable line, as the log's schema holds it
+    self._write(dict(kind="end", status=status, note=printable(note, 1900), n_steps=self.n_steps, **extra), seal=True)
     self.sync()
     self.state = "ended"
 
@@ -119,6 +120,7 @@ def end(self: RolloutLogWriter, status: str = "completed", note: str = "", **ext
 def label(self: RolloutLogWriter, outcome: str, note: str = "") -> Path:
     "Record the operator's label and finalise the log (fsync, atomic rename). Returns the final path."
     if outcome not in OUTCOMES: raise ValueError(f"outcome {outcome!r} is not one of {OUTCOMES}")
+    plain_text(note, "the label's note")                     # an operator's words: refused before anything is written
     if self.state == "running": self.end()
     if self.state != "ended": raise RuntimeError(f"{self.path}: the log is already labelled")
     self._write(dict(kind="label", outcome=outcome, note=str(note), labelled_at=_now()), seal=True)

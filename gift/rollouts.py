@@ -8,8 +8,8 @@ import dataclasses, hashlib, html, json, os, time
 from dataclasses import asdict
 from pathlib import Path
 import numpy as np
-from .files import (MAX_JSON_BYTES, FileProblem, load_arrays, loads_strict, read_json_object, refuse_link, regular_file,
-                        safe_output,
+from .files import (MAX_JSON_BYTES, FileProblem, load_arrays, loads_strict, read_json_object, refuse_link,
+                        regular_file, safe_output,
                          sha256_file, write_output)
 from .protocol import (Protocol, probe_path, check_fields, controller_mismatch, create_session_key, freeze_protocol,
                            grip_loop_for, key_path, refuse_frozen,

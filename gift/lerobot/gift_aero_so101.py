@@ -71,8 +71,10 @@ class GiftAeroSO101(Robot):
         from gift.checkpoints import checkpoint_force_input, predicts_force, read_train_meta
         meta = read_train_meta(self.config.policy_path)
         if predicts_force(meta):
-            raise ValueError(f"{self}: {self.config.policy_path} is a force-target policy: its force targets are followed "
-                             "by the kit's grip loop, which LeRobot's loop does not run. Fix: serve it with `gift rollout "
+            raise ValueError(f"{self}: {self.config.policy_path} is a force-target policy: its force "
+                             "targets are followed "
+                             "by the kit's grip loop, which LeRobot's loop does not run. Fix: serve it "
+                             "with `gift rollout "
                              "run` (05_rollouts)")
         names = [k.removesuffix(".pos") for k in POLICY_STATE_KEYS]
         trained = list(checkpoint_force_input(self.config.policy_path).state_names)
