@@ -244,7 +244,7 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
     pred, demo, rows = [], [], list(range(0, len(ds), every))
     states = np.stack(ds.hf_dataset["observation.state"]).astype(np.float32)
     ep, inputs = np.array(ds.hf_dataset["episode_index"]), force_input(pre)
-    base = inputs.baselines(states, ep).get(episode)
+    base = inputs.baselines(states, ep).get(episode, np.zeros(len(FINGERS)))
     for i in rows:
         it = ds[i]
         obs = {
@@ -252,8 +252,8 @@ def heldout_actions(ckpt, dataset_root, episode: int, repo_id: str = "local/gift
             "observation.state": it["observation.state"],
             "task": it["task"],
         }
-        # the episode's FSR baseline, which the preprocessor subtracts as it did in training
-        if base is not None: obs[FSR_BASELINE] = torch.from_numpy(np.asarray(base, np.float64))
+        # the episode's FSR baseline: the preprocessor treats the frame's forces as FSR readings, as in training
+        obs[FSR_BASELINE] = torch.from_numpy(np.asarray(base, np.float64))
         with torch.no_grad(): a = post(policy.predict_action_chunk(pre(obs)))
         pred.append(a.numpy()[0, 0])
         demo.append(it["action"].numpy())

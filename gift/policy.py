@@ -492,9 +492,10 @@ class TrainingSet:
         if self.transforms is not None and self.features is None:
             for cam in self.meta.camera_keys:
                 if cam not in getattr(self.meta, "depth_keys", []): item[cam] = self.transforms(item[cam])
-        # the episode's baseline, which the preprocessor's force input step subtracts (and consumes)
-        base = self.baselines.get(int(item["episode_index"]))
-        if base is not None: item[FSR_BASELINE] = torch.from_numpy(np.asarray(base, np.float64))
+        # the episode's baseline (zeros where the shift is off): it marks the state's forces as FSR readings, which the
+        # preprocessor's force input step shifts and imputes (and it consumes the key)
+        base = self.baselines.get(int(item["episode_index"]), np.zeros(N_FINGERS))
+        item[FSR_BASELINE] = torch.from_numpy(np.asarray(base, np.float64))
         if self.cfg.predicts_force:
             ahead = future_grip_force(self.grip_force, self.ends, self.row_of[int(item["index"])], self.cfg.chunk_size)
             item["action"] = torch.cat([item["action"], torch.from_numpy(ahead)], 1)

@@ -52,7 +52,7 @@ def test_plain_lerobot_serves_what_the_kit_serves(checkpoints, tmp_path):
             runner.last_flex = rng.uniform(0.0, 0.8, 5).astype(np.float32)          # fed back from an earlier step
             image = rng.integers(0, 256, (h, w, 3), dtype=np.uint8)
             force = rng.uniform(0.0, 2.5, 5)
-            force[0] = 0.01                                                     # a silent thumb: the pinch imputation acts
+            force[0] = 0.01                                     # a silent thumb: the robot's estimate, passed as it is
             o = runner.observation(image, force)
             obs.append(dict(image=o["observation.images.head"].tolist(), state=o["observation.state"].tolist()))
             flex = runner.step(image, force)

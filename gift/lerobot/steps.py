@@ -76,8 +76,9 @@ _CONFIG_TYPES = {"bool": bool, "float": (int, float), "list": list}
 @register_step("gift_force_input")
 @dataclass
 class ForceInputStep(ProcessorStep):
-    ("The kit's force input transform (FSR baseline shift, pinch imputation) on `observation.state`; the baseline from "
-     "the observation's `observation.fsr_baseline`, which it consumes.")
+    ("The kit's force input transform (FSR baseline shift, pinch imputation) on the `observation.state` of a recorded "
+     "frame, the one that carries its episode's `observation.fsr_baseline` (consumed here); the robot's, without it, "
+     "passes as it is.")
     baseline_shift: bool = True
     pinch_imputation: bool = True
     dropout_n: float = PINCH_DROPOUT_N
@@ -120,12 +121,12 @@ class ForceInputStep(ProcessorStep):
 
     def __call__(self, transition: EnvTransition) -> EnvTransition:
         obs = transition.get(TransitionKey.OBSERVATION)
-        if not obs or (OBS_STATE not in obs and FSR_BASELINE not in obs): return transition
+        if not obs or FSR_BASELINE not in obs: return transition         # no glove recording: the robot's estimate
         obs = dict(obs)
-        base = obs.pop(FSR_BASELINE, None)
+        base = obs.pop(FSR_BASELINE)
         state = obs.get(OBS_STATE)
         if state is not None:
-            b = None if base is None or not self.baseline_shift else np.asarray(
+            b = None if not self.baseline_shift else np.asarray(
                 base.detach().cpu().numpy() if torch.is_tensor(base) else base, np.float64)
             s = preprocess_state(state.detach().cpu().numpy(), b, self.baseline_shift, self.pinch_imputation,
                                  **self._kw())
