@@ -205,7 +205,8 @@ def recipe_steps_from_record(pre, post, meta: dict) -> tuple:
     "An older checkpoint's pipelines with the recipe's steps put in from its gift_train record."
     cfg = train_config(meta)
     rel, absolute = action_steps(cfg)
-    at = next(i for i, s in enumerate(pre.steps) if type(s).__name__ == "AddBatchDimensionProcessorStep") + 1
+    from lerobot.processor import AddBatchDimensionProcessorStep
+    at = next(i for i, s in enumerate(pre.steps) if isinstance(s, AddBatchDimensionProcessorStep)) + 1
     pre.steps[at:at] = [force_input_step(cfg), rel]
     post.steps.insert(1, absolute)
     meta["processors"] = "from gift_train.json"

@@ -8,17 +8,20 @@ import hashlib, json, math, os, tempfile
 from pathlib import Path
 
 # %% auto #0
-__all__ = ['MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'MAX_ARRAY_BYTES', 'OUTPUTS_FILE', 'printable', 'plain_text', 'FileProblem',
-           'fsync_dir', 'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json', 'loads_strict', 'regular_file',
-           'read_json_object', 'read_json', 'require_number', 'load_arrays', 'owned_files', 'refuse_link',
-           'safe_output', 'write_output', 'claim_folder', 'check_outputs', 'write_figure', 'output_lock',
-           'dataset_columns']
+__all__ = ['CONTROL_CHARACTERS', 'PRINTABLE', 'MAX_JSON_DEPTH', 'MAX_JSON_BYTES', 'MAX_ARRAY_BYTES', 'OUTPUTS_FILE', 'printable',
+           'plain_text', 'FileProblem', 'fsync_dir', 'atomic_write', 'sha256_bytes', 'sha256_file', 'canonical_json',
+           'loads_strict', 'regular_file', 'read_json_object', 'read_json', 'require_number', 'load_arrays',
+           'owned_files', 'refuse_link', 'safe_output', 'write_output', 'claim_folder', 'check_outputs', 'write_figure',
+           'output_lock', 'dataset_columns']
 
 # %% ../nbs/000_files.ipynb #5dc56893
 import re
 
-# an error message quotes what it found: no terminal escapes, and never a whole oversized field
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+# the characters a terminal or a page acts on rather than shows (escapes, newlines, tabs): declared once; text a person
+# gives holds none (`plain_text`, the schemas' `Text` and `Name`); an error message quotes what it found without them
+CONTROL_CHARACTERS = r"\x00-\x1f\x7f-\x9f"
+PRINTABLE = rf"^[^{CONTROL_CHARACTERS}]*$"
+_CONTROL = re.compile(f"[{CONTROL_CHARACTERS}]")
 
 def printable(text, limit: int = 300) -> str:
     "`text` on one line, control characters as '?', cut to `limit` characters (a message never echoes a whole field)."
@@ -29,7 +32,7 @@ def plain_text(value, field: str) -> str:
     ("`value` if it is text a terminal or a page can show as it is (no control character: no escape sequence, newline "
      "or tab); else a ValueError naming the field. Where a person's text enters the kit (a name, a note, a task).")
     s = str(value)
-    if _CONTROL.search(s) or "\n" in s or "\t" in s or "\r" in s:
+    if not re.fullmatch(PRINTABLE, s):
         raise ValueError(f"{field} {printable(s, 80)!r} holds a control character (a terminal escape, a newline or a "
                          "tab): give it as plain printable text")
     return s

@@ -14,9 +14,10 @@ from .schemas import ProtocolFields, ProtocolFile, validate
 # %% auto #0
 __all__ = ['SCHEMA', 'VERSION', 'PROBE_FILE', 'LATER_FIELDS', 'TUPLE_FIELDS', 'probe_path', 'Protocol', 'protocol_dict',
            'protocol_hash', 'save_protocol', 'refuse_frozen', 'freeze_protocol', 'key_path', 'read_session_key',
-           'protocol_seal', 'check_fields', 'load_protocol', 'create_session_key', 'seal_protocol', 'receipt',
-           'check_receipt', 'seal_registered', 'grip_loop_for', 'controller_mismatch', 'limit_failure', 'reruns',
-           'counted_success', 'counted_force', 'Slot', 'schedule']
+           'keyed_digest', 'protocol_seal', 'sessions_path', 'sessions_seal', 'read_sessions', 'check_fields',
+           'load_protocol', 'create_session_key', 'seal_protocol', 'receipt', 'check_receipt', 'seal_registered',
+           'grip_loop_for', 'controller_mismatch', 'limit_failure', 'reruns', 'counted_success', 'counted_force',
+           'Slot', 'schedule']
 
 # %% ../nbs/05a_protocol.ipynb #735d8a5c
 SCHEMA = "gift.protocol"
@@ -167,9 +168,34 @@ def read_session_key(protocol_path) -> bytes | None:
         raise FileProblem(q, "not a session key (64 hex digits)",
                           "restore the key registration wrote; without it the logs are unverified")
     return bytes.fromhex(txt)
+def keyed_digest(key: bytes, label: bytes, data: bytes) -> str:
+    "HMAC-SHA256 of `data` under the session key, for the record named `label` (a digest of one kind is no other's)."
+    return hmac.new(key, label + b"\0" + data, hashlib.sha256).hexdigest()
+
 def protocol_seal(key: bytes, sha256: str) -> str:
     "The keyed seal of a protocol's content hash: an edit with a recomputed sha256 cannot recompute it without the key."
-    return hmac.new(key, b"gift.protocol-seal\0" + sha256.encode(), hashlib.sha256).hexdigest()
+    return keyed_digest(key, b"gift.protocol-seal", sha256.encode())
+
+def sessions_path(protocol_path) -> Path:
+    "The record of a protocol's sessions (the log folders that ran it): `NAME.sessions.json` beside it."
+    q = Path(protocol_path)
+    return q.with_name(q.stem + ".sessions.json")
+
+def sessions_seal(key: bytes, folders: list) -> str:
+    "The keyed seal of a protocol's sessions record: a folder cannot be struck from it without the key."
+    return keyed_digest(key, b"gift.sessions", json.dumps(folders).encode())
+
+def read_sessions(protocol_path, key: bytes) -> list:
+    "The log folders that have run the protocol (resolved paths), their record checked against its seal."
+    q = sessions_path(protocol_path)
+    if not q.exists(): return []
+    d = read_json(q, "gift.sessions", fix="restore it from the lab's copy: it is sealed with the session key")
+    folders = d.get("folders")
+    if not isinstance(folders, list) or not all(isinstance(f, str) for f in folders) or \
+            d.get("seal") != sessions_seal(key, folders):
+        raise FileProblem(q, "the record of the protocol's sessions was edited (its seal does not match)",
+                          "restore it from the lab's copy; never edit it", "seal")
+    return folders
 
 # %% ../nbs/05a_protocol.ipynb #22309d63
 def _check_fields(d, path, model=ProtocolFile):

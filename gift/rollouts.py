@@ -14,7 +14,7 @@ from .files import (MAX_JSON_BYTES, FileProblem, load_arrays, loads_strict, read
 from .protocol import (Protocol, probe_path, check_fields, controller_mismatch, create_session_key, freeze_protocol,
                            grip_loop_for, key_path, refuse_frozen,
                            load_protocol, protocol_hash,
-                           read_session_key, reruns, schedule)
+                           read_session_key, read_sessions, reruns, schedule, sessions_path, sessions_seal)
 from .spec import FINGERS
 from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
 from .panel import Panel, Ticker, progress, show_figure
@@ -23,8 +23,8 @@ from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, 
 # %% auto #0
 __all__ = ['COPY_FORCE_N_PER_N', 'PROBES_FILE', 'artefact_sha256', 'check_arm', 'check_distinct_arms', 'check_adapters',
            'register_protocol', 'artefact_path', 'verify_artefacts', 'demonstrated_hold', 'force_preflight',
-           'preflight_warnings', 'SessionError', 'sessions_path', 'read_sessions', 'claim_session', 'RolloutSession',
-           'read_probes', 'append_probe', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
+           'preflight_warnings', 'SessionError', 'claim_session', 'RolloutSession', 'read_probes', 'append_probe',
+           'check_frozen_checkpoint', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
 # %% ../nbs/05_rollouts.ipynb #5a5b3efa
 def artefact_sha256(path) -> str:
@@ -220,28 +220,6 @@ def preflight_warnings(results: dict, policy_a: str) -> list[str]:
 # %% ../nbs/05_rollouts.ipynb #e52e2cd7
 class SessionError(RuntimeError): "The session cannot go on as asked; the message says why and what to do."
 
-def sessions_path(protocol_path) -> Path:
-    "The record of a protocol's sessions: `NAME.sessions.json` beside it."
-    q = Path(protocol_path)
-    return q.with_name(q.stem + ".sessions.json")
-
-def _sessions_seal(key: bytes, folders: list) -> str:
-    import hmac
-    return hmac.new(key, b"gift.sessions\0" + json.dumps(folders).encode(), hashlib.sha256).hexdigest()
-
-def read_sessions(protocol_path, key: bytes) -> list:
-    "The log folders that have run the protocol (resolved paths), their record checked against its seal."
-    from gift.files import read_json
-    q = sessions_path(protocol_path)
-    if not q.exists(): return []
-    d = read_json(q, "gift.sessions", fix="restore it from the lab's copy: it is sealed with the session key")
-    folders = d.get("folders")
-    if not isinstance(folders, list) or not all(isinstance(f, str) for f in folders) or \
-            d.get("seal") != _sessions_seal(key, folders):
-        raise FileProblem(q, "the record of the protocol's sessions was edited (its seal does not match)",
-                          "restore it from the lab's copy; never edit it", "seal")
-    return folders
-
 def claim_session(protocol_path, p: Protocol, folder, key: bytes):
     ("Record `folder` as a session of the protocol (sealed beside it); a new folder is refused once a session has "
      "completed the schedule, unless the protocol declares more `replications`.")
@@ -254,7 +232,7 @@ def claim_session(protocol_path, p: Protocol, folder, key: bytes):
                           "register a new protocol (or one that declares replications)")
     folders = [*known, mine]
     write_output(sessions_path(protocol_path), json.dumps(dict(schema="gift.sessions", version=1, folders=folders,
-                                                               seal=_sessions_seal(key, folders)), indent=1) + "\n",
+                                                               seal=sessions_seal(key, folders)), indent=1) + "\n",
                  schema="gift.sessions")
 
 class RolloutSession:
@@ -437,24 +415,24 @@ def runner(self: RolloutSession, policy: str):
     ("The policy's runner, loaded at its first slot; its checkpoint's files checked against the registered hash at "
      "every slot, before and after loading (weights swapped on disk after the session's start never run unseen).")
     ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
-    self.check_checkpoint(policy)
+    check_frozen_checkpoint(self.p, self.protocol_path, policy)
     if policy not in self._runners:
         from gift.runner import PolicyRunner
         self._runners[policy] = PolicyRunner(
             ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps
         )
-        self.check_checkpoint(policy)
+        check_frozen_checkpoint(self.p, self.protocol_path, policy)
     return self._runners[policy]
 
-@patch
-def check_checkpoint(self: RolloutSession, policy: str):
-    "Refuse to go on when `policy`'s checkpoint files are not the ones the protocol froze."
-    rel = self.p.checkpoints[policy]
-    want, ck = self.p.artefacts.get(rel), artefact_path(self.protocol_path, rel)
-    if want is not None and artefact_sha256(ck) != want:
-        raise SessionError(f"{ck}: the checkpoint's files changed since the protocol was frozen (sha256 "
-                           f"{artefact_sha256(ck)[:12]} != {want[:12]}): restore the registered checkpoint; never "
-                           "run a policy the protocol did not freeze")
+def check_frozen_checkpoint(p: Protocol, protocol_path, policy: str):
+    "Refuse to go on when `policy`'s checkpoint files are not the ones protocol `p` froze."
+    rel = p.checkpoints[policy]
+    want, ck = p.artefacts.get(rel), artefact_path(protocol_path, rel)
+    got = artefact_sha256(ck) if want is not None else None
+    if got != want:
+        raise SessionError(f"{ck}: the checkpoint's files changed since the protocol was frozen (sha256 {got[:12]} != "
+                           f"{want[:12]}): restore the registered checkpoint; never run a policy the protocol did not "
+                           "freeze")
 
 def _check_image(runner, frame, policy):
     c, h, w = runner.image_shape

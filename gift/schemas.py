@@ -6,17 +6,17 @@
 from __future__ import annotations
 from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
-from .files import FileProblem
+from .files import PRINTABLE, FileProblem
 from .spec import ACTUATORS, FINGERS, NORMALISATIONS, POLICY_KINDS, WORLD_NAMES, CONTROL_HZ, CAMERA_FPS, CONTACT_N
 
 # %% auto #0
-__all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'PRINTABLE', 'Text', 'Name', 'Sha256', 'PerFinger', 'PerActuator',
-           'Table', 'Count', 'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed',
-           'validate', 'FSRFitFile', 'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile',
-           'AnchorFile', 'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile',
-           'GripLoopFields', 'DemonstratedHoldFields', 'SampleSizeFields', 'ProtocolFields', 'ProtocolFile',
-           'LogHeaderFile', 'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile',
-           'BenchTableFile', 'BenchRowFile', 'DemoConfigFile']
+__all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Text', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table',
+           'Count', 'Range', 'Phase', 'Outcome', 'Status', 'Pose', 'Figure', 'vec', 'Schema', 'Closed', 'validate',
+           'FSRFitFile', 'FlexFile', 'DividerFile', 'GloveFSRFile', 'GloveCalibrationFile', 'SessionFile', 'AnchorFile',
+           'RetargetFile', 'BaselineFile', 'NewtonsFile', 'FSRRangeFile', 'ForceCalibrationFile', 'GripLoopFields',
+           'DemonstratedHoldFields', 'SampleSizeFields', 'ProtocolFields', 'ProtocolFile', 'LogHeaderFile',
+           'LogEndFile', 'LogLabelFile', 'SummaryRowFile', 'SegmentFile', 'TrajectoryFile', 'BenchTableFile',
+           'BenchRowFile', 'DemoConfigFile']
 
 # %% ../nbs/000a_schemas.ipynb #85649a0d
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -25,7 +25,6 @@ Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
 # a string a person gave (a name, a note, a task): shown on terminals and pages, so no control character in it (an
 # escape sequence could retitle the window, clear the screen or forge a line); checked where it enters, by its schema
-PRINTABLE = r"^[^\x00-\x1f\x7f-\x9f]*$"
 Text = Annotated[str, Field(pattern=PRINTABLE, max_length=2000)]
 Name = Annotated[str, Field(min_length=1, max_length=200, pattern=PRINTABLE)]
 Sha256 = Annotated[str, Field(pattern="^[0-9a-f]{64}$")]

@@ -5,11 +5,11 @@
 # %% ../nbs/06_stats.ipynb #68b3b88c
 from __future__ import annotations
 import json, math, re
-from collections import Counter
 from pathlib import Path
 import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
+from .design import enforce_design
 from .dose import dose_response
 from .files import FileProblem, printable, read_json_object, write_output
 from .schemas import SummaryRowFile, validate
@@ -23,9 +23,8 @@ __all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES
            'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason',
            'ceiling_fractions', 'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv',
            'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline', 'target_force',
-           'schedule_deviations', 'implausible', 'design_exclusion', 'enforce_design', 'analyse',
-           'paper_consistent_rows', 'example_dir', 'declared_verdict', 'load_rows', 'reporting_calibration',
-           'analyse_input', 'verification', 'force_reliance', 'write_report']
+           'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir', 'declared_verdict', 'load_rows',
+           'reporting_calibration', 'analyse_input', 'verification', 'force_reliance', 'write_report']
 
 # %% ../nbs/06_stats.ipynb #bdf4c867
 from .rollout_log import RolloutLogWriter
@@ -508,62 +507,6 @@ def schedule_deviations(rows: pd.DataFrame, p: Protocol) -> list[dict]:
                                                          f"{len(done) + 1} (out of order)"))
         done.setdefault(k, int(r.rollout))
     return out
-
-def implausible(r: dict, p: Protocol) -> str | None:
-    ("Why a row's values cannot be a recording (the declared plausibility rules, for logs and CSV rows alike), or "
-     "None: a force that is not finite or negative, above the hand's limit and the estimator's range with no limit "
-     "event, a hold above its peak, an outcome its force record contradicts.")
-    hold, peak, outcome = r.get("hold_median_n"), r.get("peak_n"), r.get("outcome")
-    top = max(p.limit_force_n, p.estimator_ceiling_n)
-    for col, v in (("hold_median_n", hold), ("peak_n", peak)):
-        if v is not None and (not math.isfinite(v) or v < 0): return f"implausible: {col} {v!r} is not a force"
-    # the range the hand's limit and the estimator bound: a log's own deployment estimate (its reported forces are
-    # recomputed by another calibration), a CSV row's values
-    logged = r.get("logged_peak_n")
-    ranged = [("the logged deployment estimate", logged)] if logged is not None else [("hold_median_n", hold),
-                                                                                      ("peak_n", peak)]
-    for col, v in ranged:
-        if v is not None and v > top and not limit_failure(r.get("status"), p):
-            return (f"implausible: {col} reaches {v:g} N, above the hand's limit ({p.limit_force_n:g} N) and the "
-                    f"estimator's range ({p.estimator_ceiling_n:g} N), with no limit event")
-    if hold is not None and peak is not None and hold > peak + 1e-9:
-        return f"implausible: the hold ({hold:g} N) is above its peak ({peak:g} N)"
-    if outcome == "held" and hold is None: return "implausible: held, with no grip in its hold phases"
-    if outcome == "no_grasp" and hold is not None and hold > p.outcome_force_n:
-        return f"implausible: no_grasp, with a {hold:g} N grip (above outcome_force_n {p.outcome_force_n:g} N)"
-    return None
-
-def design_exclusion(r: dict, p: Protocol, phash: str, slots: list, taken: dict, used: Counter) -> str | None:
-    ("Why a row is not one of the protocol's scheduled rollouts, or None (then it takes its slot): another protocol's, "
-     "a slot of another policy or past the schedule, a slot already completed (an extension), a row beyond the "
-     "rollouts the schedule gives its policy (a row without a slot number: a CSV's).")
-    if r.get("protocol_sha256") is not None and r["protocol_sha256"] != phash:
-        return (f"another protocol's rollout (recorded under sha256 {str(r['protocol_sha256'])[:12]}): "
-                "reported, not tested")
-    k = r.get("slot")
-    if k is None:
-        used[r["policy"]] += 1
-        n = sum(s.policy == r["policy"] for s in slots)
-        return None if used[r["policy"]] <= n else (f"not scheduled: beyond the {n} rollouts scheduled "
-                                                    f"for {r['policy']!r}")
-    k = int(k)
-    if not 1 <= k <= len(slots) or slots[k - 1].policy != r["policy"]:
-        return f"not scheduled: slot {k} is not {r['policy']!r}'s in the schedule"
-    if k in taken: return f"not scheduled: an extension (slot {k} was completed by rollout {taken[k]})"
-    taken[k] = int(r["rollout"])
-    return None
-
-def enforce_design(rows: pd.DataFrame, p: Protocol) -> pd.DataFrame:
-    ("The rows with the design enforced where they enter the analysis: each row the schedule did not give a slot, and "
-     "each implausible one, excluded by its declared rule (a row already excluded keeps its reason).")
-    slots, taken, used, phash = schedule(p), {}, Counter(), protocol_hash(p)
-    out = rows.sort_values("rollout", kind="stable").copy()
-    reasons = []
-    for r in out.to_dict("records"):
-        if r["excluded"] is not None: reasons.append(r["excluded"])
-        else: reasons.append(implausible(r, p) or design_exclusion(r, p, phash, slots, taken, used))
-    out["excluded"] = reasons
-    return out.sort_index()
 
 # a column rows may leave out, and what its absence means
 OPTIONAL_ROW_DEFAULTS = dict(peak_n=None, peak_censored=False, status="completed", excluded=None, source="",

@@ -157,7 +157,7 @@ LAYERS = (
      "one class per device, over the real transport"),
     ("stages", "gift.lerobot.steps gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
      "gift.features gift.probe gift.runner gift.grip gift.train_panel "
-     "gift.protocol gift.rollout_log gift.rig gift.rollouts gift.dose gift.stats gift.seeds gift.plan gift.figures",
+     "gift.protocol gift.rollout_log gift.rig gift.rollouts gift.design gift.dose gift.stats gift.seeds gift.plan gift.figures",
      "a lab's deployment path and its analysis: no simulation in it"),
     ("lerobot", "gift.lerobot gift.lerobot.config_gift_aero_so101 gift.lerobot.config_gift_glove "
      "gift.lerobot.gift_aero_so101 gift.lerobot.gift_glove gift.lerobot.teleop",
