@@ -788,3 +788,44 @@ def test_a_study_no_input_can_bend(tiny_kit, tmp_path, capsys):
     record("bad input", "`--train` relative_actions=yes, a NaN learning rate, a negative KL weight, a 10^9-wide layer; a "
            "checkpoint config asking for a 10^6-wide model", 5, 5, 0, "refused by the declared types and ranges before any "
            "stage runs or any model is built")
+
+def test_damage_that_raised_a_traceback_is_one_line(tiny_kit, tmp_path):
+    "A log header of the wrong types, an info.json video_path that is a number, a torn training state under resume, an oversized log."
+    import shutil
+    from gift.files import FileProblem
+    from gift.rollout_log import MAX_LOG_BYTES, read_rollout_log
+    from gift.stats import write_synthetic_log
+    from gift.dataset import check_dataset
+    from gift.policy import TrainConfig, train
+    n = 0
+    for field, bad in (("force_ceiling_n", 5.0), ("force_ceiling_n", [5.0]), ("grip_loop", [1, 2])):
+        q = write_synthetic_log(tmp_path / f"h{n}", 1, "S1", "with_force", 1.5)
+        lines = q.read_text().splitlines()
+        lines[0] = json.dumps(json.loads(lines[0]) | {field: bad})
+        q.write_text("\n".join(lines) + "\n")
+        with pytest.raises(FileProblem, match=field): read_rollout_log(q)
+        n += 1
+    ds = tmp_path / "ds"
+    shutil.copytree(tiny_kit["dataset"], ds)
+    info = json.loads((ds / "meta" / "info.json").read_text())
+    (ds / "meta" / "info.json").write_text(json.dumps(info | {"video_path": 5}))
+    with pytest.raises(FileProblem, match="video_path is 5"): check_dataset(ds)
+    n += 1
+    run = tmp_path / "run"
+    shutil.copytree(Path(tiny_kit["checkpoints"]["with_force"]).parent.parent, run, symlinks=True)
+    last = run / "checkpoints" / "last"
+    torn = last / "training_state.safetensors"
+    torn.write_bytes(torn.read_bytes()[:200])
+    rec = json.loads((last / "pretrained_model" / "gift_train.json").read_text())["config"]
+    cfg = TrainConfig(**(rec | {"steps": rec["steps"] + 1}))
+    with pytest.raises(FileProblem, match="weights or training state cannot be read"): train(cfg, run, resume=True, progress=False)
+    n += 1
+    big = tmp_path / "big" / "rollout-0001.jsonl"
+    big.parent.mkdir()
+    with open(big, "wb") as f: f.truncate(MAX_LOG_BYTES + 1)                 # sparse: its size, never its bytes
+    with pytest.raises(FileProblem, match="larger than any such file"): read_rollout_log(big)
+    n += 1
+    record("bad files", "a log header's force_ceiling_n as a number and as one element, its grip_loop as a list; "
+           "info.json's video_path as a number; a torn training_state.safetensors under --resume; a log over "
+           "MAX_LOG_BYTES", n, n, 0, "each a FileProblem naming the file and field (before: a traceback or a whole "
+           "read into memory)")
