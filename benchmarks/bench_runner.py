@@ -15,7 +15,8 @@ def paper_checkpoint(d: Path):
     from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
     from gift.sim.operator import calibrate_glove_emulated
-    from gift.policy import TrainConfig, train
+    from gift.train_config import TrainConfig
+    from gift.training import train
     cal = calibrate_glove_emulated(d / "glove.json", seed=0)
     build_dataset([capture_emulated(d / "s0", seed=0, seconds=4.0, calibration_path=cal)], d / "ds", progress=False)
     return train(TrainConfig(dataset_root=str(d / "ds"), steps=1, save_every=1, batch_size=2), d / "ckpt", progress=False)["checkpoint"]

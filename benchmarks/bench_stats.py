@@ -18,7 +18,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     n = a.n or (60 if a.quick else 10_000)
     import pandas as pd
-    from gift.stats import analyse_input, write_synthetic_log
+    from gift.stats import write_synthetic_log
+    from gift.analysis import analyse_input
     d = Path(tempfile.mkdtemp(prefix="gift-bench-stats-"))
     from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(os.cpu_count() or 1) as pool:                        # writing the corpus is not what is measured

@@ -18,7 +18,9 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")
 CHILD = """
 import json, sys, time
 from pathlib import Path
-from gift.policy import VARIANTS, TrainConfig, train_together
+from gift.spec import VARIANTS
+from gift.train_config import TrainConfig
+from gift.training import train_together
 root, out, steps, kw = sys.argv[1], Path(sys.argv[2]), int(sys.argv[3]), json.loads(sys.argv[4])
 cfg = TrainConfig.small(dataset_root=root, steps=steps, save_every=max(1, steps // 4), **kw)
 t = time.perf_counter()

@@ -24,7 +24,9 @@ def main(argv=None):
     from gift.sim.operator import capture_emulated
     from gift.dataset import build_dataset
     from gift.sim.operator import calibrate_glove_emulated
-    from gift.policy import TrainConfig, train, act_config, TrainingSet
+    from gift.policy import act_config
+    from gift.train_config import TrainConfig
+    from gift.training import train, TrainingSet
     from lerobot.configs.default import DatasetConfig
     from lerobot.configs.train import TrainPipelineConfig
     from lerobot.scripts.lerobot_train import train as lr_train

@@ -18,7 +18,7 @@ def profile(cfg, out: Path, steps: int, warmup: int = 3) -> dict:
     import torch
     from accelerate import Accelerator
     from gift.features import features_as_images
-    from gift.policy import next_batches, open_run
+    from gift.training import next_batches, open_run
     acc = Accelerator(cpu=True)
     run = open_run(cfg, out, acc)
     pol, t = run.policy, dict.fromkeys(PARTS, 0.0)
@@ -59,7 +59,7 @@ def main(argv=None):
     ap.add_argument("--sessions", type=int, default=3)
     a = ap.parse_args(argv)
     import torch
-    from gift.policy import TrainConfig
+    from gift.train_config import TrainConfig
     from gift.testing import tiny_dataset
     d = Path(tempfile.mkdtemp(prefix="gift-profile-"))
     root = tiny_dataset(d, sessions=a.sessions, seconds=6.0)

@@ -14,6 +14,7 @@ from .files import (FileProblem, atomic_write, fsync_dir, plain_text, read_json,
 from .schemas import SessionFile, validate
 from .spec import ADC_CHANNELS, ADC_MAX, CAMERA_FPS, IMU_AXES
 from .glove_protocol import FLAG_CUE
+from .glove import GLOVE_FIELDS
 from .panel import Panel
 
 # %% auto #0
@@ -24,10 +25,7 @@ __all__ = ['SESSION_SCHEMA', 'GLOVE_SCHEMA', 'FRAME_SCHEMA', 'EVENT_SCHEMA', 'Vi
 
 # %% ../nbs/01_capture.ipynb #1ad6231c
 SESSION_SCHEMA = "gift.capture_session"
-GLOVE_SCHEMA = {
-    "type": "object",
-    "properties": {k: {"type": "array"} for k in ("seq", "t_device", "t_rx", "t_host", "adc", "imu_deg", "flags")},
-}
+GLOVE_SCHEMA = {"type": "object", "properties": {k: {"type": "array"} for k in GLOVE_FIELDS}}
 FRAME_SCHEMA = {"type": "object", "properties": {k: {"type": "number"} for k in ("index", "t", "segment", "k")}}
 EVENT_SCHEMA = {"type": "object", "properties": {"kind": {"type": "string"}, "t": {"type": "number"}}}
 
@@ -112,9 +110,7 @@ class SessionWriter:
     def glove(self, s):
         if not len(s): return
         self._msg("glove", float(s.t_host[0]),
-                  dict(seq=s.seq.tolist(), t_device=s.t_device.tolist(), t_rx=s.t_rx.tolist(), t_host=s.t_host.tolist(),
-                                                    adc=s.adc.tolist(), imu_deg=np.round(s.imu_deg, 4).tolist(),
-                       flags=s.flags.tolist()))
+                  {k: (np.round(s.imu_deg, 4) if k == "imu_deg" else getattr(s, k)).tolist() for k in GLOVE_FIELDS})
         self.counts["glove_samples"] += len(s)
 
     def frame(self, f):
@@ -395,7 +391,6 @@ def recover_session(folder) -> dict:
     atomic_write(folder / "session.json", json.dumps(meta, indent=1) + "\n")
     return info
 
-
 # %% ../nbs/01_capture.ipynb #47bdb7e4
 from .camera import LED_ROI
 
@@ -532,61 +527,52 @@ class CapturePanel(Panel):
     @property
     def folder(self) -> Path: return self.out / f"session-{self.k:03d}"
 
-# %% ../nbs/01_capture.ipynb #bd26d2c2
-from fastcore.basics import patch
+    def check(self):
+        "Refuse a calibration made for another glove."
+        from gift.glove_calibration import load_glove_calibration
+        if not self.cal_path:
+            raise ValueError("no glove calibration loaded: calibrate the glove first (00_glove_calibration)")
+        cal = load_glove_calibration(self.cal_path, glove_id=self.glove.identity["glove_id"])
+        self.say(f"calibration for {cal.glove_id} ({cal.user}, {cal.date}) matches the connected glove")
 
-@patch
-def check(self: CapturePanel):
-    "Refuse a calibration made for another glove."
-    from gift.glove_calibration import load_glove_calibration
-    if not self.cal_path:
-        raise ValueError("no glove calibration loaded: calibrate the glove first (00_glove_calibration)")
-    cal = load_glove_calibration(self.cal_path, glove_id=self.glove.identity["glove_id"])
-    self.say(f"calibration for {cal.glove_id} ({cal.user}, {cal.date}) matches the connected glove")
+    def preview(self):
+        import cv2
+        if self.preview_fn is None: raise ValueError("no preview source")
+        img = self.preview_fn()
+        self.preview_img.value = cv2.imencode(".png", cv2.cvtColor(img, cv2.COLOR_RGB2BGR))[1].tobytes()
 
-@patch
-def preview(self: CapturePanel):
-    import cv2
-    if self.preview_fn is None: raise ValueError("no preview source")
-    img = self.preview_fn()
-    self.preview_img.value = cv2.imencode(".png", cv2.cvtColor(img, cv2.COLOR_RGB2BGR))[1].tobytes()
+    def start(self):
+        if self.session is not None: raise RuntimeError("a session is already recording: stop it first")
+        self.check()
+        self.session = CaptureSession(
+            self.folder,
+            self.glove,
+            self.frames,
+            self.cal_path,
+            operator=self.operator.value,
+            clock=self.clock,
+            advance=self.advance,
+        ).start()
+        self.say(f"recording {self.folder.name}: start cue fired")
 
-@patch
-def start(self: CapturePanel):
-    if self.session is not None: raise RuntimeError("a session is already recording: stop it first")
-    self.check()
-    self.session = CaptureSession(
-        self.folder,
-        self.glove,
-        self.frames,
-        self.cal_path,
-        operator=self.operator.value,
-        clock=self.clock,
-        advance=self.advance,
-    ).start()
-    self.say(f"recording {self.folder.name}: start cue fired")
+    def record(self):
+        if self.session is None: raise RuntimeError("press start first")
+        self.session.record(self.seconds.value)
+        self.say(f"recorded {self.seconds.value} s")
 
-@patch
-def record(self: CapturePanel):
-    if self.session is None: raise RuntimeError("press start first")
-    self.session.record(self.seconds.value)
-    self.say(f"recorded {self.seconds.value} s")
+    def stop(self):
+        from gift.glove_calibration import load_glove_calibration
+        if self.session is None: raise RuntimeError("nothing is recording")
+        folder = self.session.stop(end_cue=self.end_cue.value)
+        self.session = None
+        s = load_session(folder)
+        q = session_qa(s, session_images(s), load_glove_calibration(self.cal_path))
+        self.reports.append(q)
+        self.qa_out.value = qa_table(self.reports).to_html(index=False)
+        self.say(f"{folder.name}: {q['verdict']}" + (f" ({'; '.join(q['flags'])})" if q["flags"] else ""),
+                 ok=q["verdict"] == "ok")
 
-@patch
-def stop(self: CapturePanel):
-    from gift.glove_calibration import load_glove_calibration
-    if self.session is None: raise RuntimeError("nothing is recording")
-    folder = self.session.stop(end_cue=self.end_cue.value)
-    self.session = None
-    s = load_session(folder)
-    q = session_qa(s, session_images(s), load_glove_calibration(self.cal_path))
-    self.reports.append(q)
-    self.qa_out.value = qa_table(self.reports).to_html(index=False)
-    self.say(f"{folder.name}: {q['verdict']}" + (f" ({'; '.join(q['flags'])})" if q["flags"] else ""),
-             ok=q["verdict"] == "ok")
-
-@patch
-def next_session(self: CapturePanel):
-    if self.session is not None: raise RuntimeError("stop the current session first")
-    self.k += 1
-    self.say(f"ready for {self.folder.name}")
+    def next_session(self):
+        if self.session is not None: raise RuntimeError("stop the current session first")
+        self.k += 1
+        self.say(f"ready for {self.folder.name}")

@@ -9,7 +9,9 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, dataset_columns, read_json, write_figure, write_output
-from .schemas import ForceCalibrationFile, validate
+from typing import Annotated, Literal
+from pydantic import Field
+from .schemas import Finite, NonNegative, PerFinger, Positive, Table, load_record, record, vec
 from .spec import (ACTUATORS, FINGERS, FORCE_DIMS, NORMALISATIONS, TENDON_OF_FINGER, N_ACTUATORS, N_FINGERS,
                       CONTROL_HZ)
 from .panel import Panel, show_figure
@@ -18,8 +20,8 @@ from fastcore.basics import patch
 # %% auto #0
 __all__ = ['CAP_MARGIN', 'SCHEMA', 'free_space_sweep', 'motion_direction', 'Baseline', 'fit_baseline', 'ResidualFilter',
            'contact_log', 'NewtonCal', 'fit_newtons', 'FSRRange', 'ForceEstimator', 'estimate_batch',
-           'instrument_figure', 'save_force_calibration', 'load_force_calibration', 'fsr_range_from_dataset',
-           'ForcePanel']
+           'instrument_figure', 'save_force_calibration', 'ForceCalibration', 'load_force_calibration',
+           'fsr_range_from_dataset', 'ForcePanel']
 
 # %% ../nbs/03_free_space_baseline.ipynb #e43eb079
 def free_space_sweep(hand, retargeter, period_s: float = 8.0, cycles: int = 2, rate_hz: float = CONTROL_HZ,
@@ -59,14 +61,14 @@ def _gate(direction, rate_hz, gate_s):
     for k in np.argwhere(change): ok[max(0, k[0] - g):k[0] + g, k[1]] = False
     return ok & (d != 0)
 
-@dataclass
+@record(closed=False)
 class Baseline:
-    model: list           # per actuator: "linear" or "directional"
-    linear: list          # per actuator: [a, b]
-    bins: list            # per actuator: bin centres (deg)
-    closing: list         # per actuator: median current per bin while closing
-    opening: list         # ... while opening
-    residual_sd_ma: dict  # per actuator: {"linear": sd, "directional": sd}
+    model: vec(N_ACTUATORS, Literal["linear", "directional"])     # per actuator
+    linear: vec(N_ACTUATORS, vec(2))                              # per actuator: [a, b]
+    bins: Table                                                   # per actuator: bin centres (deg)
+    closing: Table                                                # per actuator: median current per bin while closing
+    opening: Table                                                # ... while opening
+    residual_sd_ma: dict[str, dict[str, Finite | None]]           # per actuator: {"linear": sd, "directional": sd}
 
     # plain floats: the per-step path avoids numpy scalars
     def __post_init__(self):
@@ -237,14 +239,14 @@ def contact_log(hand, retargeter, scale, flex_steps=None, settle_s: float = 0.8,
 # a current within 3 % of its torque cap is censored: the servo is stalled at the cap, not measuring
 CAP_MARGIN = 0.97
 
-@dataclass
+@record(closed=False)
 class NewtonCal:
-    a: list              # per finger, N per mA
-    r0: list             # per finger, mA (residual at zero force)
-    deadband_ma: list    # per finger
-    r2: list
-    valid_n: list        # per finger [lo, hi]
-    ceiling_n: float
+    a: PerFinger                                # per finger, N per mA
+    r0: PerFinger                               # per finger, mA (residual at zero force)
+    deadband_ma: vec(N_FINGERS, NonNegative)    # per finger
+    r2: vec(N_FINGERS, Finite | None)           # per finger (None in a file: no fit; NaN in memory)
+    valid_n: vec(N_FINGERS, vec(2))             # per finger [lo, hi]
+    ceiling_n: NonNegative
 
 def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> NewtonCal:
     "Fit per-finger residual -> newtons from contact-log rows."
@@ -277,9 +279,9 @@ def fit_newtons(rows, baseline: Baseline, cap_ma, min_force_n: float = 0.1) -> N
     return NewtonCal(a, r0, dead, r2, valid, float(min(ceil)) if ceil else 0.0)
 
 # %% ../nbs/03_free_space_baseline.ipynb #aa5e626b
-@dataclass
+@record()
 class FSRRange:
-    max_n: list           # per finger, the training set's largest glove force (N)
+    max_n: vec(N_FINGERS, NonNegative)     # per finger, the training set's largest glove force (N)
 
     def normalise(self, f, mode: str = "clip", robot_max_n=None) -> np.ndarray:
         "The policy's force input from a newton estimate `f` (5), by a declared normalisation (see `NORMALISATIONS`)."
@@ -405,21 +407,27 @@ def save_force_calibration(path, baseline: Baseline, newtons: NewtonCal, cap_ma,
                        contact=_jsonable(contact_rows) if contact_rows else None))
     return write_output(path, json.dumps(_jsonable(d)) + "\n", schema=SCHEMA)
 
+@record(closed=False)
+class ForceCalibration:
+    "A force calibration's file: the instrument (free-space baseline, newton map, FSR range) and its role."
+    role: Literal["deployment", "reporting"]
+    cap_ma: vec(N_ACTUATORS, Positive)
+    baseline: Baseline
+    newtons: NewtonCal
+    fsr_range: FSRRange | None = None
+
 def load_force_calibration(path, rate_hz: float = CONTROL_HZ, normalisation: str = "clip") -> ForceEstimator:
     "A ForceEstimator from a saved calibration (validated)."
     d = read_json(path, SCHEMA, (1,), fix="record the sweep and contact log again with 03_free_space_baseline")
-    c = validate(ForceCalibrationFile, d, path, "record the sweep and contact log again with 03_free_space_baseline")
-    b, n = c.baseline, c.newtons
+    c = load_record(ForceCalibration, d, path, "record the sweep and contact log again with 03_free_space_baseline")
+    b = c.baseline
     for i, row in enumerate(zip(b.bins, b.closing, b.opening)):
         if len({len(x) for x in row}) != 1 or len(row[0]) < 2:
             raise FileProblem(path,
                               "an actuator's bins, closing and opening rows differ in length (or have under 2 bins)",
                               "record the sweep again", f"baseline.bins.{i}")
-    bl = Baseline(b.model, b.linear, b.bins, b.closing, b.opening, b.residual_sd_ma)
-    nc = NewtonCal(n.a, n.r0, n.deadband_ma, [x if x is not None else float("nan") for x in n.r2], n.valid_n,
-                   n.ceiling_n)
-    fr = FSRRange(c.fsr_range.max_n) if c.fsr_range else None
-    return ForceEstimator(bl, nc, c.cap_ma, rate_hz, fsr_range=fr, normalisation=normalisation)
+    c.newtons.r2 = [x if x is not None else float("nan") for x in c.newtons.r2]
+    return ForceEstimator(b, c.newtons, c.cap_ma, rate_hz, fsr_range=c.fsr_range, normalisation=normalisation)
 
 # %% ../nbs/03_free_space_baseline.ipynb #e5639bb4
 def fsr_range_from_dataset(dataset_root, q: float = 99.9) -> FSRRange:

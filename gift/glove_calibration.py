@@ -9,7 +9,9 @@ from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, plain_text, read_json, write_output
-from .schemas import GloveCalibrationFile, validate
+from typing import Literal
+from .schemas import (Finite, Name, NonNegative, PerFinger, Positive, Text, each_finger, load_record, record,
+                          vec)
 from .spec import ADC_MAX, FINGERS, IMU_AXES, N_FINGERS
 from .panel import Panel, Ticker, show_figure
 
@@ -20,11 +22,11 @@ __all__ = ['MODELS', 'MAX_POSE_IQR', 'MIN_FLEX_SPAN', 'SCHEMA', 'VERSION', 'FLEX
            'fsr_count', 'run_calibration', 'CalibrationPanel']
 
 # %% ../nbs/00_glove_calibration.ipynb #e49d1228
-@dataclass
+@record(required="all")                 # a file gives all three: the glove's own divider, never assumed
 class Divider:
-    r_m: float = 4700.0
-    vcc: float = 3.3
-    adc_fullscale_v: float = 3.1
+    r_m: Positive = 4700.0
+    vcc: Positive = 3.3
+    adc_fullscale_v: Positive = 3.1
 
     def conductance_us(self, counts) -> np.ndarray:
         "FSR conductance in microsiemens from ADC counts."
@@ -65,20 +67,20 @@ def _cv_rmse(name, g, f, k=5):
     return float(np.sqrt(np.mean(np.concatenate(err) ** 2)))
 
 # %% ../nbs/00_glove_calibration.ipynb #cbda6b1b
-@dataclass
+@record()
 class FSRFit:
-    model: str
-    params: list
-    r2: float
-    rmse_n: float
-    cv_rmse_n: dict
-    hysteresis_pct: float
-    valid_n: list
-    valid_us: list
-    residuals_n: list
-    counts: list
-    newtons: list
-    loading: list
+    model: Literal["power", "linear", "rational"]
+    params: vec(2)
+    r2: Finite | None
+    rmse_n: Finite | None
+    cv_rmse_n: dict[str, Finite | None]
+    hysteresis_pct: Finite | None
+    valid_n: vec(2, NonNegative)
+    valid_us: vec(2, NonNegative)
+    residuals_n: list[Finite | None]
+    counts: list[Finite]
+    newtons: list[Finite]
+    loading: list[bool]
 
     def newtons_from_conductance(self, g) -> tuple[np.ndarray, np.ndarray]:
         "(force N, out_of_range flag) for conductances in µS."
@@ -124,12 +126,12 @@ def fit_fsr(counts, newtons, loading, divider: Divider | None = None, min_force_
                   counts.tolist(), newtons.tolist(), loading.tolist())
 
 # %% ../nbs/00_glove_calibration.ipynb #73301c1a
-@dataclass
+@record(closed=False)
 class FlexCal:
-    open: list
-    fist: list
-    open_iqr: list
-    fist_iqr: list
+    open: PerFinger
+    fist: PerFinger
+    open_iqr: vec(N_FINGERS, NonNegative)
+    fist_iqr: vec(N_FINGERS, NonNegative)
 
     def coords(self, counts) -> np.ndarray:
         x = np.asarray(counts, float)
@@ -170,15 +172,15 @@ def imu_zero(angles_deg) -> list:
 # %% ../nbs/00_glove_calibration.ipynb #1d8df812
 SCHEMA, VERSION = "gift.glove_calibration", 1
 
-@dataclass
+@record(closed=False, required=("divider",))
 class GloveCalibration:
-    glove_id: str
-    user: str
-    fsr: dict            # finger -> FSRFit
+    glove_id: Name
+    user: Text
+    fsr: each_finger(FSRFit)             # finger -> FSRFit
     flex: FlexCal
-    imu_zero_deg: list
+    imu_zero_deg: vec(3)
     divider: Divider = field(default_factory=Divider)
-    date: str = ""
+    date: Text = ""
 
     def __post_init__(self): plain_text(self.user, "user")
 
@@ -193,19 +195,17 @@ class GloveCalibration:
 
 # %% ../nbs/00_glove_calibration.ipynb #cd669009
 def load_glove_calibration(path, glove_id: str | None = None) -> GloveCalibration:
-    ("Read and validate a glove calibration (`gift.schemas.GloveCalibrationFile`); with `glove_id`, "
+    ("Read and validate a glove calibration (its schema: `schema_of(GloveCalibration)`); with `glove_id`, "
      "refuse another glove's.")
     d = read_json(path, SCHEMA, (VERSION,), fix="recalibrate the glove with 00_glove_calibration")
-    c = validate(GloveCalibrationFile, d, path, "recalibrate the glove with 00_glove_calibration")
+    c = load_record(GloveCalibration, d, path, "recalibrate the glove with 00_glove_calibration")
     if glove_id is not None and c.glove_id != glove_id:
         raise FileProblem(path, f"made for glove {c.glove_id!r}, but the connected glove is {glove_id!r}",
                           "use this glove's own calibration file, or calibrate it", "glove_id")
-    fsr = {f: FSRFit(**getattr(c.fsr, f).model_dump()) for f in FINGERS}
-    flex = FlexCal(**c.flex.model_dump(include={"open", "fist", "open_iqr", "fist_iqr"}))
-    if min(abs(a - b) for a, b in zip(flex.open, flex.fist)) < MIN_FLEX_SPAN:
+    if min(abs(a - b) for a, b in zip(c.flex.open, c.flex.fist)) < MIN_FLEX_SPAN:
         raise FileProblem(path, "open and fist readings are too close on some finger", "capture the flex poses again",
                           "flex")
-    return GloveCalibration(c.glove_id, c.user, fsr, flex, c.imu_zero_deg, Divider(**c.divider.model_dump()), c.date)
+    return c
 
 # %% ../nbs/00_glove_calibration.ipynb #228178ea
 FLEX_COLUMNS = tuple(f"flex_{f}" for f in FINGERS)
@@ -330,127 +330,109 @@ class CalibrationPanel(Panel):
 
     def _collect(self, seconds): return collect(self.driver, seconds, self.advance)
 
-# %% ../nbs/00_glove_calibration.ipynb #c384bd70
-from fastcore.basics import patch
+    def refresh(self):
+        "Show the latest reading of every channel."
+        s = self._collect(0.1)
+        last = s.adc[-1]
+        cells = "".join(
+            f"<td>{c}<br><b>{int(v)}</b></td>"
+            for c, v in zip([f"flex {f}" for f in FINGERS] + [f"fsr {f}" for f in FINGERS], last)
+        )
+        imu = ", ".join(f"{a} {v:.1f}°" for a, v in zip(IMU_AXES, s.imu_deg[-1]))
+        faults = ", ".join(f"{k} {v}" for k, v in self.driver.faults.items() if v) or "none"
+        self.readout.value = f"<table><tr>{cells}</tr></table>IMU {imu} · faults: {faults}"
 
-@patch
-def refresh(self: CalibrationPanel):
-    "Show the latest reading of every channel."
-    s = self._collect(0.1)
-    last = s.adc[-1]
-    cells = "".join(
-        f"<td>{c}<br><b>{int(v)}</b></td>"
-        for c, v in zip([f"flex {f}" for f in FINGERS] + [f"fsr {f}" for f in FINGERS], last)
-    )
-    imu = ", ".join(f"{a} {v:.1f}°" for a, v in zip(IMU_AXES, s.imu_deg[-1]))
-    faults = ", ".join(f"{k} {v}" for k, v in self.driver.faults.items() if v) or "none"
-    self.readout.value = f"<table><tr>{cells}</tr></table>IMU {imu} · faults: {faults}"
+    def _set_live(self, on: bool):
+        "The live readout toggle: refresh a few times a second while on."
+        if on: self.ticker.start()
+        else: self.ticker.stop()
 
-@patch
-def _set_live(self: CalibrationPanel, on: bool):
-    "The live readout toggle: refresh a few times a second while on."
-    if on: self.ticker.start()
-    else: self.ticker.stop()
+    def _live_failed(self, e: Exception):
+        self.say(f"live readout stopped: {e}", ok=False)
+        self.live.value = False
 
-@patch
-def _live_failed(self: CalibrationPanel, e: Exception):
-    self.say(f"live readout stopped: {e}", ok=False)
-    self.live.value = False
+    def close(self):
+        "Stop the live readout (the driver stays yours to close)."
+        self.live.value = False
+        self.ticker.stop()
 
-@patch
-def close(self: CalibrationPanel):
-    "Stop the live readout (the driver stays yours to close)."
-    self.live.value = False
-    self.ticker.stop()
+    def capture_open(self):
+        self.open_s = self._collect(1.0).adc[:, :5]
+        pose_stats(self.open_s, "open")
+        self._try_flex()
+        self.say("open pose captured")
 
-@patch
-def capture_open(self: CalibrationPanel):
-    self.open_s = self._collect(1.0).adc[:, :5]
-    pose_stats(self.open_s, "open")
-    self._try_flex()
-    self.say("open pose captured")
+    def capture_fist(self):
+        self.fist_s = self._collect(1.0).adc[:, :5]
+        pose_stats(self.fist_s, "fist")
+        self._try_flex()
+        self.say("fist pose captured")
 
-@patch
-def capture_fist(self: CalibrationPanel):
-    self.fist_s = self._collect(1.0).adc[:, :5]
-    pose_stats(self.fist_s, "fist")
-    self._try_flex()
-    self.say("fist pose captured")
+    def _try_flex(self):
+        if self.open_s is not None and self.fist_s is not None: self.flex = fit_flex(self.open_s, self.fist_s)
 
-@patch
-def _try_flex(self: CalibrationPanel):
-    if self.open_s is not None and self.fist_s is not None: self.flex = fit_flex(self.open_s, self.fist_s)
-
-@patch
-def capture_point(self: CalibrationPanel):
-    "Record (FSR count, scale reading, branch) for the selected finger and refit."
-    if self.flex is None:
-        raise ValueError("capture the open and fist poses first: the flex fit comes before the scale points")
-    i = FINGERS.index(self.finger.value)
-    count = fsr_count(self._collect(0.3), i)
-    self.points[self.finger.value].append((count, float(self.scale_n.value), self.branch.value == "loading"))
-    self._refit()
-    self.draw()
-    self.say(f"{self.finger.value}: point {len(self.points[self.finger.value])} ({count:.0f} counts at "
-             f"{self.scale_n.value:.2f} N)")
-
-@patch
-def undo_point(self: CalibrationPanel):
-    if self.points[self.finger.value]:
-        self.points[self.finger.value].pop()
+    def capture_point(self):
+        "Record (FSR count, scale reading, branch) for the selected finger and refit."
+        if self.flex is None:
+            raise ValueError("capture the open and fist poses first: the flex fit comes before the scale points")
+        i = FINGERS.index(self.finger.value)
+        count = fsr_count(self._collect(0.3), i)
+        self.points[self.finger.value].append((count, float(self.scale_n.value), self.branch.value == "loading"))
         self._refit()
         self.draw()
+        self.say(f"{self.finger.value}: point {len(self.points[self.finger.value])} ({count:.0f} counts at "
+                 f"{self.scale_n.value:.2f} N)")
 
-@patch
-def _refit(self: CalibrationPanel):
-    f = self.finger.value
-    c, n, l = zip(*self.points[f]) if self.points[f] else ((), (), ())
-    if sum(x >= 0.05 for x in n) >= 6: self.fits[f] = fit_fsr(c, n, l)
-    else: self.fits.pop(f, None)
+    def undo_point(self):
+        if self.points[self.finger.value]:
+            self.points[self.finger.value].pop()
+            self._refit()
+            self.draw()
 
-@patch
-def zero_imu(self: CalibrationPanel):
-    self.imu = imu_zero(self._collect(0.5).imu_deg)
-    self.say(f"IMU zeroed at {', '.join(f'{v:.1f}' for v in self.imu)}°")
+    def _refit(self):
+        f = self.finger.value
+        c, n, l = zip(*self.points[f]) if self.points[f] else ((), (), ())
+        if sum(x >= 0.05 for x in n) >= 6: self.fits[f] = fit_fsr(c, n, l)
+        else: self.fits.pop(f, None)
 
-# %% ../nbs/00_glove_calibration.ipynb #a886389e
-@patch
-def figure(self: CalibrationPanel):
-    from matplotlib.figure import Figure
-    f = self.finger.value
-    fig = Figure(figsize=(5, 3.2), layout="constrained")
-    ax = fig.add_subplot()
-    if self.points[f]:
-        c, n, l = map(np.asarray, zip(*self.points[f]))
-        g = Divider().conductance_us(c)
-        ax.scatter(g[l], n[l], s=16, label="loading")
-        ax.scatter(g[~l], n[~l], s=16, marker="s", label="unloading")
-    fit = self.fits.get(f)
-    if fit:
-        gg = np.linspace(fit.valid_us[0], fit.valid_us[1], 100)
-        ax.plot(gg, fit.newtons_from_conductance(gg)[0], "k-", lw=1, label=f"{fit.model} fit")
-        ax.set_title(f"{f}: {fit.model}, R² {fit.r2:.3f}, RMSE {fit.rmse_n:.2f} N, hysteresis "
-                     f"{fit.hysteresis_pct:.0f} %", fontsize=9)
-    ax.set_xlabel("FSR conductance (µS)")
-    ax.set_ylabel("reference scale (N)")
-    if self.points[f]: ax.legend(fontsize=8)
-    return fig
+    def zero_imu(self):
+        self.imu = imu_zero(self._collect(0.5).imu_deg)
+        self.say(f"IMU zeroed at {', '.join(f'{v:.1f}' for v in self.imu)}°")
 
-@patch
-def draw(self: CalibrationPanel):
-    show_figure(self.plot, self.figure())
+    def figure(self):
+        from matplotlib.figure import Figure
+        f = self.finger.value
+        fig = Figure(figsize=(5, 3.2), layout="constrained")
+        ax = fig.add_subplot()
+        if self.points[f]:
+            c, n, l = map(np.asarray, zip(*self.points[f]))
+            g = Divider().conductance_us(c)
+            ax.scatter(g[l], n[l], s=16, label="loading")
+            ax.scatter(g[~l], n[~l], s=16, marker="s", label="unloading")
+        fit = self.fits.get(f)
+        if fit:
+            gg = np.linspace(fit.valid_us[0], fit.valid_us[1], 100)
+            ax.plot(gg, fit.newtons_from_conductance(gg)[0], "k-", lw=1, label=f"{fit.model} fit")
+            ax.set_title(f"{f}: {fit.model}, R² {fit.r2:.3f}, RMSE {fit.rmse_n:.2f} N, hysteresis "
+                         f"{fit.hysteresis_pct:.0f} %", fontsize=9)
+        ax.set_xlabel("FSR conductance (µS)")
+        ax.set_ylabel("reference scale (N)")
+        if self.points[f]: ax.legend(fontsize=8)
+        return fig
 
-@patch
-def calibration(self: CalibrationPanel) -> GloveCalibration:
-    "The calibration so far; refuses while anything is missing."
-    missing = [f for f in FINGERS if f not in self.fits]
-    if self.flex is None: raise ValueError("capture the open and fist poses first")
-    if missing: raise ValueError(f"no FSR fit yet for {', '.join(missing)}: capture at least 6 loaded points for each")
-    return GloveCalibration(
-        self.driver.identity["glove_id"], self.user.value or "unknown", dict(self.fits), self.flex, self.imu
-    )
+    def draw(self):
+        show_figure(self.plot, self.figure())
 
-@patch
-def save(self: CalibrationPanel):
-    p = self.calibration().save(self.path.value)
-    self.say(f"saved {p}")
+    def calibration(self) -> GloveCalibration:
+        "The calibration so far; refuses while anything is missing."
+        missing = [f for f in FINGERS if f not in self.fits]
+        if self.flex is None: raise ValueError("capture the open and fist poses first")
+        if missing: raise ValueError(f"no FSR fit yet for {', '.join(missing)}: capture at least 6 "
+                                     "loaded points for each")
+        return GloveCalibration(
+            self.driver.identity["glove_id"], self.user.value or "unknown", dict(self.fits), self.flex, self.imu
+        )
+
+    def save(self):
+        p = self.calibration().save(self.path.value)
+        self.say(f"saved {p}")

@@ -9,15 +9,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, dataset_columns, read_json, write_output
-from .schemas import RetargetFile, validate
+from typing import Annotated
+from pydantic import Field
+from .schemas import Name, PerActuator, PerFinger, load_record, record
 from .spec import (ACT_HI, ACT_LO, ACTUATORS, FINGERS, FORCE_DIMS, GRIP_FINGERS, OUTPUTS_OF_FINGER,
                        THUMB_JOINT_HI, N_ACTUATORS, N_FINGERS, CONTACT_N)
 from .panel import Panel, show_figure
 
 # %% auto #0
-__all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'anchor', 'pin_hold', 'default_anchors', 'RetargetError',
-           'validate_anchors', 'Retargeter', 'median_hold_command', 'contact_onset_flex', 'save_retarget',
-           'load_retarget', 'RetargetPanel']
+__all__ = ['SCHEMA', 'thumb_joints', 'actuations_from_joints', 'Anchor', 'RetargetFit', 'anchor', 'pin_hold', 'default_anchors',
+           'RetargetError', 'validate_anchors', 'Retargeter', 'median_hold_command', 'contact_onset_flex',
+           'save_retarget', 'load_retarget', 'RetargetPanel']
 
 # %% ../nbs/02_retarget_fit.ipynb #89a822ef
 def thumb_joints(abd_act, cmc_flex_act, tendon_act) -> tuple:
@@ -34,11 +36,16 @@ def actuations_from_joints(thumb_abd, thumb_cmc, thumb_mcp, finger) -> np.ndarra
     return np.array(JointsToActuationsModel().hand_actuations(j16))
 
 # %% ../nbs/02_retarget_fit.ipynb #71a609e4
-@dataclass
+@record(closed=False)
 class Anchor:
-    name: str
-    flex: list          # per finger, the glove flex coordinate this pose stands for
-    actuations: list    # 7 actuator positions, deg
+    name: Name
+    flex: PerFinger             # per finger, the glove flex coordinate this pose stands for
+    actuations: PerActuator     # 7 actuator positions, deg
+
+@record(closed=False)
+class RetargetFit:
+    "A retargeting fit's file: its anchors (and, beside them, how the hold anchor was chosen and the validation)."
+    anchors: Annotated[list[Anchor], Field(min_length=1)]
 
 def anchor(name, flex, actuations) -> Anchor:
     f = np.broadcast_to(np.asarray(flex, float), (N_FINGERS,))
@@ -189,8 +196,7 @@ def save_retarget(rt: Retargeter, path, hold_source: str = "") -> Path:
 
 def load_retarget(path) -> Retargeter:
     d = read_json(path, SCHEMA, (1,), fix="refit with 02_retarget_fit")
-    fit = validate(RetargetFile, d, path, "refit with 02_retarget_fit")
-    anchors = [Anchor(a.name, a.flex, a.actuations) for a in fit.anchors]
+    anchors = load_record(RetargetFit, d, path, "refit with 02_retarget_fit").anchors
     try: return Retargeter(anchors)
     except RetargetError as e: raise FileProblem(path, f"the anchors break a rule: {e}",
                                                  "recapture the anchors in 02_retarget_fit", "anchors") from None
@@ -224,66 +230,55 @@ class RetargetPanel(Panel):
                            W.HBox([self.hold, self.pin_btn, self.fit_btn]),
                            self.plot, W.HBox([self.path, self.save_btn, self.load_btn]), self.status])
 
-# %% ../nbs/02_retarget_fit.ipynb #0ab3341a
-from fastcore.basics import patch
+    def send(self):
+        self.hand.command([s.value for s in self.sliders])
+        if self.advance: self.advance(0.5)
 
-@patch
-def send(self: RetargetPanel):
-    self.hand.command([s.value for s in self.sliders])
-    if self.advance: self.advance(0.5)
+    def capture(self):
+        "Record the hand's measured pose as an anchor at the flex slider's value."
+        pos, _ = self.hand.read_currents()
+        kept = [a for a in self.anchors if a.name != self.name.value]
+        self.anchors = kept + [anchor(self.name.value, self.flex.value, pos)]
+        self.say(f"anchor {self.name.value!r} at flex {self.flex.value:.2f}: {len(self.anchors)} anchors")
+        self.refit()
 
-@patch
-def capture(self: RetargetPanel):
-    "Record the hand's measured pose as an anchor at the flex slider's value."
-    pos, _ = self.hand.read_currents()
-    kept = [a for a in self.anchors if a.name != self.name.value]
-    self.anchors = kept + [anchor(self.name.value, self.flex.value, pos)]
-    self.say(f"anchor {self.name.value!r} at flex {self.flex.value:.2f}: {len(self.anchors)} anchors")
-    self.refit()
+    def refit(self):
+        self.fit = None
+        if len(self.anchors) >= 2:
+            self.fit = Retargeter(self.anchors)
+            self.draw()
 
-@patch
-def refit(self: RetargetPanel):
-    self.fit = None
-    if len(self.anchors) >= 2:
-        self.fit = Retargeter(self.anchors)
+    def pin(self):
+        v = [float(x) for x in self.hold.value.replace(",", " ").split()]
+        self.anchors = pin_hold(self.anchors, v[0] if len(v) == 1 else v)
+        self.refit()
+        self.say("hold anchor pinned")
+
+    def figure(self):
+        from matplotlib.figure import Figure
+        fig = Figure(figsize=(7, 3.2), layout="constrained")
+        ax = fig.add_subplot()
+        xs = np.linspace(0, 1, 101)
+        if self.fit:
+            Y = self.fit.decode_array(np.repeat(xs[:, None], 5, 1))
+            for k in range(N_ACTUATORS): ax.plot(xs, Y[:, k], label=ACTUATORS[k], lw=1)
+        for a in self.anchors:
+            for f in range(N_FINGERS):
+                for k in OUTPUTS_OF_FINGER[f]: ax.plot(a.flex[f], a.actuations[k], "k.", ms=5)
+        ax.set_xlabel("glove flex coordinate")
+        ax.set_ylabel("actuator (deg)")
+        ax.legend(fontsize=6, ncol=2)
+        return fig
+
+    def draw(self):
+        show_figure(self.plot, self.figure())
+
+    def save(self):
+        if not self.fit: raise ValueError("capture at least two anchors (open and hold) before saving")
+        self.say(f"saved {save_retarget(self.fit, self.path.value, hold_source='panel')}")
+
+    def load(self):
+        self.fit = load_retarget(self.path.value)
+        self.anchors = list(self.fit.anchors)
         self.draw()
-
-@patch
-def pin(self: RetargetPanel):
-    v = [float(x) for x in self.hold.value.replace(",", " ").split()]
-    self.anchors = pin_hold(self.anchors, v[0] if len(v) == 1 else v)
-    self.refit()
-    self.say("hold anchor pinned")
-
-@patch
-def figure(self: RetargetPanel):
-    from matplotlib.figure import Figure
-    fig = Figure(figsize=(7, 3.2), layout="constrained")
-    ax = fig.add_subplot()
-    xs = np.linspace(0, 1, 101)
-    if self.fit:
-        Y = self.fit.decode_array(np.repeat(xs[:, None], 5, 1))
-        for k in range(N_ACTUATORS): ax.plot(xs, Y[:, k], label=ACTUATORS[k], lw=1)
-    for a in self.anchors:
-        for f in range(N_FINGERS):
-            for k in OUTPUTS_OF_FINGER[f]: ax.plot(a.flex[f], a.actuations[k], "k.", ms=5)
-    ax.set_xlabel("glove flex coordinate")
-    ax.set_ylabel("actuator (deg)")
-    ax.legend(fontsize=6, ncol=2)
-    return fig
-
-@patch
-def draw(self: RetargetPanel):
-    show_figure(self.plot, self.figure())
-
-@patch
-def save(self: RetargetPanel):
-    if not self.fit: raise ValueError("capture at least two anchors (open and hold) before saving")
-    self.say(f"saved {save_retarget(self.fit, self.path.value, hold_source='panel')}")
-
-@patch
-def load(self: RetargetPanel):
-    self.fit = load_retarget(self.path.value)
-    self.anchors = list(self.fit.anchors)
-    self.draw()
-    self.say(f"loaded {self.path.value}")
+        self.say(f"loaded {self.path.value}")

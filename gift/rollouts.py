@@ -4,221 +4,27 @@
 
 # %% ../nbs/05_rollouts.ipynb #ce8a8f0b
 from __future__ import annotations
-import dataclasses, hashlib, html, json, os, time
+import html, json, os, time
 from dataclasses import asdict
 from pathlib import Path
 import numpy as np
-from .files import (MAX_JSON_BYTES, FileProblem, load_arrays, loads_strict, read_json_object, refuse_link,
-                        regular_file, safe_output,
-                         sha256_file, write_output)
-from .protocol import (Protocol, probe_path, check_fields, controller_mismatch, create_session_key, freeze_protocol,
-                           grip_loop_for, key_path, refuse_frozen,
-                           load_protocol, protocol_hash,
+from .files import (DeviceError, MAX_JSON_BYTES, FileProblem, load_arrays, loads_strict, read_json_object,
+                        refuse_link,
+                        regular_file, safe_output, write_output)
+from .protocol import (Protocol, controller_mismatch, grip_loop_for, key_path, load_protocol, protocol_hash,
                            read_session_key, read_sessions, reruns, schedule, sessions_path, sessions_seal)
 from .spec import FINGERS
-from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, _NAME
+from .rollout_log import OUTCOMES, RolloutLogWriter, one_recording_once, read_rollout_log, LOG_NAME
 from .panel import Panel, Ticker, progress, show_figure
 from .rig import EStop, ProbeResult, Rig, RolloutResult, RolloutVideo, release, run_probe, run_rollout
+from .registration import artefact_path, artefact_sha256, verify_artefacts
 
 # %% auto #0
-__all__ = ['COPY_FORCE_N_PER_N', 'PROBES_FILE', 'artefact_sha256', 'check_arm', 'check_distinct_arms', 'check_adapters',
-           'register_protocol', 'artefact_path', 'verify_artefacts', 'demonstrated_hold', 'force_preflight',
-           'preflight_warnings', 'SessionError', 'claim_session', 'RolloutSession', 'read_probes', 'append_probe',
+__all__ = ['PROBES_FILE', 'SessionError', 'claim_session', 'RolloutSession', 'read_probes', 'append_probe',
            'check_frozen_checkpoint', 'run_protocol', 'checkpoint_image_shape', 'RolloutPanel']
 
-# %% ../nbs/05_rollouts.ipynb #5a5b3efa
-def artefact_sha256(path) -> str:
-    "SHA-256 of a file, or of a folder's files (relative names and contents)."
-    path = Path(path).resolve()
-    if path.is_file(): return sha256_file(path)
-    if not path.is_dir():
-        raise FileProblem(path, "not found", "point at the file or checkpoint folder the protocol names")
-    h = hashlib.sha256()
-    # the real files, through any symbolic link inside (a linked folder's weights cannot be swapped unseen)
-    files = [Path(d) / n for d, _, names in os.walk(path, followlinks=True) for n in names]
-    for f in sorted(q for q in files if q.is_file()):
-        h.update(str(f.relative_to(path)).encode() + b"\0" + sha256_file(f).encode() + b"\n")
-    return h.hexdigest()
-
-def _rel(path, base: Path) -> str: return os.path.relpath(Path(path).resolve(), base.resolve())
-
-def check_arm(name: str, ckpt) -> dict:
-    ("Load the checkpoint an arm runs (a crafted, truncated or wrong-shape one is refused now) and check that it "
-     "is the arm's variant where the arm is named for one; its training metadata.")
-    from gift.checkpoints import load_policy
-    from gift.spec import POLICY_KINDS
-    meta = load_policy(ckpt)[3]
-    variant = meta["config"]["variant"]
-    if name in POLICY_KINDS and variant != name:
-        raise FileProblem(ckpt, f"is a {variant} policy, but the protocol runs it as {name}",
-                          f"give the {name} arm the checkpoint trained as {name}")
-    return meta
-
-def check_distinct_arms(checkpoints: dict):
-    "Each arm its own policy: no two arms on one checkpoint folder, or on two copies of one (the same files' hashes)."
-    seen = {}
-    for arm, ck in checkpoints.items():
-        key = artefact_sha256(ck)
-        if key in seen: raise FileProblem(ck,
-                                          f"arms {seen[key]!r} and {arm!r} run the same policy (the same checkpoint "
-                                          "files)", "give each arm its own trained checkpoint")
-        seen[key] = arm
-
-def check_adapters(retarget, deployment_calibration, reporting_calibration=None):
-    ("Each adapter a protocol freezes loaded by its own loader now (a file it would refuse at rollout "
-     "1 is refused here).")
-    from gift.force import load_force_calibration
-    from gift.retarget import load_retarget
-    load_retarget(retarget)
-    for cal in (deployment_calibration, reporting_calibration):
-        if cal is not None: load_force_calibration(cal)
-
-def _training_dataset(metas: dict, p: Protocol, checkpoints: dict) -> Path:
-    "The one dataset both compared policies were trained on (their `gift_train` metadata)."
-    roots = {Path(metas[k]["config"]["dataset_root"]).resolve() for k in (p.policy_a, p.policy_b)}
-    if len(roots) != 1:
-        raise FileProblem(checkpoints[p.policy_a], f"the compared policies were trained on different datasets "
-                          f"({sorted(map(str, roots))})", "give --demonstrations DATASET: the one the target is "
-                          "measured from")
-    return roots.pop()
-
-def register_protocol(p: Protocol, path, checkpoints: dict, retarget, deployment_calibration,
-                      reporting_calibration=None,
-                      probe_dataset=None, demonstrations=None) -> Protocol:
-    ("Name and hash every artefact the evaluation runs on (the force-reliance probe of the compared policies too, "
-     "given a dataset), and freeze the protocol to `path`; a protocol whose target is the demonstrated hold has it "
-     "measured from `demonstrations` (default: the dataset the compared policies were trained on).")
-    path = Path(path)
-    if path.suffix != ".json":                    # NAME.json, NAME.key, NAME.force_probe.json: its own, by name
-        raise FileProblem(path, "a protocol file is named NAME.json", "register it at a path ending in .json")
-    inputs = [retarget, deployment_calibration, reporting_calibration, *checkpoints.values()]
-    safe_output(path, inputs, "gift.protocol")            # a link, an input, a file of another kind: refused by name
-    refuse_frozen(path)                                                # before the probe rewrites anything beside it
-    check_fields(p, path)                                  # every field, before any checkpoint is loaded or probed
-    base = path.parent
-    base.mkdir(parents=True, exist_ok=True)
-    needed = [p.policy_a, p.policy_b] + ([p.vision_only] if p.vision_only_rollouts else [])
-    missing = [k for k in needed if k not in checkpoints]
-    if missing: raise ValueError(f"no checkpoint for {missing}: the protocol runs {needed}")
-    if key_path(path).exists():
-        raise FileProblem(key_path(path), "a session key is already here (another protocol's, or a stale one)",
-                          "register at a new path (each protocol has its own key); never share a key")
-    # every checkpoint loaded whole, here, not at rollout 1
-    from gift.checkpoints import predicts_force
-    metas = {k: check_arm(k, checkpoints[k]) for k in needed}
-    check_distinct_arms({k: checkpoints[k] for k in needed})
-    check_adapters(retarget, deployment_calibration, reporting_calibration)
-    if p.grip_loop and not predicts_force(metas[p.grip_loop["policy"]]):
-        raise FileProblem(checkpoints[p.grip_loop["policy"]],
-                          f"the grip loop follows {p.grip_loop['policy']!r}, whose checkpoint does not predict force "
-                          f"(a {metas[p.grip_loop['policy']]['config']['variant']} policy)",
-                          "give that arm a force_target checkpoint, or declare no grip loop")
-    ck = {k: _rel(v, base) for k, v in checkpoints.items() if k in needed}
-    named = dict(retarget=_rel(retarget, base), deployment_calibration=_rel(deployment_calibration, base),
-                 reporting_calibration=_rel(reporting_calibration, base) if reporting_calibration else None)
-    files = [*ck.values(), *(v for v in named.values() if v)]
-    if probe_dataset is not None:
-        force_preflight({k: checkpoints[k] for k in (p.policy_a, p.policy_b)}, probe_dataset, probe_path(path),
-                        p.n_action_steps)
-        files.append(probe_path(path).name)
-    arts = {f: artefact_sha256(base / f) for f in files}
-    if p.target_reference == "demonstrated":
-        named["demonstrated_hold"] = demonstrated_hold(demonstrations or _training_dataset(metas, p, checkpoints), p,
-                                                       base)
-    try:
-        frozen = freeze_protocol(dataclasses.replace(p, checkpoints=ck, artefacts=arts, **named), path)
-        create_session_key(path)                                       # seals the session's logs (05a: the session key)
-    except BaseException:
-        # a full disk, an interrupt: nothing half-registered is left (a protocol without its key would be "tampered")
-        for q in (path, key_path(path), probe_path(path)): q.unlink(missing_ok=True)
-        raise
-    return frozen
-
-def artefact_path(protocol_path, rel) -> Path: return Path(protocol_path).parent / rel
-
-def verify_artefacts(p: Protocol, protocol_path) -> list[str]:
-    "Problems with the files the protocol names (missing, or changed since it was frozen); empty if none."
-    out = []
-    if not p.artefacts:
-        return [f"{protocol_path}: the protocol names no artefacts (register it with register_protocol)"]
-    for rel, sha in p.artefacts.items():
-        q = artefact_path(protocol_path, rel)
-        if not q.exists(): out.append(f"{q}: missing (the protocol was frozen with it)")
-        elif artefact_sha256(q) != sha: out.append(f"{q}: changed since the protocol was frozen (sha256 "
-                                                   f"{artefact_sha256(q)[:12]} != {sha[:12]})")
-    return out
-
-# %% ../nbs/05_rollouts.ipynb #55236428
-def demonstrated_hold(dataset, p: Protocol, base=None) -> dict:
-    ("What a transfer test compares the robot with, measured from the training data before any "
-     "rollout: per episode the "
-     "median grip-pair force (glove N) over its grip frames (the pair's mean above `p.contact_threshold_n`), and their "
-     "median; each episode's state rows hashed, so the figure names the data it came from.")
-    from gift.files import dataset_columns, sha256_bytes
-    from gift.spec import FORCE_DIMS
-    cols = dataset_columns(dataset, ["observation.state", "episode_index"])
-    state, episode = np.asarray(cols["observation.state"], np.float32), np.asarray(cols["episode_index"]).ravel()
-    grip = state[:, FORCE_DIMS][:, [FINGERS.index(f) for f in p.grip_fingers]].astype(float).mean(1)
-    per, hashes = {}, {}
-    for e in np.unique(episode):
-        at = episode == e
-        hashes[str(int(e))] = sha256_bytes(np.ascontiguousarray(state[at]).tobytes())
-        g = grip[at & (grip > p.contact_threshold_n)]
-        if g.size: per[str(int(e))] = float(np.median(g))
-    if not per:
-        raise FileProblem(dataset, f"no episode has a grip frame (grip-pair force above {p.contact_threshold_n} N)",
-                          "record demonstrations that grip the cup, or declare target_reference 'declared'",
-                          "observation.state")
-    where = _rel(dataset, Path(base)) if base is not None else str(dataset)
-    return dict(n=float(np.median(list(per.values()))), dataset=where, contact_threshold_n=p.contact_threshold_n,
-                per_episode_n=per, episodes=hashes)
-
-
-# %% ../nbs/05_rollouts.ipynb #c9027586
-def force_preflight(checkpoints: dict, dataset, out, served: int | None = None) -> dict:
-    ("The force-reliance probe of each `{policy: checkpoint}` over `dataset`'s grasps, written to `out`; with the "
-     "plain-words warnings. It reads what the robot is commanded: the mean of the `served` actions of a chunk (the "
-     "protocol's n_action_steps; by default as trained).")
-    from gift.checkpoints import checkpoint_force_input, read_train_meta
-    from gift.probe import force_probe, probe_frames
-    first_ckpt = next(iter(checkpoints.values()))
-    cfg = read_train_meta(first_ckpt)["config"]
-    frames = probe_frames(dataset, inputs=checkpoint_force_input(first_ckpt))
-    served = served or cfg["n_action_steps"]
-    results = {k: force_probe(ck, frames=frames, served=served) for k, ck in checkpoints.items()}
-    first = next(iter(results))
-    res = dict(
-        schema="gift.force_probe_set",
-        version=1,
-        dataset=str(dataset),
-        served=served,
-        probes=results,
-        warnings=preflight_warnings(results, first),
-    )
-    write_output(out, json.dumps(res, indent=1) + "\n", schema="gift.force_probe_set")
-    return res
-
-COPY_FORCE_N_PER_N = 0.2    # a force-target policy whose predicted force follows its input this much copies it
-
-def preflight_warnings(results: dict, policy_a: str) -> list[str]:
-    ("What the probe means for the comparison, in plain words (empty when the with-force policy does use its force; "
-     "a force-target policy, whose touch is its grip loop, is warned only when its prediction copies its input).")
-    if "force_reliance" in results[policy_a]:
-        m, lo, hi = results[policy_a]["force_reliance"]
-        if lo <= COPY_FORCE_N_PER_N: return []
-        return [f"the {policy_a} policy's predicted grip force follows its force input ({m:+.3f} N per N, 95 % CI "
-                f"{lo:+.3f} to {hi:+.3f}): under its grip loop the hold settles where the prediction meets the "
-                "estimate, not at the demonstrated force (train it blind to force: force_target_sees_force=False)"]
-    lo, hi = results[policy_a]["reliance"][1:]
-    if lo <= 0 <= hi:
-        return [f"this comparison cannot show force regulation: the {policy_a} policy ignores its force input "
-                f"(reliance {results[policy_a]['reliance'][0]:+.4f} flex/N, 95 % CI {lo:+.4f} to {hi:+.4f})"]
-    if lo > 0: return [f"the {policy_a} policy closes more when it feels more (reliance CI {lo:+.4f} to {hi:+.4f}): it "
-                       "does not regulate its grip"]
-    return []
-
 # %% ../nbs/05_rollouts.ipynb #e52e2cd7
-class SessionError(RuntimeError): "The session cannot go on as asked; the message says why and what to do."
+class SessionError(DeviceError): "The session cannot go on as asked; the message says why and what to do."
 
 def claim_session(protocol_path, p: Protocol, folder, key: bytes):
     ("Record `folder` as a session of the protocol (sealed beside it); a new folder is refused once a session has "
@@ -246,7 +52,7 @@ class RolloutSession:
         self.p = load_protocol(self.protocol_path)
         if self.p.frozen_at is None:
             raise FileProblem(self.protocol_path, "the protocol is not frozen",
-                              "register it (gift.rollouts.register_protocol or `gift rollout register`) before the "
+                              "register it (gift.registration.register_protocol or `gift rollout register`) before the "
                               "first scored rollout", "frozen_at")
         bad = verify_artefacts(self.p, self.protocol_path)
         if bad:
@@ -298,6 +104,187 @@ class RolloutSession:
                 + (f", slot {nxt.slot} {nxt.policy}" if nxt else ", none (the protocol is complete)")
                 + (f", PAUSED: {self.paused}" if self.paused else "") + ")")
 
+    def scan(self):
+        "Read the folder: which slots are done, which rollout number and slot come next."
+        logs = [read_rollout_log(q, key=self.key) for q in sorted(self.folder.iterdir()) if LOG_NAME.match(q.name)]
+        one_recording_once(logs)
+        done, interrupted, numbers = {}, [], []
+        for log in logs:
+            numbers.append(log.rollout)
+            if not log.started and log.path.name.endswith(".part") and not log.n_steps:
+                interrupted.append(log.rollout)                 # stopped (a power cut) before its first record
+                continue
+            if log.header.get("protocol_sha256") != self.hash:
+                raise FileProblem(log.path,
+                                  f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this "
+                                  f"session's protocol is {self.hash[:12]}",
+                                  "a changed protocol is a new evaluation: use a new folder, or "
+                                  "restore the protocol the "
+                                  "logs were recorded under", "protocol_sha256")
+            _check_identity(log, self.key is not None, self.p)
+            slot = log.header.get("slot")
+            if not isinstance(slot,
+                              int) or not 1 <= slot <= len(self.slots) or self.slots[slot - 1].policy != log.policy:
+                raise FileProblem(
+                    log.path,
+                    f"slot {slot!r} with policy {log.policy!r} is not in this protocol's schedule",
+                    "move logs from another evaluation out of this folder",
+                    "slot",
+                )
+            complete = not log.truncated and log.status == "completed" and log.label is not None
+            cause = (log.end or {}).get("limit_cause", "grip")
+            if complete or (log.label is not None and not reruns(log.status, self.p, cause)):
+                if slot in done:
+                    raise FileProblem(
+                        log.path,
+                        f"slot {slot} was already completed by rollout {done[slot]}",
+                        "one completed rollout per slot: move the extra log out and report it",
+                        "slot",
+                    )
+                done[slot] = log.rollout
+            else: interrupted.append(log.rollout)
+        order = sorted(done)
+        if order != list(range(1, len(order) + 1)):
+            gap = next(k for k in range(1, len(order) + 2) if k not in done)
+            raise FileProblem(
+                self.folder,
+                f"slot {gap} has no completed rollout but later slots do (out of order)",
+                "the order is pre-registered: report the deviation; do not fill it in afterwards",
+            )
+        self.done, self.interrupted_rollouts = done, interrupted
+        # a number is never reused: a log moved out of the folder leaves its video, which a new rollout must not
+        # overwrite
+        self.next_rollout = max([*numbers, *_video_numbers(self.folder)], default=0) + 1
+        self.n_done = len(done)
+        self.next_slot = self.slots[self.n_done] if self.n_done < len(self.slots) else None
+        self.probes = read_probes(self.folder)
+        return self
+
+    def runner(self, policy: str):
+        ("The policy's runner, loaded at its first slot; its checkpoint's files checked against the registered hash at "
+         "every slot, before and after loading (weights swapped on disk after the session's start never run unseen).")
+        ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
+        check_frozen_checkpoint(self.p, self.protocol_path, policy)
+        if policy not in self._runners:
+            from gift.runner import PolicyRunner
+            self._runners[policy] = PolicyRunner(
+                ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps
+            )
+            check_frozen_checkpoint(self.p, self.protocol_path, policy)
+        return self._runners[policy]
+
+    def probe_due(self) -> bool:
+        passed = [q for q in self.probes if q["passed"]]
+        return not passed or self.next_rollout - passed[-1]["before_rollout"] >= self.p.probe_every
+
+    def probe(self) -> ProbeResult:
+        "Run the probe now and record it; a failure pauses the session."
+        ref_path = self.folder / "probe-reference.npz"
+        ref = load_arrays(ref_path, "delete it: the next probe takes a new reference", keys=["image"])["image"] \
+            if ref_path.exists() else None
+        res, image = run_probe(self.rig, self.trajectory, self.p, self.next_rollout, ref)
+        if ref is None and res.passed:
+            with open(safe_output(ref_path), "xb") as f: np.savez_compressed(f, image=image, pose=self.trajectory.start)
+        append_probe(self.folder, asdict(res))
+        self.probes.append(asdict(res))
+        self.paused = None if res.passed else "probe failed: " + "; ".join(res.reasons)
+        return res
+
+    def run_next(self) -> RolloutResult | ProbeResult:
+        "Run the next rollout of the schedule (or the probe, if it is due and fails). Label it with `label()`."
+        if self.pending: raise SessionError(f"rollout {self.pending[1].rollout} is waiting for its label: call "
+                                            "label(outcome, note) first")
+        if self.paused: raise SessionError(f"the session is paused ({self.paused}). Fix the cause, then call resume()")
+        if self.interrupted: raise SessionError(f"the last rollout was interrupted ({self.interrupted}). Make the rig "
+                                                "safe, then call resume()")
+        slot = self.next_slot
+        if slot is None:
+            raise SessionError(f"all {len(self.slots)} rollouts of the protocol are done: there are no extensions")
+        if self.probe_due():
+            res = self.probe()
+            if not res.passed: return res
+        stiffness = self.p.object_conditions.get(slot.condition) if slot.condition else None
+        if self.rig.reset_scene: self.rig.reset_scene(stiffness=stiffness)
+        runner = self.runner(slot.policy)
+        _check_image(runner, self.rig.frames()[0], slot.policy)
+        ck = self.p.checkpoints[slot.policy]
+        w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash,
+                             fps=self.rig.rate_hz, key=self.key,
+                             slot=slot.slot, role=slot.role, checkpoint=ck, checkpoint_sha256=self.p.artefacts.get(ck),
+                             n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw),
+                             operator=self.operator,
+                             lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
+                             force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n,
+                             condition=slot.condition, stiffness_relative=stiffness,
+                             # the grip loop this arm runs (a force-target arm's), recorded where there is one
+                             **({"grip_loop": gl} if (gl := grip_loop_for(self.p, slot.policy)) else {}))
+        video = RolloutVideo(_video_folder(self.folder, self.next_rollout), self.rig.rate_hz)
+        self.next_rollout += 1
+        res = run_rollout(self.rig, runner, self.estimator, self.retargeter, self.trajectory, self.p, w, self.estop,
+                          video)
+        self.pending = (w, res)
+        return res
+
+    def label(self, outcome: str, note: str = "") -> RolloutResult:
+        "The operator's label for the rollout just run; finalises its log and releases the cup."
+        if not self.pending: raise SessionError("no rollout is waiting for a label")
+        if outcome not in OUTCOMES: raise ValueError(f"outcome {outcome!r} is not one of {OUTCOMES}")
+        w, res = self.pending
+        res.path, res.outcome = w.label(outcome, note), outcome
+        self.pending = None
+        self.results.append(res)
+        if res.status != "completed": self.interrupted = f"rollout {res.rollout}: {res.status}: {res.note}"
+        released = release(self.rig, self.trajectory) if res.status == "completed" and not res.unsafe else None
+        failed = "; ".join(res.unsafe) if res.unsafe else released
+        if failed: self.interrupted = f"rollout {res.rollout}: {failed}"
+        self.hand_may_be_closed = bool(failed)
+        self.scan()
+        return res
+
+    def resume(self, note: str = "") -> RolloutSession:
+        "After an e-stop, a limit, the watchdog or a crash: clear the stop; after a failed probe: probe again."
+        if self.interrupted or self.rig.hand.tripped or self.estop.pressed:
+            failed = release(self.rig, self.trajectory)
+            if failed: raise SessionError(f"{failed}. Open it by hand (power off the servos), then resume")
+            self.estop.clear()
+            self.rig.hand.reset_trip()
+            self.interrupted, self.hand_may_be_closed = None, False
+        if self.paused:
+            res = self.probe()
+            if not res.passed: raise SessionError(f"the probe still fails: {'; '.join(res.reasons)}")
+        return self
+
+    def close(self):
+        # never labelled: the log stays .part (excluded as truncated)
+        if self.pending:
+            self.pending[0].close()
+            self.pending = None
+        for r in self._runners.values(): r.close()
+
+    def tallies(self) -> dict:
+        from gift.stats import exclusion_reason
+        from gift.rollout_log import is_grasp, is_success
+        out, excluded = {}, []
+        # run, not yet labelled: neither counted nor excluded
+        awaiting = self.pending[1].rollout if self.pending else None
+        for q in sorted(self.folder.iterdir()):
+            if not LOG_NAME.match(q.name): continue
+            log = read_rollout_log(q, key=self.key)
+            t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0, awaiting_label=0))
+            t["run"] += 1
+            why = None if log.rollout == awaiting else exclusion_reason(log, self.p)
+            if log.rollout == awaiting: t["awaiting_label"] += 1
+            elif why:
+                t["excluded"] += 1
+                excluded.append(dict(rollout=log.rollout, policy=log.policy, reason=why))
+            else:
+                t["completed"] += 1
+                t["held"] += is_success(log.outcome)
+                t["grasped"] += is_grasp(log.outcome)
+        return dict(policies=out, excluded=excluded, awaiting_label=awaiting, next_rollout=self.next_rollout,
+                    next_slot=asdict(self.next_slot) if self.next_slot else None,
+                    slots_done=self.n_done, slots=len(self.slots), paused=self.paused, interrupted=self.interrupted)
+
 # %% ../nbs/05_rollouts.ipynb #e26e7523
 PROBES_FILE = "probes.jsonl"            # the session's camera-and-pose probes, one JSON record a line
 
@@ -340,7 +327,6 @@ def _video_folder(folder: Path, rollout: int) -> Path:
     refuse_link(Path(folder) / "video", "make video/ a real folder inside the log folder")
     return Path(folder) / "video" / f"rollout-{rollout:04d}"
 
-from fastcore.basics import patch
 
 def _check_identity(log, verify: bool, p: Protocol | None = None):
     ("A log in a session's folder is the session's own: not edited, not a copy under another number, "
@@ -355,75 +341,7 @@ def _check_identity(log, verify: bool, p: Protocol | None = None):
     if verify and log.unverified:
         raise FileProblem(log.path, f"{log.unverified}: not sealed by this session", fix, "seal")
 
-@patch
-def scan(self: RolloutSession):
-    "Read the folder: which slots are done, which rollout number and slot come next."
-    logs = [read_rollout_log(q, key=self.key) for q in sorted(self.folder.iterdir()) if _NAME.match(q.name)]
-    one_recording_once(logs)
-    done, interrupted, numbers = {}, [], []
-    for log in logs:
-        numbers.append(log.rollout)
-        if not log.started and log.path.name.endswith(".part") and not log.n_steps:
-            interrupted.append(log.rollout)                 # stopped (a power cut) before its first record
-            continue
-        if log.header.get("protocol_sha256") != self.hash:
-            raise FileProblem(log.path,
-                              f"recorded under protocol {str(log.header.get('protocol_sha256'))[:12]}, but this "
-                              f"session's protocol is {self.hash[:12]}",
-                              "a changed protocol is a new evaluation: use a new folder, or restore the protocol the "
-                              "logs were recorded under", "protocol_sha256")
-        _check_identity(log, self.key is not None, self.p)
-        slot = log.header.get("slot")
-        if not isinstance(slot, int) or not 1 <= slot <= len(self.slots) or self.slots[slot - 1].policy != log.policy:
-            raise FileProblem(
-                log.path,
-                f"slot {slot!r} with policy {log.policy!r} is not in this protocol's schedule",
-                "move logs from another evaluation out of this folder",
-                "slot",
-            )
-        complete = not log.truncated and log.status == "completed" and log.label is not None
-        cause = (log.end or {}).get("limit_cause", "grip")
-        if complete or (log.label is not None and not reruns(log.status, self.p, cause)):
-            if slot in done:
-                raise FileProblem(
-                    log.path,
-                    f"slot {slot} was already completed by rollout {done[slot]}",
-                    "one completed rollout per slot: move the extra log out and report it",
-                    "slot",
-                )
-            done[slot] = log.rollout
-        else: interrupted.append(log.rollout)
-    order = sorted(done)
-    if order != list(range(1, len(order) + 1)):
-        gap = next(k for k in range(1, len(order) + 2) if k not in done)
-        raise FileProblem(
-            self.folder,
-            f"slot {gap} has no completed rollout but later slots do (out of order)",
-            "the order is pre-registered: report the deviation; do not fill it in afterwards",
-        )
-    self.done, self.interrupted_rollouts = done, interrupted
-    # a number is never reused: a log moved out of the folder leaves its video, which a new rollout must not overwrite
-    self.next_rollout = max([*numbers, *_video_numbers(self.folder)], default=0) + 1
-    self.n_done = len(done)
-    self.next_slot = self.slots[self.n_done] if self.n_done < len(self.slots) else None
-    self.probes = read_probes(self.folder)
-    return self
-
 # %% ../nbs/05_rollouts.ipynb #1c1b8527
-@patch
-def runner(self: RolloutSession, policy: str):
-    ("The policy's runner, loaded at its first slot; its checkpoint's files checked against the registered hash at "
-     "every slot, before and after loading (weights swapped on disk after the session's start never run unseen).")
-    ck = artefact_path(self.protocol_path, self.p.checkpoints[policy])
-    check_frozen_checkpoint(self.p, self.protocol_path, policy)
-    if policy not in self._runners:
-        from gift.runner import PolicyRunner
-        self._runners[policy] = PolicyRunner(
-            ck, self.device, self.rig.rate_hz, synchronous=self.rig.lockstep, n_action_steps=self.p.n_action_steps
-        )
-        check_frozen_checkpoint(self.p, self.protocol_path, policy)
-    return self._runners[policy]
-
 def check_frozen_checkpoint(p: Protocol, protocol_path, policy: str):
     "Refuse to go on when `policy`'s checkpoint files are not the ones protocol `p` froze."
     rel = p.checkpoints[policy]
@@ -441,127 +359,6 @@ def _check_image(runner, frame, policy):
         raise SessionError(f"the camera gives {frame.image.shape} images but policy {policy!r} was "
                            f"trained on {(h, w, c)}: "
                            "set the camera's size to the training size")
-
-# %% ../nbs/05_rollouts.ipynb #d8ed6896
-@patch
-def probe_due(self: RolloutSession) -> bool:
-    passed = [q for q in self.probes if q["passed"]]
-    return not passed or self.next_rollout - passed[-1]["before_rollout"] >= self.p.probe_every
-
-@patch
-def probe(self: RolloutSession) -> ProbeResult:
-    "Run the probe now and record it; a failure pauses the session."
-    ref_path = self.folder / "probe-reference.npz"
-    ref = load_arrays(ref_path, "delete it: the next probe takes a new reference", keys=["image"])["image"] \
-        if ref_path.exists() else None
-    res, image = run_probe(self.rig, self.trajectory, self.p, self.next_rollout, ref)
-    if ref is None and res.passed:
-        with open(safe_output(ref_path), "xb") as f: np.savez_compressed(f, image=image, pose=self.trajectory.start)
-    append_probe(self.folder, asdict(res))
-    self.probes.append(asdict(res))
-    self.paused = None if res.passed else "probe failed: " + "; ".join(res.reasons)
-    return res
-
-# %% ../nbs/05_rollouts.ipynb #31de2c61
-@patch
-def run_next(self: RolloutSession) -> RolloutResult | ProbeResult:
-    "Run the next rollout of the schedule (or the probe, if it is due and fails). Label it with `label()`."
-    if self.pending: raise SessionError(f"rollout {self.pending[1].rollout} is waiting for its label: call "
-                                        "label(outcome, note) first")
-    if self.paused: raise SessionError(f"the session is paused ({self.paused}). Fix the cause, then call resume()")
-    if self.interrupted: raise SessionError(f"the last rollout was interrupted ({self.interrupted}). Make the rig "
-                                            "safe, then call resume()")
-    slot = self.next_slot
-    if slot is None:
-        raise SessionError(f"all {len(self.slots)} rollouts of the protocol are done: there are no extensions")
-    if self.probe_due():
-        res = self.probe()
-        if not res.passed: return res
-    stiffness = self.p.object_conditions.get(slot.condition) if slot.condition else None
-    if self.rig.reset_scene: self.rig.reset_scene(stiffness=stiffness)
-    runner = self.runner(slot.policy)
-    _check_image(runner, self.rig.frames()[0], slot.policy)
-    ck = self.p.checkpoints[slot.policy]
-    w = RolloutLogWriter(self.folder, self.next_rollout, slot.session, slot.policy, protocol_sha256=self.hash,
-                         fps=self.rig.rate_hz, key=self.key,
-                         slot=slot.slot, role=slot.role, checkpoint=ck, checkpoint_sha256=self.p.artefacts.get(ck),
-                         n_action_steps=runner.n, torque_cap_raw=list(self.rig.hand.limits.torque_cap_raw),
-                         operator=self.operator,
-                         lockstep=self.rig.lockstep, video=f"video/rollout-{self.next_rollout:04d}",
-                         force_normalisation=self.p.force_normalisation, force_ceiling_n=self.estimator.ceiling_n,
-                         condition=slot.condition, stiffness_relative=stiffness,
-                         # the grip loop this arm runs (a force-target arm's), recorded where there is one
-                         **({"grip_loop": gl} if (gl := grip_loop_for(self.p, slot.policy)) else {}))
-    video = RolloutVideo(_video_folder(self.folder, self.next_rollout), self.rig.rate_hz)
-    self.next_rollout += 1
-    res = run_rollout(self.rig, runner, self.estimator, self.retargeter, self.trajectory, self.p, w, self.estop, video)
-    self.pending = (w, res)
-    return res
-
-@patch
-def label(self: RolloutSession, outcome: str, note: str = "") -> RolloutResult:
-    "The operator's label for the rollout just run; finalises its log and releases the cup."
-    if not self.pending: raise SessionError("no rollout is waiting for a label")
-    if outcome not in OUTCOMES: raise ValueError(f"outcome {outcome!r} is not one of {OUTCOMES}")
-    w, res = self.pending
-    res.path, res.outcome = w.label(outcome, note), outcome
-    self.pending = None
-    self.results.append(res)
-    if res.status != "completed": self.interrupted = f"rollout {res.rollout}: {res.status}: {res.note}"
-    failed = "; ".join(res.unsafe) if res.unsafe else (release(self.rig,
-                                                               self.trajectory) if res.status == "completed" else None)
-    if failed: self.interrupted = f"rollout {res.rollout}: {failed}"
-    self.hand_may_be_closed = bool(failed)
-    self.scan()
-    return res
-
-@patch
-def resume(self: RolloutSession, note: str = "") -> RolloutSession:
-    "After an e-stop, a limit, the watchdog or a crash: clear the stop; after a failed probe: probe again."
-    if self.interrupted or self.rig.hand.tripped or self.estop.pressed:
-        failed = release(self.rig, self.trajectory)
-        if failed: raise SessionError(f"{failed}. Open it by hand (power off the servos), then resume")
-        self.estop.clear()
-        self.rig.hand.reset_trip()
-        self.interrupted, self.hand_may_be_closed = None, False
-    if self.paused:
-        res = self.probe()
-        if not res.passed: raise SessionError(f"the probe still fails: {'; '.join(res.reasons)}")
-    return self
-
-@patch
-def close(self: RolloutSession):
-    # never labelled: the log stays .part (excluded as truncated)
-    if self.pending:
-        self.pending[0].close()
-        self.pending = None
-    for r in self._runners.values(): r.close()
-
-# %% ../nbs/05_rollouts.ipynb #7c3d75cb
-@patch
-def tallies(self: RolloutSession) -> dict:
-    from gift.stats import exclusion_reason
-    from gift.rollout_log import is_grasp, is_success
-    out, excluded = {}, []
-    # run, not yet labelled: neither counted nor excluded
-    awaiting = self.pending[1].rollout if self.pending else None
-    for q in sorted(self.folder.iterdir()):
-        if not _NAME.match(q.name): continue
-        log = read_rollout_log(q, key=self.key)
-        t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0, awaiting_label=0))
-        t["run"] += 1
-        why = None if log.rollout == awaiting else exclusion_reason(log, self.p)
-        if log.rollout == awaiting: t["awaiting_label"] += 1
-        elif why:
-            t["excluded"] += 1
-            excluded.append(dict(rollout=log.rollout, policy=log.policy, reason=why))
-        else:
-            t["completed"] += 1
-            t["held"] += is_success(log.outcome)
-            t["grasped"] += is_grasp(log.outcome)
-    return dict(policies=out, excluded=excluded, awaiting_label=awaiting, next_rollout=self.next_rollout,
-                next_slot=asdict(self.next_slot) if self.next_slot else None,
-                slots_done=self.n_done, slots=len(self.slots), paused=self.paused, interrupted=self.interrupted)
 
 # %% ../nbs/05_rollouts.ipynb #a0a2caf7
 def run_protocol(session: RolloutSession, labeller, count: int | None = None, on_interrupt=lambda r: False, say=print,
@@ -642,101 +439,91 @@ class RolloutPanel(Panel):
         self.refresh()
         self.draw()
 
-# %% ../nbs/05_rollouts.ipynb #9a2d0f9a
-@patch
-def _record_steps(self: RolloutPanel):
-    "Keep each control step's force estimate (chained before any `on_step` the rig already had)."
-    rig, before = self.s.rig, self.s.rig.on_step
-    def on_step(force, newtons):
-        self.trace.append(np.asarray(newtons, float).copy())
-        if before is not None: before(force, newtons)
-    rig.on_step = on_step
+    def _record_steps(self):
+        "Keep each control step's force estimate (chained before any `on_step` the rig already had)."
+        rig, before = self.s.rig, self.s.rig.on_step
+        def on_step(force, newtons):
+            self.trace.append(np.asarray(newtons, float).copy())
+            if before is not None: before(force, newtons)
+        rig.on_step = on_step
 
-@patch
-def figure(self: RolloutPanel):
-    "The force estimate per finger against time in the rollout, with the lift rule's threshold."
-    from matplotlib.figure import Figure
-    p, tr = self.s.p, np.array(self.trace) if self.trace else np.zeros((0, len(FINGERS)))
-    fig = Figure(figsize=(6, 2.6), layout="constrained")
-    ax = fig.add_subplot()
-    t = np.arange(len(tr)) / self.s.rig.rate_hz
-    for i, f in enumerate(FINGERS): ax.plot(t, tr[:, i], lw=1.2 if f in p.grip_fingers else 0.8, label=f)
-    ax.axhline(p.lift_force_n, color="k", ls="--", lw=0.8,
-               label=f"lift: mean of {', '.join(p.grip_fingers)} > {p.lift_force_n:g} N for {p.lift_hold_s:g} s")
-    ax.set_xlabel("time in rollout (s)")
-    ax.set_ylabel("force estimate (N)")
-    ax.set_ylim(bottom=0.0, top=max(1.5 * p.lift_force_n, float(tr.max()) * 1.1 if len(tr) else 0.0))
-    ax.legend(fontsize=7, ncol=3, loc="upper left")
-    ax.set_title(f"rollout {self.last.rollout}: {self.last.status}" if self.last is not None and not self.rolling
-                 else ("running" if self.rolling else "no rollout yet"), fontsize=9)
-    return fig
+    def figure(self):
+        "The force estimate per finger against time in the rollout, with the lift rule's threshold."
+        from matplotlib.figure import Figure
+        p, tr = self.s.p, np.array(self.trace) if self.trace else np.zeros((0, len(FINGERS)))
+        fig = Figure(figsize=(6, 2.6), layout="constrained")
+        ax = fig.add_subplot()
+        t = np.arange(len(tr)) / self.s.rig.rate_hz
+        for i, f in enumerate(FINGERS): ax.plot(t, tr[:, i], lw=1.2 if f in p.grip_fingers else 0.8, label=f)
+        ax.axhline(p.lift_force_n, color="k", ls="--", lw=0.8,
+                   label=f"lift: mean of {', '.join(p.grip_fingers)} > {p.lift_force_n:g} N for {p.lift_hold_s:g} s")
+        ax.set_xlabel("time in rollout (s)")
+        ax.set_ylabel("force estimate (N)")
+        ax.set_ylim(bottom=0.0, top=max(1.5 * p.lift_force_n, float(tr.max()) * 1.1 if len(tr) else 0.0))
+        ax.legend(fontsize=7, ncol=3, loc="upper left")
+        ax.set_title(f"rollout {self.last.rollout}: {self.last.status}" if self.last is not None and not self.rolling
+                     else ("running" if self.rolling else "no rollout yet"), fontsize=9)
+        return fig
 
-@patch
-def draw(self: RolloutPanel): show_figure(self.plot, self.figure())
+    def draw(self): show_figure(self.plot, self.figure())
 
-# %% ../nbs/05_rollouts.ipynb #49532cab
-@patch
-def refresh(self: RolloutPanel):
-    s, t = self.s, self.s.tallies()
-    if s.pending: nxt = f"rollout {t['awaiting_label']} awaits its label: choose an outcome and save it"
-    elif s.next_slot: nxt = (f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, "
-                             f"{s.next_slot.session}, <b>{s.next_slot.policy}</b>"
-                             + (f", cup <b>{s.next_slot.condition}</b>" if s.next_slot.condition else ""))
-    else: nxt = "the protocol is complete"
-    flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
-    self.info.value = (f"<b>{html.escape(s.p.name)}</b> (sha256 {s.hash[:12]}, frozen "
-                       f"{html.escape(str(s.p.frozen_at))}) · "
-                       f"next: {nxt}{flags}")
-    rows = "".join(
-        f"<tr><td>{html.escape(k)}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td>"
-        f"<td>{v['excluded']}</td></tr>"
-        for k, v in t["policies"].items()
-    )
-    ex = "".join(f"<li>rollout {x['rollout']} ({html.escape(x['policy'])}): {html.escape(x['reason'])}</li>"
-                 for x in t["excluded"])
-    head = "<tr><th>policy</th><th>run</th><th>completed</th><th>held</th><th>excluded</th></tr>"
-    self.tally.value = f"<table>{head}{rows}</table><ul>{ex}</ul>"
-    self.label_btn.disabled = s.pending is None
-    self.run_btn.disabled = s.pending is not None or (self.thread is not None and self.thread.is_alive())
+    def refresh(self):
+        s, t = self.s, self.s.tallies()
+        if s.pending: nxt = f"rollout {t['awaiting_label']} awaits its label: choose an outcome and save it"
+        elif s.next_slot: nxt = (f"rollout {s.next_rollout}: slot {s.next_slot.slot} of {len(s.slots)}, "
+                                 f"{s.next_slot.session}, <b>{s.next_slot.policy}</b>"
+                                 + (f", cup <b>{s.next_slot.condition}</b>" if s.next_slot.condition else ""))
+        else: nxt = "the protocol is complete"
+        flags = "".join(f" <span style='color:crimson'>{x}</span>" for x in (s.paused, s.interrupted) if x)
+        self.info.value = (f"<b>{html.escape(s.p.name)}</b> (sha256 {s.hash[:12]}, frozen "
+                           f"{html.escape(str(s.p.frozen_at))}) · "
+                           f"next: {nxt}{flags}")
+        rows = "".join(
+            f"<tr><td>{html.escape(k)}</td><td>{v['run']}</td><td>{v['completed']}</td><td>{v['held']}</td>"
+            f"<td>{v['excluded']}</td></tr>"
+            for k, v in t["policies"].items()
+        )
+        ex = "".join(f"<li>rollout {x['rollout']} ({html.escape(x['policy'])}): {html.escape(x['reason'])}</li>"
+                     for x in t["excluded"])
+        head = "<tr><th>policy</th><th>run</th><th>completed</th><th>held</th><th>excluded</th></tr>"
+        self.tally.value = f"<table>{head}{rows}</table><ul>{ex}</ul>"
+        self.label_btn.disabled = s.pending is None
+        self.run_btn.disabled = s.pending is not None or (self.thread is not None and self.thread.is_alive())
 
-@patch
-def run(self: RolloutPanel):
-    "Run the next rollout on a background thread (the E-STOP button stays live)."
-    def work():
-        try:
-            self.trace.clear()
-            self.rolling = True
-            self.last = self.s.run_next()
-        finally: self.rolling = False
-        if isinstance(self.last, ProbeResult): self.say("probe failed: " + "; ".join(self.last.reasons), ok=False)
-        else:
-            note = f" ({self.last.note})" if self.last.note else ""
-            ok = self.last.status == "completed"
-            self.say(f"rollout {self.last.rollout} {self.last.status}{note}: label it", ok=ok)
-    def after():
+    def run(self):
+        "Run the next rollout on a background thread (the E-STOP button stays live)."
+        def work():
+            try:
+                self.trace.clear()
+                self.rolling = True
+                self.last = self.s.run_next()
+            finally: self.rolling = False
+            if isinstance(self.last, ProbeResult): self.say("probe failed: " + "; ".join(self.last.reasons), ok=False)
+            else:
+                note = f" ({self.last.note})" if self.last.note else ""
+                ok = self.last.status == "completed"
+                self.say(f"rollout {self.last.rollout} {self.last.status}{note}: label it", ok=ok)
+        def after():
+            self.refresh()
+            self.draw()
+        if self.thread is not None and self.thread.is_alive(): raise SessionError("a rollout is running")
+        self.run_btn.disabled = True
+        self.say("running ...")
+        self.in_background(work, "rollout", self.plotter, after)
+
+    def save_label(self):
+        if self.outcome.value is None: raise ValueError("choose an outcome first")
+        r = self.s.label(self.outcome.value, self.note.value)
+        self.say(f"rollout {r.rollout} labelled {r.outcome}: {r.path.name}")
+        self.outcome.value, self.note.value = None, ""
         self.refresh()
-        self.draw()
-    if self.thread is not None and self.thread.is_alive(): raise SessionError("a rollout is running")
-    self.run_btn.disabled = True
-    self.say("running ...")
-    self.in_background(work, "rollout", self.plotter, after)
 
-@patch
-def save_label(self: RolloutPanel):
-    if self.outcome.value is None: raise ValueError("choose an outcome first")
-    r = self.s.label(self.outcome.value, self.note.value)
-    self.say(f"rollout {r.rollout} labelled {r.outcome}: {r.path.name}")
-    self.outcome.value, self.note.value = None, ""
-    self.refresh()
+    def probe(self):
+        r = self.s.probe()
+        self.say("probe passed" if r.passed else "probe failed: " + "; ".join(r.reasons), ok=r.passed)
+        self.refresh()
 
-@patch
-def probe(self: RolloutPanel):
-    r = self.s.probe()
-    self.say("probe passed" if r.passed else "probe failed: " + "; ".join(r.reasons), ok=r.passed)
-    self.refresh()
-
-@patch
-def resume(self: RolloutPanel):
-    self.s.resume()
-    self.say("resumed")
-    self.refresh()
+    def resume(self):
+        self.s.resume()
+        self.say("resumed")
+        self.refresh()

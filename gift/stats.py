@@ -4,27 +4,26 @@
 
 # %% ../nbs/06_stats.ipynb #68b3b88c
 from __future__ import annotations
-import json, math, re
+import math, re
 from pathlib import Path
 import numpy as np, pandas as pd
 from scipy import stats as sps
 from . import __version__
 from .design import enforce_design
 from .dose import dose_response
-from .files import FileProblem, printable, read_json_object, write_output
+from .files import FileProblem
 from .schemas import SummaryRowFile, validate
-from .protocol import (Protocol, check_receipt, controller_mismatch, load_protocol, probe_path, protocol_hash,
-                           read_session_key, schedule, counted_force, counted_success, limit_failure)
-from .spec import FINGERS, N_ACTUATORS, N_FINGERS, CONTROL_HZ
-from .rollout_log import OUTCOMES, RolloutLog, is_grasp, is_success, one_recording_once, read_rollout_log, _NAME
+from .protocol import (Protocol, controller_mismatch, protocol_hash, schedule, counted_force, counted_success,
+                           limit_failure)
+from .spec import FINGERS, N_ACTUATORS, N_FINGERS, PHASES, CONTROL_HZ
+from .rollout_log import OUTCOMES, RolloutLog, is_grasp, one_recording_once, read_rollout_log, LOG_NAME
 
 # %% auto #0
 __all__ = ['ROW_COLUMNS', 'CEILING_COLUMNS', 'SUMMARY_COLUMNS', 'EXCLUSION_RULES', 'OPTIONAL_ROW_DEFAULTS', 'write_synthetic_log',
            'grip_force', 'hold_mask', 'hold_median', 'transient_peak', 'stale_fraction', 'exclusion_reason',
            'ceiling_fractions', 'summarise_log', 'reporting_forces', 'rows_from_logs', 'read_summary_csv',
            'mann_whitney', 'fisher', 'arm_summary', 'drift_corr', 'decide_headline', 'target_force',
-           'schedule_deviations', 'analyse', 'paper_consistent_rows', 'example_dir', 'declared_verdict', 'load_rows',
-           'reporting_calibration', 'analyse_input', 'verification', 'force_reliance', 'write_report']
+           'schedule_deviations', 'analyse']
 
 # %% ../nbs/06_stats.ipynb #bdf4c867
 from .rollout_log import RolloutLogWriter
@@ -40,7 +39,7 @@ def write_synthetic_log(folder, rollout, session, policy, hold_n, outcome="held"
     )
     h = hold_n or 0.0
     t, peak = 0.0, 2 * h if peak_n is None else peak_n
-    for phase, secs in zip(("approach", "grasp", "lift", "settle"), seconds):
+    for phase, secs in zip(PHASES, seconds):
         n = int(round(secs * fps))
         for k in range(n):
             if phase == "approach": g = 0.0
@@ -175,7 +174,7 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
                    count_unverified: bool = False) -> pd.DataFrame:
     "One row per rollout log in `folder` (`key`: the session key that verifies their seals)."
     folder = Path(folder)
-    paths = sorted(q for q in folder.iterdir() if _NAME.match(q.name))
+    paths = sorted(q for q in folder.iterdir() if LOG_NAME.match(q.name))
     if not paths:
         raise FileProblem(
             folder,
@@ -184,7 +183,7 @@ def rows_from_logs(folder, p: Protocol, reporting=None, key: bytes | None = None
         )
     seen = {}
     for q in paths:
-        k = int(_NAME.match(q.name).group(1))
+        k = int(LOG_NAME.match(q.name).group(1))
         if k in seen:
             raise FileProblem(
                 q,
@@ -550,155 +549,3 @@ def analyse(rows: pd.DataFrame, p: Protocol | None = None, source: str = "", pro
                   for r in rows.itertuples() if r.excluded is not None],
         rollouts=[{k: r.get(k) for k in ROW_COLUMNS + CEILING_COLUMNS} for r in rows.to_dict("records")])
     return _clean(report)
-
-# %% ../nbs/06_stats.ipynb #a3c25c4e
-_EXAMPLE_MEDIANS = (1.33, 2.59, 1.5, 2.62, 2.04, 2.28, 0.78, 1.58, 1.1, 2.15, 2.39, 1.97, 1.66, 2.6, 0.95, 2.23, 1.28,
-                    2.38,
-                    0.62, 2.49, 2.21, 2.86, 0.84, 2.56, 1.07, 2.2, 0.99, 2.66, 1.03, 2.57, 2.575, 2.78, 1.24, 3.1, 1.17,
-                    2.95, 1.2, 2.71, 1.84, 2.08, 1.44, 2.58, 0.71, 2.43, 0.89, 1.81, 1.38, 2.55, 1.13, 2.33)
-
-def paper_consistent_rows() -> pd.DataFrame:
-    "A per-rollout set consistent with the GIFT paper's reported summary (a reconstruction, not its data)."
-    rows = [dict(rollout=k, session="S1", policy=("with_force", "without_force")[(k - 1) % 2], outcome="held",
-                 hold_median_n=m)
-            for k, m in enumerate(_EXAMPLE_MEDIANS, start=1)]
-    controls = {56: ("with_force", 1.31), 62: ("without_force", 2.47), 68: ("with_force", 1.18)}
-    for k in range(51, 69):
-        pol, m = controls.get(k, ("vision_only", None))
-        rows.append(dict(rollout=k, session="S2", policy=pol, outcome="held" if m else "no_grasp", hold_median_n=m))
-    df = pd.DataFrame(rows)
-    return df.assign(
-        peak_n=None,
-        peak_censored=False,
-        status="completed",
-        excluded=None,
-        source="paper_consistent_rows",
-        protocol_sha256=None,
-    )
-
-# %% ../nbs/06_stats.ipynb #a905d422
-def example_dir() -> Path:
-    "The bundled example evaluation (a summary CSV and its protocol), installed with the package."
-    from importlib.resources import files
-    return Path(str(files("gift"))) / "data" / "example_evaluation"
-
-# %% ../nbs/06_stats.ipynb #18dcecba
-def _sees_force(r: dict) -> bool:
-    "Whether a probed policy reads its force input (the probe's record; else: its reliance is not exactly 0)."
-    return r["sees_force"] if r.get("sees_force") is not None else list(r["reliance_flex_per_n"][1:]) != [0.0, 0.0]
-
-def declared_verdict(report: dict, p: Protocol) -> dict | None:
-    "The protocol's declared verdict (`verdict_tests`) on a report: each test's p and whether it passed; None: none."
-    if not p.verdict_tests: return None
-    tests, a = {}, p.policy_a
-    if "target_deviation" in p.verdict_tests:
-        tc = report.get("target_comparison") or {}
-        tests["target_deviation"] = dict(p=tc.get("p"), target_n=tc.get("target_n"), reference=p.target_reference,
-                                         passed=tc.get("p") is not None and tc["p"] < p.alpha)
-    if "slope" in p.verdict_tests:
-        dr = report.get("dose_response") or {}
-        tests["slope"] = dict(p=dr.get("p"), difference=dr.get("difference"), ci=dr.get("ci"),
-                              passed=dr.get("p") is not None and dr["p"] < p.alpha)
-    r = ((report.get("force_reliance") or {}).get("policies") or {}).get(a)
-    if "reliance" in p.verdict_tests and (r is None or _sees_force(r)):
-        ci = r["reliance_flex_per_n"] if r else None
-        tests["reliance"] = dict(ci=ci, passed=ci is not None and ci[2] < 0)
-    return dict(passed=all(t["passed"] for t in tests.values()), alpha=p.alpha, tests=tests)
-
-
-# %% ../nbs/06_stats.ipynb #09b52838
-def load_rows(path, p: Protocol, reporting=None, key: bytes | None = None,
-              count_unverified: bool = False) -> pd.DataFrame:
-    "Per-rollout rows from a folder of rollout logs or a summary CSV."
-    path = Path(path)
-    if path.is_dir(): return rows_from_logs(path, p, reporting, key, count_unverified)
-    if path.suffix.lower() == ".csv": return read_summary_csv(path, p)
-    if not path.exists():
-        raise FileProblem(path, "not found", "pass a folder of rollout logs or a per-rollout summary CSV")
-    raise FileProblem(
-        path,
-        "neither a folder of rollout logs nor a .csv summary",
-        "pass a folder of rollout logs or a per-rollout summary CSV",
-    )
-
-def reporting_calibration(p: Protocol, protocol_path) -> Path | None:
-    "The protocol's declared reporting calibration, checked against the hash it was frozen with."
-    if not p.reporting_calibration: return None
-    from gift.files import sha256_file
-    q = Path(protocol_path).parent / p.reporting_calibration
-    if not q.exists():
-        raise FileProblem(
-            q,
-            "the protocol's reporting calibration is missing",
-            "restore the file the protocol was frozen with",
-            "reporting_calibration",
-        )
-    want = p.artefacts.get(p.reporting_calibration)
-    if want is not None and sha256_file(q) != want:
-        raise FileProblem(
-            q,
-            "the reporting calibration changed after the protocol was frozen",
-            "restore the declared file: reported forces use only the pre-declared calibration",
-            "reporting_calibration",
-        )
-    return q
-
-def analyse_input(path, protocol_path=None, count_unverified: bool = False,
-                  allow_other_protocol: bool = False, expect_sha256: str | None = None) -> dict:
-    ("Load `path` (logs folder or summary CSV) under the protocol file, if given; its session key verifies the logs. "
-     "Logs recorded under another protocol are refused unless `allow_other_protocol` (then listed in the report and "
-     "excluded from the test: `enforce_design`).")
-    p = load_protocol(protocol_path) if protocol_path else Protocol()
-    if expect_sha256 is not None: check_receipt(p, protocol_path or "the default protocol", expect_sha256)
-    key = read_session_key(protocol_path) if protocol_path else None
-    rep = reporting_calibration(p, protocol_path) if protocol_path else None
-    if not Path(path).is_dir(): src = "per-rollout summary values (as given)"
-    elif rep is None: src = "logged deployment estimate (the protocol declares no reporting calibration)"
-    else: src = f"reporting calibration {rep} (sha256 {p.artefacts.get(p.reporting_calibration, '?')[:12]})"
-    rows = load_rows(path, p, rep, key, count_unverified)
-    report = analyse(
-        rows, p, source=str(path), protocol_source=str(protocol_path) if protocol_path else None, force_source=src
-    )
-    other = [m["rollout"] for m in report["protocol_mismatch"]]
-    if other and not allow_other_protocol:
-        raise FileProblem(path, f"{len(other)} log(s) (rollouts {printable(other, 80)}) were recorded under another "
-                          f"protocol than {protocol_path or 'the default protocol'}",
-                          "analyse them with the protocol they were recorded under, or pass --allow-other-protocol to "
-                          "report them anyway (listed as protocol_mismatch)")
-    report["force_reliance"] = force_reliance(p, protocol_path) if protocol_path else None
-    # the declared grip loop of a force-target arm (every analysed log ran exactly it: `rows_from_logs`)
-    report["grip_loop"] = p.grip_loop
-    report["verification"] = verification(rows, key, count_unverified)
-    report["verdict"] = declared_verdict(report, p)
-    return report
-
-def verification(rows: pd.DataFrame, key, count_unverified: bool) -> dict:
-    "Whether the logs' seals were checked with the session key, and which rollouts could not be."
-    unverified = [int(r.rollout) for r in rows.itertuples() if getattr(r, "verified", True) is False]
-    return dict(
-        session_key=key is not None, unverified=unverified, unverified_counted=bool(count_unverified and unverified)
-    )
-
-def force_reliance(p: Protocol, protocol_path) -> dict | None:
-    ("The registration's force-reliance probe (its file checked against the frozen hash), summarised; "
-     "None if none was run.")
-    from gift.files import sha256_file
-    q = probe_path(protocol_path, p)
-    if q.name not in p.artefacts: return None
-    if not q.exists() or sha256_file(q) != p.artefacts[q.name]:
-        raise FileProblem(
-            q,
-            "the force-reliance probe is missing or changed after the protocol was frozen",
-            "restore the file registration wrote",
-        )
-    d = read_json_object(q)
-    return dict(dataset=d.get("dataset"), warnings=d.get("warnings", []), served=d.get("served"),
-                policies={k: dict(reliance_flex_per_n=v["reliance"], verdict=v["verdict"], frames=v["frames"],
-                                  sees_force=v.get("sees_force"),
-                                  force_range_n=v["force_range_n"],
-                                  **({"force_reliance_n_per_n": v["force_reliance"]} if "force_reliance" in v else {}))
-                          for k, v in d["probes"].items()})
-
-def write_report(report: dict, path, inputs=()) -> Path:
-    "Write the report as JSON at `path`: a new file, or a report written before; never one of `inputs` or a link."
-    return write_output(path, json.dumps(report, indent=2, allow_nan=False) + "\n", inputs, "gift.stats_report")

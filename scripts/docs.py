@@ -35,10 +35,23 @@ def notebook_title(path: Path) -> str:
     raise SystemExit(f"{path}: no '# title' heading: every notebook opens with one (nbdev house style)")
 
 
+# nbs/'s folders, in the site's order after the procedures and pages on top: the modules, layer by layer
+SECTIONS = ("foundation", "drivers", "stages", "lerobot", "sim", "faces")
+
+
+def pages_in(folder: Path) -> list:
+    "The notebooks of one folder of nbs/ (not below it), in their order; the landing page apart."
+    return sorted(p for p in folder.glob("*.ipynb") if p != INDEX)
+
+
 def nav() -> list:
-    "The site's navigation: the landing page, then every notebook in its order."
-    pages = sorted(p for p in NBS.glob("*.ipynb") if p.name != INDEX.name)
-    return [{"Home": INDEX.name}] + [{f"{p.stem.split('_')[0]} · {notebook_title(p)}": p.name} for p in pages]
+    "The site's navigation: the landing page, the procedures and pages, then each layer's notebooks in their order."
+    folders = {p.parent for p in NBS.rglob("*.ipynb") if ".ipynb_checkpoints" not in p.parts} - {NBS}
+    unknown = sorted(str(f.relative_to(NBS)) for f in folders if f.name not in SECTIONS or f.parent != NBS)
+    if unknown: raise SystemExit(f"nbs/{unknown[0]}: a folder the site does not list: add it to SECTIONS (scripts/docs.py)")
+    entry = lambda p: {f"{p.stem.split('_')[0]} · {notebook_title(p)}": str(p.relative_to(NBS))}
+    return ([{"Home": INDEX.name}] + [entry(p) for p in pages_in(NBS)]
+            + [{s: [entry(p) for p in pages_in(NBS / s)]} for s in SECTIONS if (NBS / s).is_dir()])
 
 
 def mkdocs_config(out: Path) -> dict:
@@ -75,7 +88,7 @@ def build_site(out: Path) -> Path:
     cfg.write_text(json.dumps(mkdocs_config(out), indent=1))  # JSON is YAML
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1")
     subprocess.run([sys.executable, "-m", "mkdocs", "build", "--quiet", "-f", str(cfg)], check=True, cwd=ROOT, env=env)
-    for page in out.glob("*.html"):
+    for page in out.rglob("*.html"):
         page.write_text(offline(page.read_text()))
     return out / "index.html"
 
@@ -119,7 +132,8 @@ def commit_outputs(name: str) -> int:
     import shutil, tempfile
     import nbclient, nbformat
 
-    src = NBS / f"{name}.ipynb" if not name.endswith(".ipynb") else NBS / name
+    name = name if name.endswith(".ipynb") else f"{name}.ipynb"
+    src = next(p for p in NBS.rglob(name) if ".ipynb_checkpoints" not in p.parts)
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copy(src, Path(tmp) / src.name)
         nb = nbformat.read(Path(tmp) / src.name, as_version=4)

@@ -18,8 +18,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
     from gift.dataset import build_dataset
-    from gift.demo import DemoConfig
-    from gift.policy import train
+    from gift.demo_config import DemoConfig
+    from gift.training import train
     from gift.policy import force_input_step
     from gift.probe import force_probe, probe_frames
     cfg = DemoConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in json.loads((args.run / "demo_config.json").read_text()).items()})

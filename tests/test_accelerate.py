@@ -6,7 +6,7 @@ from pathlib import Path
 
 TRAIN = """
 import sys
-from gift.policy import train
+from gift.training import train
 from gift.testing import tiny_config
 root, out, batch = sys.argv[1], sys.argv[2], int(sys.argv[3])
 # deterministic but for the batch split: no dropout, no CVAE sampling, and chunks of one action (no padded actions,

@@ -8,7 +8,7 @@ import shutil
 import pytest
 
 from browser import ARTEFACTS, ROOT, JupyterLab, chromium_path, errors_in, open_notebook, run_all, save_and_read
-from whole_notebooks import IN_BROWSER
+from whole_notebooks import IN_BROWSER, notebook
 
 pw = pytest.importorskip("playwright.sync_api")
 
@@ -19,7 +19,7 @@ NOTEBOOKS = IN_BROWSER  # run whole here only: nbdev-test leaves them to this te
 def lab(tmp_path_factory):
     root = tmp_path_factory.mktemp("lab")
     for n in NOTEBOOKS:
-        shutil.copy(ROOT / "nbs" / n, root / n)
+        shutil.copy(notebook(n), root / n)
     (ARTEFACTS / "browser").mkdir(parents=True, exist_ok=True)
     # one log a process: the realtime test's server runs in a pytest process of its own (scripts/test)
     server = JupyterLab(root, ARTEFACTS / "browser" / f"jupyterlab-{os.getpid()}.log")

@@ -10,7 +10,8 @@ KINDS = [*VARIANTS, FORCE_TARGET]
 @pytest.fixture(scope="module")
 def checkpoints(tiny_kit, tmp_path_factory):
     "Every variant under the CPU recipe (relative actions, a frozen cached backbone) and under the paper's transforms (absolute targets, the backbone trained), two steps each on the tiny kit's dataset."
-    from gift.policy import TrainConfig, train_together
+    from gift.train_config import TrainConfig
+    from gift.training import train_together
     d = tmp_path_factory.mktemp("recipes")
     size = dict(dataset_root=str(tiny_kit["dataset"]), steps=2, save_every=2, batch_size=4, chunk_size=10, n_action_steps=10)
     recipes = {"cpu": TrainConfig.small(**size),

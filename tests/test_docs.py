@@ -7,6 +7,7 @@ import html, importlib.util, json, re
 import pytest
 
 from browser import ARTEFACTS, ROOT, chromium_path
+from whole_notebooks import all_notebooks, notebook
 
 pw = pytest.importorskip("playwright.sync_api")
 spec = importlib.util.spec_from_file_location("docs", ROOT / "scripts" / "docs.py")
@@ -28,8 +29,8 @@ def test_readme_is_the_landing_notebook():
 
 
 def test_every_notebook_has_a_page(site):
-    for nb in sorted((ROOT / "nbs").glob("*.ipynb")):
-        page = site / f"{nb.stem}.html"
+    for nb in all_notebooks():
+        page = site / nb.relative_to(ROOT / "nbs").with_suffix(".html")
         assert page.exists(), f"no page for {nb.name}"
         text = html.unescape(re.sub(r"<[^>]+>", "", page.read_text()))
         assert docs.notebook_title(nb).replace("`", "") in text, nb.name
@@ -38,7 +39,7 @@ def test_every_notebook_has_a_page(site):
 
 def test_no_hardware_cell_ran(site):
     "The site shows the notebooks' committed outputs only: a hardware cell has none (it never ran)."
-    for nb in sorted((ROOT / "nbs").glob("*.ipynb")):
+    for nb in all_notebooks():
         for c in json.loads(nb.read_text())["cells"]:
             if c["cell_type"] == "code" and "#| hardware" in "".join(c["source"]):
                 assert c["outputs"] == [], nb.name
@@ -67,7 +68,7 @@ def test_stage_notebooks_show_their_figures():
     "Each stage notebook keeps the figures or tables of its small run as committed outputs, and nothing else."
     for name in docs.STAGES:
         cells = [
-            c for c in json.loads((ROOT / "nbs" / f"{name}.ipynb").read_text())["cells"] if c["cell_type"] == "code"
+            c for c in json.loads(notebook(f"{name}.ipynb").read_text())["cells"] if c["cell_type"] == "code"
         ]
         kept = [o for c in cells for o in c["outputs"]]
         assert any(set(docs.KEPT) & set(o.get("data", {})) for o in kept), f"{name}: no committed figure or table"

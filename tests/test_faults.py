@@ -13,11 +13,47 @@ FAULTS = []
 def record(area, fault, injected, recovered, lost, note=""):
     FAULTS.append(dict(area=area, fault=fault, injected=int(injected), recovered=int(recovered), lost=int(lost), note=note))
 
+# the fuzzed decoders: decoder -> examples run, bytes fed, examples that failed (an exception other than the
+# decoder's own one-line refusal, a buffer over its bound); counted by `fuzzing` as each example runs
+FUZZED = {}
+
+class fuzzing:
+    "Count one fuzzed example of `decoder` (`with fuzzing(name, n_bytes):` around it): run, and whether it failed."
+    def __init__(self, decoder: str, n_bytes: int):
+        self.row = FUZZED.setdefault(decoder, dict(examples=0, bytes=0, failed=0))
+        self.row["examples"] += 1
+        self.row["bytes"] += n_bytes
+    def __enter__(self): return self
+    def __exit__(self, kind, *_):
+        self.row["failed"] += kind is not None
+        return False
+
+def fuzz_row(fuzzed: dict) -> tuple:
+    "The decoders' row of the fault table, counted from what the fuzzers ran: (injected, recovered, lost, note)."
+    n, failed = sum(r["examples"] for r in fuzzed.values()), sum(r["failed"] for r in fuzzed.values())
+    return n, n - failed, failed, f"{sum(r['bytes'] for r in fuzzed.values()):,} random bytes over {len(fuzzed)} decoders"
+
+def test_the_fuzz_row_counts_what_ran():
+    rows = {}
+    global FUZZED
+    kept, FUZZED = FUZZED, rows
+    try:
+        with fuzzing("a", 10): pass
+        with pytest.raises(AssertionError):
+            with fuzzing("a", 5): assert False
+        with fuzzing("b", 1): pass
+    finally: FUZZED = kept
+    assert fuzz_row(rows) == (3, 2, 1, "16 random bytes over 2 decoders")
+
 @pytest.fixture(scope="module", autouse=True)
-def summary():
+def summary(tmp_path_factory):
     yield
+    if FUZZED:
+        record("decoders", "hypothesis fuzz: glove frames, hand firmware frames, Feetech packets, recorded MCAP "
+               "messages, probe records", *fuzz_row(FUZZED))
     if FAULTS:
-        out = Path(os.environ.get("GIFT_FAULT_SUMMARY", "/tmp/gift-fault-summary.json"))
+        # this run's own folder (a lab refreshing the results page names a file: GIFT_FAULT_SUMMARY)
+        out = Path(os.environ.get("GIFT_FAULT_SUMMARY") or tmp_path_factory.mktemp("faults") / "fault-summary.json")
         out.write_text(json.dumps(FAULTS, indent=1))
         tot = {k: sum(f[k] for f in FAULTS) for k in ("injected", "recovered", "lost")}
         print(f"\nfault suite: {len(FAULTS)} scenarios, {tot['injected']} faults injected, {tot['recovered']} recovered, {tot['lost']} data lost ({out})")
@@ -174,12 +210,13 @@ def _kill_when(p, cond, timeout=240):
 def test_sigkill_during_training_resumes_exactly(tiny_kit, tmp_path):
     ds = tiny_kit["dir"] / "ds"
     out = tmp_path / "killed"
-    p = subprocess.Popen([sys.executable, "-c", "import sys; from gift.policy import TrainConfig, train; "
+    p = subprocess.Popen([sys.executable, "-c", "import sys; from gift.train_config import TrainConfig; from gift.training import train; "
                           f"train(TrainConfig.small(dataset_root={str(ds)!r}, variant='with_force', steps=12, save_every=3), {str(out)!r}, progress=False)"],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
     _kill_when(p, lambda: (out / "checkpoints" / "000006").exists())
     assert not (out / "checkpoints" / "000012").exists()
-    from gift.policy import TrainConfig, train
+    from gift.train_config import TrainConfig
+    from gift.training import train
     r = train(TrainConfig.small(dataset_root=str(ds), variant="with_force", steps=12, save_every=3), out, resume=True, progress=False)
     ref = train(TrainConfig.small(dataset_root=str(ds), variant="with_force", steps=12, save_every=3), tmp_path / "ref", progress=False)
     a, b = [x["loss"] for x in r["losses"]], [x["loss"] for x in ref["losses"]]
@@ -278,7 +315,8 @@ def _reseal(path, edit, out=None, key=None):
 def test_tampered_forged_copied_and_out_of_order_logs(tmp_path):
     from gift.files import FileProblem
     from gift.protocol import Protocol, create_session_key, freeze_protocol, load_protocol, protocol_hash, read_session_key
-    from gift.stats import write_synthetic_log, analyse_input
+    from gift.stats import write_synthetic_log
+    from gift.analysis import analyse_input
     freeze_protocol(Protocol(rollouts_per_policy=2, vision_only_rollouts=0), tmp_path / "p.json")
     create_session_key(tmp_path / "p.json")
     p, key = load_protocol(tmp_path / "p.json"), read_session_key(tmp_path / "p.json"); h = protocol_hash(p)
@@ -325,7 +363,8 @@ def test_tampered_forged_copied_and_out_of_order_logs(tmp_path):
 def test_outputs_never_destroy_a_file_and_crafted_json_is_refused(tmp_path):
     "The output rule (a command writes only what it owns), strict JSON, non-regular files, edits after a sealed end."
     from gift.protocol import Protocol, create_session_key, freeze_protocol, load_protocol, protocol_hash, read_session_key
-    from gift.stats import write_synthetic_log, analyse_input
+    from gift.stats import write_synthetic_log
+    from gift.analysis import analyse_input
     freeze_protocol(Protocol(rollouts_per_policy=2, vision_only_rollouts=0), tmp_path / "p.json")
     create_session_key(tmp_path / "p.json")
     p, key = load_protocol(tmp_path / "p.json"), read_session_key(tmp_path / "p.json")
@@ -364,7 +403,8 @@ def test_outputs_never_destroy_a_file_and_crafted_json_is_refused(tmp_path):
 def test_values_a_reader_can_trust(tmp_path):
     "Strict CSV numbers, one column once, no escapes in a cell; a sealed log with records no recording can have."
     from gift.protocol import Protocol, create_session_key, freeze_protocol, protocol_hash, read_session_key
-    from gift.stats import write_synthetic_log, analyse_input
+    from gift.stats import write_synthetic_log
+    from gift.analysis import analyse_input
     head, n = "rollout,session,policy,outcome,hold_median_n", 0
     rows = ["1,S1,with_force,held,1.1", "2,S1,without_force,held,1.4"]
     csvs = {"2_5_9 (read as 259 by float())": (head + "\n" + rows[0] + "\n2,S1,without_force,held,2_5_9\n", "'2_5_9' is not a number"),
@@ -414,7 +454,7 @@ def test_a_frozen_protocol_is_final(tiny_kit, tmp_path, capsys):
         assert not check or rc == 0, err
         return SimpleNamespace(returncode=rc, stdout=out, stderr=err)
     from gift.protocol import load_protocol, probe_path, protocol_hash
-    from gift.rollouts import verify_artefacts
+    from gift.registration import verify_artefacts
     ev, n = tmp_path / "ev", 0
     r = run_gift(*register_args(tiny_kit, ev / "protocol.json", "rollouts_per_policy=1", "vision_only_rollouts=0", probe=True))
     receipt = next(l for l in r.stdout.splitlines() if l.startswith("protocol receipt:"))
@@ -633,10 +673,10 @@ def test_out_of_order_slot_is_a_schedule_deviation():
 def test_fuzz_glove_frame_decoder(chunks):
     from gift.glove_protocol import FrameDecoder
     d = FrameDecoder(max_buffer=4096)
-    for c in chunks:
-        s, others = d.feed(c)
-        assert len(d.buf) <= 4096 + 300
-    FUZZED.append(sum(map(len, chunks)))
+    with fuzzing("glove frames", sum(map(len, chunks))):
+        for c in chunks:
+            s, others = d.feed(c)
+            assert len(d.buf) <= 4096 + 300
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.binary(min_size=16, max_size=16 * 8))
@@ -644,27 +684,26 @@ def test_fuzz_hand_firmware_frame_parser(data):
     from gift.sim.hand_emulator import HandEmulator
     from gift.sim.world import World
     e = HandEmulator(World(), realtime=False)
-    for k in range(0, len(data) - 15, 16): e._handle(data[k:k + 16])
-    assert len(e.out) < 1 << 16
-    FUZZED.append(len(data))
+    with fuzzing("hand firmware frames", len(data)):
+        for k in range(0, len(data) - 15, 16): e._handle(data[k:k + 16])
+        assert len(e.out) < 1 << 16
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.lists(st.binary(max_size=200), max_size=10))
 def test_fuzz_feetech_packet_parser(chunks):
     from gift.sim.arm_emulator import ArmEmulator
     e = ArmEmulator(realtime=False)
-    for c in chunks:
-        e.rx += c; e._parse()
-        assert len(e.rx) <= 260
-    FUZZED.append(sum(map(len, chunks)))
+    with fuzzing("Feetech packets", sum(map(len, chunks))):
+        for c in chunks:
+            e.rx += c; e._parse()
+            assert len(e.rx) <= 260
 
-FUZZED = []
 
 _json_values = st.recursive(st.none() | st.booleans() | st.integers(-2 ** 70, 2 ** 70) | st.floats(allow_nan=False)
                             | st.text(max_size=8),
                             lambda kids: st.lists(kids, max_size=4) | st.dictionaries(st.text(max_size=8), kids, max_size=4),
                             max_leaves=20)
-_glove_keys = ("seq", "t_device", "t_rx", "t_host", "adc", "imu_deg", "flags")
+from gift.glove import GLOVE_FIELDS as _glove_keys    # the glove record's fields, declared once
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(["/glove/samples", "/camera/frames", "/events", "?"]),
@@ -674,11 +713,11 @@ def test_fuzz_recorded_messages(topic, value):
     from gift.capture import valid_messages, _session
     from gift.files import FileProblem
     msgs = [(topic, 1, json.dumps(value).encode())]
-    kept = valid_messages(msgs, "fuzz.mcap", strict=False)
-    try: assert valid_messages(msgs, "fuzz.mcap") == kept
-    except FileProblem as e: assert not kept and "fuzz.mcap" in str(e)
-    _session(Path("."), {}, kept, True)                                      # what is kept always makes a session
-    FUZZED.append(len(msgs[0][2]))
+    with fuzzing("recorded messages", len(msgs[0][2])):
+        kept = valid_messages(msgs, "fuzz.mcap", strict=False)
+        try: assert valid_messages(msgs, "fuzz.mcap") == kept
+        except FileProblem as e: assert not kept and "fuzz.mcap" in str(e)
+        _session(Path("."), {}, kept, True)                                  # what is kept always makes a session
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.one_of(_json_values.map(json.dumps), st.binary(max_size=30).map(lambda b: b.decode("latin-1"))),
@@ -688,14 +727,10 @@ def test_fuzz_probe_records(tmp_path, lines):
     from gift.rollouts import read_probes
     from gift.files import FileProblem
     (tmp_path / "probes.jsonl").write_text("\n".join(l.replace("\n", " ") for l in lines) + "\n", errors="replace")
-    try: assert all(isinstance(r["passed"], bool) for r in read_probes(tmp_path))
-    except FileProblem as e: assert "probes.jsonl" in str(e)
-    FUZZED.append(sum(map(len, lines)))
+    with fuzzing("probe records", sum(map(len, lines))):
+        try: assert all(isinstance(r["passed"], bool) for r in read_probes(tmp_path))
+        except FileProblem as e: assert "probes.jsonl" in str(e)
 
-def test_fuzz_summary():
-    record("decoders", "hypothesis fuzz: glove frames, hand firmware frames, Feetech packets, recorded MCAP messages, "
-           "probe records", len(FUZZED), len(FUZZED), 0,
-           f"{sum(FUZZED):,} random bytes: no crash, no hang, bounded buffers")
 
 def test_a_study_no_input_can_bend(tiny_kit, tmp_path, capsys):
     "The design enforced where data enters, impossible values excluded by declared rules, registrations that mean nothing refused."
@@ -704,9 +739,9 @@ def test_a_study_no_input_can_bend(tiny_kit, tmp_path, capsys):
     from gift.cli import main
     from gift.files import FileProblem
     from gift.protocol import Protocol, check_fields, protocol_hash, read_session_key, seal_registered, load_protocol
-    from gift.rollouts import register_protocol
-    from gift.stats import analyse, analyse_input, write_synthetic_log
-    import gift.rollouts as R
+    from gift.registration import register_protocol
+    from gift.stats import analyse, write_synthetic_log
+    from gift.analysis import analyse_input
     kit, ck = tiny_kit, dict(tiny_kit["checkpoints"])
     ev = tmp_path / "ev" / "protocol.json"
     # no reporting calibration: a synthetic log's forces are its logged estimate (its currents are not a hand's)
@@ -764,18 +799,19 @@ def test_a_study_no_input_can_bend(tiny_kit, tmp_path, capsys):
                "--checkpoint", f"with_force={ck['without_force']}", "--checkpoint", f"without_force={ck['without_force']}"])
     err = capsys.readouterr().err
     assert rc == 2 and "given twice" in err and not (tmp_path / "r2" / "p.json").exists(), err; n += 1
-    real = R.create_session_key
-    R.create_session_key = lambda path: (_ for _ in ()).throw(OSError(28, "No space left on device"))
+    import gift.registration as G
+    real = G.create_session_key
+    G.create_session_key = lambda path: (_ for _ in ()).throw(OSError(28, "No space left on device"))
     try:
         with pytest.raises(OSError): register_protocol(Protocol(), tmp_path / "r3" / "p.json", ck, kit["retarget"], kit["deployment"])
-    finally: R.create_session_key = real
+    finally: G.create_session_key = real
     assert not any((tmp_path / "r3").iterdir()); n += 1
     record("registration", "arms on one policy (a copy of it), a policy compared with itself, the floor as a compared arm, "
            "a name with terminal escapes, a wrong receipt for a sealed protocol, two `--checkpoint with_force=`, a full disk "
            "as the key is written", n, n, 0, "refused by name before anything is written; a cut-short registration leaves "
            "nothing")
     # --train values and checkpoints that ask for too much
-    from gift.demo import DemoConfig
+    from gift.demo_config import DemoConfig
     from gift.checkpoints import vet_checkpoint, pretrained_dir
     for t in ({"relative_actions": "yes"}, {"lr": float("nan")}, {"kl_weight": -1.0}, {"dim_feedforward": 10 ** 9}):
         with pytest.raises(ValueError, match="--train: TrainConfig"): DemoConfig.quick(train=t)
@@ -796,7 +832,8 @@ def test_damage_that_raised_a_traceback_is_one_line(tiny_kit, tmp_path):
     from gift.rollout_log import MAX_LOG_BYTES, read_rollout_log
     from gift.stats import write_synthetic_log
     from gift.dataset import check_dataset
-    from gift.policy import TrainConfig, train
+    from gift.train_config import TrainConfig
+    from gift.training import train
     n = 0
     for field, bad in (("force_ceiling_n", 5.0), ("force_ceiling_n", [5.0]), ("grip_loop", [1, 2])):
         q = write_synthetic_log(tmp_path / f"h{n}", 1, "S1", "with_force", 1.5)

@@ -5,9 +5,10 @@ by its test or example before the next exported cell, unless the markdown right 
 
 import ast, io, json, re, tokenize
 from pathlib import Path
+from whole_notebooks import all_notebooks, notebook
 
 ROOT = Path(__file__).resolve().parents[1]
-NOTEBOOKS = sorted((ROOT / "nbs").glob("*.ipynb"))
+NOTEBOOKS = all_notebooks()
 # the prose pages of the docs site (no module): the landing page, the results, the notebooks one by one
 PAGES = ("index.ipynb", "results.ipynb", "notebooks.ipynb")
 MODULES = [p for p in NOTEBOOKS if p.name not in PAGES]
@@ -195,7 +196,7 @@ def test_wall_clock_notebooks_run_alone():
     }
     missing = found - set(WALL_CLOCK) - set(IN_BROWSER) - set(RUN_ALL)  # pytest runs those whole, its markers decide
     assert missing == set(), f"{sorted(missing)} start a wall-clock emulator: add them to WALL_CLOCK"
-    assert all((ROOT / "nbs" / n).exists() for n in WALL_CLOCK)
+    assert all(notebook(n).exists() for n in WALL_CLOCK)
 
 
 def test_wall_clock_check_sees_an_emulator():

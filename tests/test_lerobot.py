@@ -83,7 +83,8 @@ def test_gift_teleop_needs_its_ports(gift, tmp_path):
 def kit_policies(lab):
     "Two kit checkpoints on demonstrations from this lab's world at its camera's size: absolute targets (LeRobot can serve them) and relative ones."
     from gift.dataset import build_dataset
-    from gift.policy import TrainConfig, train_together
+    from gift.train_config import TrainConfig
+    from gift.training import train_together
     from gift.sim.operator import capture_emulated
     d = lab["dir"] / "policies"
     sessions = [capture_emulated(d / f"s{k}", seed=SEED + k, seconds=8.0, calibration_path=lab["kit"]["glove"]) for k in range(2)]

@@ -7,7 +7,7 @@ import os, shutil
 import pytest
 
 from browser import ROOT
-from whole_notebooks import PROCEDURES, RUN_ALL  # run whole here only: nbdev-test leaves them to this test
+from whole_notebooks import PROCEDURES, RUN_ALL, notebook  # run whole here only: nbdev-test leaves them to this test
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -27,7 +27,7 @@ def test_run_all_without_hardware(name, tmp_path, monkeypatch):
     monkeypatch.delenv("GIFT_HARDWARE", raising=False)
     monkeypatch.setenv("HF_HUB_OFFLINE", "1")
     monkeypatch.delenv("MPLBACKEND", raising=False)
-    shutil.copy(ROOT / "nbs" / name, tmp_path / name)
+    shutil.copy(notebook(name), tmp_path / name)
     nb = nbformat.read(tmp_path / name, as_version=4)
     client = nbclient.NotebookClient(
         nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}

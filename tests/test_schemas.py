@@ -44,8 +44,9 @@ def refused_or_loaded(load, path):
 def files(tiny_kit, tmp_path_factory):
     "One valid file of every artefact the kit reads."
     from gift.protocol import Protocol, freeze_protocol
-    from gift.stats import example_dir, write_synthetic_log
-    from gift.demo import DemoConfig
+    from gift.stats import write_synthetic_log
+    from gift.analysis import example_dir
+    from gift.demo_config import DemoConfig
     from gift.arm import load_trajectory
     d = tmp_path_factory.mktemp("valid")
     kit = tiny_kit["dir"]
@@ -164,10 +165,11 @@ def _schema_default(f):
 @pytest.mark.parametrize("pair", ["protocol", "demo"])
 def test_each_config_and_its_file_schema_agree_field_by_field(pair):
     "A config's dataclass and its file schema name the same fields; where both give a default, the same one."
-    from gift.schemas import DemoConfigFile, ProtocolFields
+    from gift.schemas import schema_of
     from gift.protocol import Protocol
-    from gift.demo import DemoConfig
-    cls, model = (Protocol, ProtocolFields) if pair == "protocol" else (DemoConfig, DemoConfigFile)
+    from gift.demo_config import DemoConfig
+    cls = Protocol if pair == "protocol" else DemoConfig
+    model = schema_of(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
     assert set(fields) == set(model.model_fields), (set(fields) ^ set(model.model_fields))
     for name, mf in model.model_fields.items():
@@ -182,8 +184,23 @@ def test_each_config_and_its_file_schema_agree_field_by_field(pair):
 
 def test_the_schemas_choices_are_the_kits_declarations():
     import typing
-    from gift.schemas import DemoConfigFile, ProtocolFields
+    from gift.schemas import schema_of
+    from gift.protocol import Protocol
+    from gift.demo_config import DemoConfig
     from gift.spec import NORMALISATIONS, WORLD_NAMES
-    assert typing.get_args(ProtocolFields.model_fields["force_normalisation"].annotation) == NORMALISATIONS
-    assert typing.get_args(DemoConfigFile.model_fields["force_normalisation"].annotation) == NORMALISATIONS
-    assert typing.get_args(DemoConfigFile.model_fields["world"].annotation) == WORLD_NAMES
+    assert typing.get_args(schema_of(Protocol).model_fields["force_normalisation"].annotation) == NORMALISATIONS
+    assert typing.get_args(schema_of(DemoConfig).model_fields["force_normalisation"].annotation) == NORMALISATIONS
+    assert typing.get_args(schema_of(DemoConfig).model_fields["world"].annotation) == WORLD_NAMES
+
+
+def test_a_protocol_the_previous_kit_wrote_still_loads():
+    "Files written before the records were declared once load, with their hashes: one with later fields, one without."
+    from gift.analysis import example_dir
+    from gift.protocol import load_protocol, protocol_hash
+    old = Path(__file__).parent / "data" / "protocol-v1-before-records.json"    # frozen by the kit at 33348be
+    p = load_protocol(old)
+    assert protocol_hash(p) == json.loads(old.read_text())["sha256"]
+    assert (p.policy_a, p.verdict_tests, p.object_conditions, p.grip_loop["kp"]) == \
+        ("force_target", ("target_deviation", "slope"), {"soft": 0.5, "stiff": 2.0}, 0.01)
+    first = load_protocol(example_dir() / "protocol.json")                        # a version-1 file of the first kind
+    assert first.limit_stops == "rerun" and first.verdict_tests == () and first.grip_loop is None

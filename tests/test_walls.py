@@ -6,10 +6,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 GIFT = ROOT / "gift"
 HEAVY = ("torch", "lerobot", "serial", "scservo_sdk", "aero_open_sdk", "cv2", "torchvision")
-SIM_FACES = ("gift.sim", "gift.demo", "gift.cli", "gift.cli_rollout", "gift.cli_lab", "gift.testing")  # the only modules that may import gift.sim
-DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.policy", "gift.checkpoints",
-              "gift.probe", "gift.features", "gift.train_panel", "gift.runner", "gift.rig", "gift.rollouts", "gift.dose",
-              "gift.stats", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
+SIM_FACES = ("gift.sim", "gift.demo", "gift.demo_config", "gift.demo_report", "gift.cli", "gift.cli_rollout", "gift.cli_lab", "gift.testing")  # the only modules that may import gift.sim
+DEPLOYMENT = ("gift.capture", "gift.dataset", "gift.retarget", "gift.force", "gift.train_config", "gift.policy", "gift.training", "gift.checkpoints",
+              "gift.probe", "gift.features", "gift.train_panel", "gift.runner", "gift.rig", "gift.registration", "gift.rollouts", "gift.dose",
+              "gift.stats", "gift.analysis", "gift.hand", "gift.arm", "gift.camera", "gift.glove", "gift.glove_calibration")
 
 def modules_after(stmt) -> set:
     "Every module a fresh interpreter holds after running `stmt`."
@@ -155,9 +155,9 @@ LAYERS = (
      "the hardware facts, artefact I/O (FileProblem, atomic writes, hashes), the file schemas, the panels' frame"),
     ("drivers", "gift.glove_protocol gift.glove gift.hand gift.arm gift.camera",
      "one class per device, over the real transport"),
-    ("stages", "gift.lerobot.steps gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.policy gift.checkpoints "
+    ("stages", "gift.lerobot.steps gift.glove_calibration gift.capture gift.dataset gift.retarget gift.force gift.train_config gift.policy gift.training gift.checkpoints "
      "gift.features gift.probe gift.runner gift.grip gift.train_panel "
-     "gift.protocol gift.rollout_log gift.rig gift.rollouts gift.design gift.dose gift.stats gift.seeds gift.plan gift.figures",
+     "gift.protocol gift.rollout_log gift.rig gift.registration gift.rollouts gift.design gift.dose gift.stats gift.analysis gift.seeds gift.plan gift.figures",
      "a lab's deployment path and its analysis: no simulation in it"),
     ("lerobot", "gift.lerobot gift.lerobot.config_gift_aero_so101 gift.lerobot.config_gift_glove "
      "gift.lerobot.gift_aero_so101 gift.lerobot.gift_glove gift.lerobot.teleop",
@@ -165,7 +165,7 @@ LAYERS = (
     ("sim", "gift.sim gift.sim.world gift.sim.ptylink gift.sim.glove_emulator gift.sim.hand_emulator "
      "gift.sim.arm_emulator gift.sim.camera gift.sim.lab gift.sim.operator",
      "the simulated lab: physics, wire-level emulators, pty links, the lab, the emulated operator"),
-    ("faces", "gift.demo gift.cli gift.cli_rollout gift.cli_lab gift.bench gift.testing",
+    ("faces", "gift.demo_config gift.demo_report gift.demo gift.cli_registry gift.cli gift.cli_rollout gift.cli_lab gift.bench gift.testing",
      "the command line, the demo, the benchmark suite, the test helpers"),
 )
 LAYER_OF = {m: k for k, (_, mods, _) in enumerate(LAYERS) for m in mods.split()}
@@ -212,6 +212,7 @@ def diagram() -> str:
         wrapped = textwrap.wrap(_module_list(mods.split()), 104, break_on_hyphens=False)
         lines += [f"{'':<11} {w}" for w in wrapped]
         lines.append(f"{'':<11} may import: its own layer" + (f", {below}" if below else ""))
+        lines.append(f"{'':<11} notebooks: nbs/{name}/" + (" (the seven procedures: nbs/, on top)" if name == "stages" else ""))
         lines.append("")
     return "\n".join(lines[:-1])
 
@@ -242,3 +243,141 @@ def test_readme_diagram_is_drawn_from_the_layers():
 
 if __name__ == "__main__":
     print(diagram())
+
+
+def import_cycles(graph: dict) -> list:
+    "Every cycle of the import graph (Tarjan's strongly connected components of more than one module, or a self-loop)."
+    index, low, stack, on, out, k = {}, {}, [], set(), [], [0]
+    def visit(v):
+        index[v] = low[v] = k[0]
+        k[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on: low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v: break
+            if len(comp) > 1 or v in graph.get(v, ()): out.append(sorted(comp))
+    for v in sorted(graph):
+        if v not in index: visit(v)
+    return out
+
+def test_no_import_circle():
+    "No gift module imports, at any depth (function bodies too), a module that imports it back."
+    assert import_cycles(import_graph()) == []
+
+def test_the_circle_check_sees_a_circle():
+    assert import_cycles({"a": ["b"], "b": ["c"], "c": ["a"], "d": ["a"]}) == [["a", "b", "c"]]
+    assert import_cycles({"a": ["b"], "b": []}) == []
+
+
+MODULE_LINES_AT_MOST = 600     # a module a reader holds in mind; a bigger one is two concepts: split its notebook
+PATCHES_AT_MOST = 30           # a class's core methods live in the class; @patch only where a method earns its own prose
+
+def test_no_module_is_over_its_line_budget():
+    long = {str(py.relative_to(ROOT)): n for py in sorted(GIFT.rglob("*.py")) if py.name != "_modidx.py"
+            if (n := len(py.read_text().splitlines())) > MODULE_LINES_AT_MOST}
+    assert long == {}, f"modules over {MODULE_LINES_AT_MOST} lines (split the notebook by concept): {long}"
+
+def patched_methods(source: str) -> int:
+    "Functions decorated with fastcore's `@patch` (or `@patch(...)`) in `source`."
+    tree = ast.parse(source)
+    is_patch = lambda d: (isinstance(d, ast.Name) and d.id == "patch") or \
+        (isinstance(d, ast.Call) and getattr(d.func, "id", "") == "patch")
+    return sum(any(is_patch(d) for d in n.decorator_list) for n in ast.walk(tree) if isinstance(n, ast.FunctionDef))
+
+def test_patches_stay_few():
+    n = sum(patched_methods(py.read_text()) for py in GIFT.rglob("*.py"))
+    assert n <= PATCHES_AT_MOST, f"{n} @patch methods (at most {PATCHES_AT_MOST}): move a class's core methods into it"
+
+def test_the_patch_count_sees_a_patch():
+    assert patched_methods("@patch\ndef f(self: A): pass\n@patch(as_prop=True)\ndef g(self: A): pass\ndef h(): pass") == 2
+
+
+def private_imports(py: Path) -> list:
+    "`from gift... import _name` in `py`: a private name used outside the module that defines it."
+    out = []
+    for node in ast.walk(ast.parse(py.read_text())):
+        if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("gift")):
+            out += [f"{py.relative_to(ROOT)}:{node.lineno} {a.name}" for a in node.names
+                    if a.name.startswith("_") and not a.name.startswith("__")]
+    return out
+
+def test_no_private_name_crosses_a_module():
+    "A name another module needs is public (no `_`): its module's API, documented with it."
+    assert [x for py in sorted(GIFT.rglob("*.py")) if py.name != "_modidx.py" for x in private_imports(py)] == []
+
+
+def _classes():
+    "Every class defined in a gift module: (pydantic models, dataclasses)."
+    import importlib, inspect, pkgutil, dataclasses, gift
+    from pydantic import BaseModel
+    models, records = [], []
+    for m in pkgutil.walk_packages(gift.__path__, "gift."):
+        mod = importlib.import_module(m.name)
+        for obj in vars(mod).values():
+            if not inspect.isclass(obj) or obj.__module__ != mod.__name__: continue
+            if issubclass(obj, BaseModel): models.append(obj)
+            elif dataclasses.is_dataclass(obj): records.append(obj)
+    return models, records
+
+def second_declarations(models, records) -> list:
+    "(model, dataclass) pairs that write the same fields twice: a file model restating a dataclass by hand."
+    import dataclasses
+    from gift.schemas import is_record, schema_of
+    derived = tuple(schema_of(c) for c in records if is_record(c))
+    twins = []
+    for m in models:
+        if issubclass(m, derived): continue                     # a record's schema (or its file, around it)
+        mf = set(m.model_fields)
+        for c in records:
+            common = mf & {f.name for f in dataclasses.fields(c)}
+            if len(common) >= 2 and len(common) >= 0.8 * min(len(mf), len(dataclasses.fields(c))):
+                twins.append((m.__name__, c.__name__, sorted(common)))
+    return twins
+
+def test_each_record_is_declared_once():
+    "No file model restates a dataclass's fields: a record's file schema is derived from its declaration (`schema_of`)."
+    models, records = _classes()
+    assert second_declarations(models, records) == []
+
+def test_the_record_check_sees_a_second_declaration():
+    import dataclasses
+    from pydantic import BaseModel
+    @dataclasses.dataclass
+    class Cal:
+        a: float
+        b: float
+        c: float = 0.0
+    class CalFile(BaseModel):
+        a: float
+        b: float
+        c: float = 0.0
+    assert [t[:2] for t in second_declarations([CalFile], [Cal])] == [("CalFile", "Cal")]
+
+
+# the card's seven procedures, on top of nbs/ with the pages; every other notebook in its module's layer's folder
+PROCEDURES = ("00_glove_calibration", "01_capture", "02_retarget_fit", "03_free_space_baseline", "04_train_act",
+              "05_rollouts", "06_stats")
+
+def test_notebooks_live_in_their_layers_folder():
+    "nbs/<layer>/ holds the notebooks of that layer's modules; nbs/ the seven procedures and the pages."
+    import re
+    misplaced = []
+    for nb in sorted((ROOT / "nbs").rglob("*.ipynb")):
+        if ".ipynb_checkpoints" in nb.parts: continue
+        first = "".join(json.loads(nb.read_text())["cells"][0]["source"])
+        m = re.match(r"#\| default_exp (\S+)", first)
+        where = nb.parent.relative_to(ROOT / "nbs").as_posix()
+        if m is None or nb.stem in PROCEDURES: want = "."
+        else: want = LAYERS[LAYER_OF["gift." + m.group(1)]][0]
+        if where != want: misplaced.append(f"nbs/{where}/{nb.name} belongs in nbs/{want}/")
+    assert misplaced == [], misplaced

@@ -15,6 +15,20 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+NBS = Path(__file__).resolve().parents[1] / "nbs"
+
+
+def all_notebooks() -> list:
+    "Every notebook under nbs/: the procedures and pages on top, the modules in a folder per layer."
+    return sorted(p for p in NBS.rglob("*.ipynb") if ".ipynb_checkpoints" not in p.parts)
+
+
+def notebook(name: str) -> Path:
+    "The notebook called `name`, in whichever folder of nbs/ it lives."
+    found = [p for p in all_notebooks() if p.name == name]
+    assert len(found) == 1, f"{name}: {len(found)} notebooks of that name under nbs/"
+    return found[0]
+
 IN_BROWSER = ("00_glove_calibration.ipynb", "01_capture.ipynb", "02_retarget_fit.ipynb", "05_rollouts.ipynb")
 PROCEDURES = ("03_free_space_baseline.ipynb", "04e_train_panel.ipynb")  # procedures the browser test does not open
 RUN_ALL = PROCEDURES + ("04_train_act.ipynb",)  # the training procedure too (its panel is 04e's)
