@@ -943,6 +943,8 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                'gift.rollouts.RolloutSession': ('rollouts.html#rolloutsession', 'gift/rollouts.py'),
                                'gift.rollouts.RolloutSession.__init__': ('rollouts.html#rolloutsession.__init__', 'gift/rollouts.py'),
                                'gift.rollouts.RolloutSession.__repr__': ('rollouts.html#rolloutsession.__repr__', 'gift/rollouts.py'),
+                               'gift.rollouts.RolloutSession._excluded': ('rollouts.html#rolloutsession._excluded', 'gift/rollouts.py'),
+                               'gift.rollouts.RolloutSession._log': ('rollouts.html#rolloutsession._log', 'gift/rollouts.py'),
                                'gift.rollouts.RolloutSession.close': ('rollouts.html#rolloutsession.close', 'gift/rollouts.py'),
                                'gift.rollouts.RolloutSession.for_reading': ('rollouts.html#rolloutsession.for_reading', 'gift/rollouts.py'),
                                'gift.rollouts.RolloutSession.label': ('rollouts.html#rolloutsession.label', 'gift/rollouts.py'),

@@ -104,9 +104,26 @@ class RolloutSession:
                 + (f", slot {nxt.slot} {nxt.policy}" if nxt else ", none (the protocol is complete)")
                 + (f", PAUSED: {self.paused}" if self.paused else "") + ")")
 
+    def _log(self, q: Path):
+        ("The log `q`, read and verified once while its file stays as it was (a log still being written, or changed "
+         "in any way its size, time or inode shows, is read again): `scan` and `tallies` after every rollout read "
+         "the folder's logs, which otherwise costs the square of their number.")
+        st = q.stat()
+        stamp = (st.st_size, st.st_mtime_ns, st.st_ino)
+        cache = self.__dict__.setdefault("_parsed", {})
+        if q.name not in cache or cache[q.name][0] != stamp: cache[q.name] = (stamp, read_rollout_log(q, key=self.key))
+        return cache[q.name][1]
+
+    def _excluded(self, q: Path, log) -> str | None:
+        "Why `log` (the file `q`, as `_log` read it) is excluded by the protocol's rules, worked out once per version."
+        from gift.stats import exclusion_reason
+        cache, stamp = self.__dict__.setdefault("_why", {}), self._parsed[q.name][0]
+        if q.name not in cache or cache[q.name][0] != stamp: cache[q.name] = (stamp, exclusion_reason(log, self.p))
+        return cache[q.name][1]
+
     def scan(self):
         "Read the folder: which slots are done, which rollout number and slot come next."
-        logs = [read_rollout_log(q, key=self.key) for q in sorted(self.folder.iterdir()) if LOG_NAME.match(q.name)]
+        logs = [self._log(q) for q in sorted(self.folder.iterdir()) if LOG_NAME.match(q.name)]
         one_recording_once(logs)
         done, interrupted, numbers = {}, [], []
         for log in logs:
@@ -262,17 +279,16 @@ class RolloutSession:
         for r in self._runners.values(): r.close()
 
     def tallies(self) -> dict:
-        from gift.stats import exclusion_reason
         from gift.rollout_log import is_grasp, is_success
         out, excluded = {}, []
         # run, not yet labelled: neither counted nor excluded
         awaiting = self.pending[1].rollout if self.pending else None
         for q in sorted(self.folder.iterdir()):
             if not LOG_NAME.match(q.name): continue
-            log = read_rollout_log(q, key=self.key)
+            log = self._log(q)
             t = out.setdefault(log.policy, dict(run=0, completed=0, held=0, grasped=0, excluded=0, awaiting_label=0))
             t["run"] += 1
-            why = None if log.rollout == awaiting else exclusion_reason(log, self.p)
+            why = None if log.rollout == awaiting else self._excluded(q, log)
             if log.rollout == awaiting: t["awaiting_label"] += 1
             elif why:
                 t["excluded"] += 1
