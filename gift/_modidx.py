@@ -175,7 +175,6 @@ d = { 'settings': {'branch': 'main', 'doc_baseurl': '/', 'doc_host': '', 'git_ur
                                    'gift.cli_registry.add_field_flags': ('faces/cli_registry.html#add_field_flags', 'gift/cli_registry.py'),
                                    'gift.cli_registry.at_least': ('faces/cli_registry.html#at_least', 'gift/cli_registry.py'),
                                    'gift.cli_registry.command': ('faces/cli_registry.html#command', 'gift/cli_registry.py'),
-                                   'gift.cli_registry.declared_type': ('faces/cli_registry.html#declared_type', 'gift/cli_registry.py'),
                                    'gift.cli_registry.field_help': ('faces/cli_registry.html#field_help', 'gift/cli_registry.py'),
                                    'gift.cli_registry.field_table': ('faces/cli_registry.html#field_table', 'gift/cli_registry.py'),
                                    'gift.cli_registry.field_values': ('faces/cli_registry.html#field_values', 'gift/cli_registry.py'),

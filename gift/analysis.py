@@ -7,8 +7,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 import pandas as pd
-from .design import enforce_design
-from .dose import dose_response
 from .files import FileProblem, printable, read_json_object, write_output
 from .protocol import Protocol, check_receipt, load_protocol, probe_path, read_session_key
 from .stats import analyse, read_summary_csv, rows_from_logs

@@ -4,15 +4,14 @@
 
 # %% ../nbs/drivers/16_arm.ipynb #c068fabf
 from __future__ import annotations
-import json, os, select, sys, tempfile, threading, time
-from dataclasses import dataclass, field
+import time
 from pathlib import Path
 import numpy as np
 from .files import DeviceError, FileProblem, read_json
 from typing import Annotated
 from pydantic import Field
 from .schemas import Phase, Pose, Positive, load_record, record
-from .spec import ARM_MOTORS, N_ARM_JOINTS, PHASES, CONTROL_HZ
+from .spec import ARM_MOTORS, PHASES, CONTROL_HZ
 
 # %% auto #0
 __all__ = ['TRAJ_SCHEMA', 'default_calibration', 'make_bus', 'Segment', 'Trajectory', 'load_trajectory', 'TrajectoryPlayer',

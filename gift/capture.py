@@ -5,7 +5,7 @@
 # %% ../nbs/01_capture.ipynb #fa81f22f
 from __future__ import annotations
 import datetime as dt, json, math, os, shutil, time
-from dataclasses import dataclass, field, asdict
+from dataclasses import dataclass
 from pathlib import Path
 import numpy as np
 from . import __version__

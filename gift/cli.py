@@ -5,10 +5,9 @@
 # %% ../nbs/faces/09_cli.ipynb #60d5578d
 from __future__ import annotations
 import argparse, dataclasses, json, sys
-from dataclasses import field
 from pathlib import Path
 from . import __version__
-from .spec import POLICY_KINDS, REPO_ID, VARIANTS
+from .spec import POLICY_KINDS, REPO_ID
 from .cli_registry import add_field_flags, at_least, command, field_table, field_values, group, parser
 
 # %% auto #0
@@ -225,8 +224,6 @@ def _train_run_arguments(p):
 def cmd_train_run(args) -> int:
     "`gift train run`: Train one variant."
     from gift.train_config import TrainConfig
-    from gift.spec import VARIANTS
-    from gift.training import train, train_together
     kw = dict(dataset_root=args.dataset)
     kw |= {k: getattr(args, k) for k in ("steps", "device") if getattr(args, k) is not None}
     if args.backbone: kw.update(backbone=args.backbone, feature_cache=args.backbone == "frozen")

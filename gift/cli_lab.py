@@ -4,7 +4,6 @@
 
 # %% ../nbs/faces/09b_cli_lab.ipynb #5a540de1
 from __future__ import annotations
-import json, sys, time
 from pathlib import Path
 from .cli_registry import at_least, positive_seconds, command
 

@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 
 # %% auto #0
 __all__ = ['COMMANDS', 'UNITS', 'Parser', 'at_least', 'positive_seconds', 'Command', 'group', 'help_of', 'command', 'add_command',
-           'parser', 'unit_of', 'field_help', 'declared_type', 'type_words', 'parse_value', 'key_values',
-           'field_values', 'field_table', 'add_field_flags']
+           'parser', 'unit_of', 'field_help', 'type_words', 'parse_value', 'key_values', 'field_values', 'field_table',
+           'add_field_flags']
 
 # %% ../nbs/faces/09c_cli_registry.ipynb #9822bf34
 class Parser(argparse.ArgumentParser):
@@ -87,7 +87,7 @@ def parser(description: str, version: str) -> argparse.ArgumentParser:
     return ap
 
 # %% ../nbs/faces/09c_cli_registry.ipynb #652dcf03
-import dataclasses, inspect, io, json, re, sys, tokenize, typing
+import dataclasses, inspect, io, json, re, tokenize
 
 # a field's unit, by the suffix of its name (the kit's naming rule)
 UNITS = {"_n": "N", "_s": "s", "_hz": "Hz", "_ma": "mA", "_pp": "percentage points", "_deg": "deg", "_px": "px",
@@ -114,10 +114,6 @@ def field_help(cls) -> dict:
             j -= 1
         out[m.group(1)] = " ".join(x for x in [*above, comments.get(k, "")] if x)
     return out
-
-def declared_type(cls, name: str):
-    "The declared type of field `name` of dataclass `cls` (its annotation, evaluated in its module)."
-    return typing.get_type_hints(cls, vars(sys.modules[cls.__module__]), include_extras=True)[name]
 
 # %% ../nbs/faces/09c_cli_registry.ipynb #bbebf212
 def _words(s: dict, defs: dict) -> str:
@@ -181,31 +177,35 @@ def key_values(pairs, flag: str, form: str = "KEY=VALUE") -> dict:
 
 def field_values(cls, pairs, flag: str, allowed=None) -> dict:
     "`FIELD=VALUE` arguments as fields of dataclass `cls`, each read by its declared type; another name is refused."
-    fields = {f.name: f for f in dataclasses.fields(cls)}
+    from gift.schemas import declared_types
+    fields, types_ = {f.name: f for f in dataclasses.fields(cls)}, declared_types(cls)
     known = sorted(allowed if allowed is not None else fields)
     out = {}
     for k, v in key_values(pairs, flag, "FIELD=VALUE").items():
         if k not in known:
             raise ValueError(f"{flag} {k}: not a field it sets (known: {', '.join(known)}; see gift fields)")
-        try: out[k] = parse_value(declared_type(cls, k), v, fields[k].default)
+        try: out[k] = parse_value(types_[k], v, fields[k].default)
         except ValueError as e: raise ValueError(f"{flag} {k}={v}: {e}") from None
     return out
 
 def field_table(cls, names=None) -> list:
     "Each field of dataclass `cls` (or of `names`): name, type in words, unit, default and help, from its declaration."
-    helps, fields = field_help(cls), {f.name: f for f in dataclasses.fields(cls)}
+    from gift.schemas import declared_types
+    helps, fields, types_ = field_help(cls), {f.name: f for f in dataclasses.fields(cls)}, declared_types(cls)
     def default(f):
         if f.default is not dataclasses.MISSING: return f.default
         return f.default_factory() if f.default_factory is not dataclasses.MISSING else None
-    return [dict(name=n, type=type_words(declared_type(cls, n)), unit=unit_of(n), default=default(fields[n]),
+    return [dict(name=n, type=type_words(types_[n]), unit=unit_of(n), default=default(fields[n]),
                  help=helps.get(n, "")) for n in (names or fields)]
 
 def add_field_flags(p, cls, names, shown_defaults=None) -> None:
     ("A flag `--NAME` per field of dataclass `cls` in `names`, typed, unit and help from the declaration; unset: None "
      "(the caller's default: the field's, or what `shown_defaults` says for it).")
+    from gift.schemas import declared_types
+    fields, types_ = {f.name: f for f in dataclasses.fields(cls)}, declared_types(cls)
     for row in field_table(cls, names):
-        n, f = row["name"], next(f for f in dataclasses.fields(cls) if f.name == row["name"])
-        def typed(text, t=declared_type(cls, n), d=f.default):
+        n = row["name"]
+        def typed(text, t=types_[n], d=fields[n].default):
             try: return parse_value(t, text, d)
             except ValueError as e: raise argparse.ArgumentTypeError(str(e)) from None
         typed.__name__ = row["type"]

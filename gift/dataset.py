@@ -4,13 +4,13 @@
 
 # %% ../nbs/stages/01a_dataset.ipynb #92bf1161
 from __future__ import annotations
-import math, os, shutil, tempfile
+import os, shutil, tempfile
 from pathlib import Path
 import numpy as np
 from .files import (FileProblem, output_lock, refuse_link, read_json_object, regular_file, require_number,
                         sha256_file)
 from .capture import Session, glove_cue_times, load_session, read_session_json, session_images, session_qa
-from .spec import ACTION_NAMES, FINGERS, FLEX_DIMS, FORCE_DIMS, IMU_DIMS, REPO_ID, STATE_NAMES
+from .spec import ACTION_NAMES, FLEX_DIMS, REPO_ID, STATE_NAMES
 
 # %% auto #0
 __all__ = ['IMAGE_KEY', 'TASK', 'SCRATCH_MARK', 'dataset_features', 'check_session_files', 'session_calibration',

@@ -4,7 +4,7 @@
 
 # %% ../nbs/faces/07b_demo_report.ipynb #55872e2a
 from __future__ import annotations
-import datetime as dt, json, os, platform
+import datetime as dt, os, platform
 from dataclasses import asdict
 from pathlib import Path
 from .files import printable, write_output

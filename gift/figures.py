@@ -4,12 +4,11 @@
 
 # %% ../nbs/stages/06a_figures.ipynb #1b54fe65
 from __future__ import annotations
-import math
 from pathlib import Path
 import numpy as np
 from .files import check_outputs, refuse_link, write_figure, write_output
 from .protocol import Protocol
-from .rollout_log import RolloutLog, is_grasp, is_success
+from .rollout_log import is_success
 
 # %% auto #0
 __all__ = ['LADDER_LABELS', 'TABLE_LABELS', 'ladder_order', 'ablation_chart', 'force_traces', 'ablation_table_latex',

@@ -5,12 +5,11 @@
 # %% ../nbs/03_free_space_baseline.ipynb #04886f2e
 from __future__ import annotations
 import bisect, json, math
-from dataclasses import dataclass, field, asdict
+from dataclasses import asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, dataset_columns, read_json, write_figure, write_output
-from typing import Annotated, Literal
-from pydantic import Field
+from typing import Literal
 from .schemas import Finite, NonNegative, PerFinger, Positive, Table, load_record, record, vec
 from .spec import (ACTUATORS, FINGERS, FORCE_DIMS, NORMALISATIONS, TENDON_OF_FINGER, N_ACTUATORS, N_FINGERS,
                       CONTROL_HZ)

@@ -6,11 +6,11 @@
 from __future__ import annotations
 import dataclasses, queue, threading, time
 from collections import Counter, deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 import numpy as np
 from .spec import ADC_CHANNELS, IMU_AXES, IMU_LSB_DEG
-from .glove_protocol import (C_CUE, C_IDENTIFY, C_RATE, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, SAMPLE_DTYPE, T_ACK,
-                                 T_IDENT, FrameDecoder, decode_ack, decode_ident, encode_command)
+from .glove_protocol import (C_CUE, C_IDENTIFY, C_RATE, FLAG_ADC_SAT, FLAG_CUE, FLAG_IMU_STALE, T_ACK, T_IDENT,
+                                 FrameDecoder, decode_ack, decode_ident, encode_command)
 from .files import DeviceError
 
 # %% auto #0

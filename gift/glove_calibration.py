@@ -5,7 +5,7 @@
 # %% ../nbs/00_glove_calibration.ipynb #30310b61
 from __future__ import annotations
 import datetime as dt, json, time
-from dataclasses import dataclass, field, asdict
+from dataclasses import field, asdict
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, plain_text, read_json, write_output

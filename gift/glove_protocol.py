@@ -7,7 +7,7 @@ from __future__ import annotations
 import binascii, struct
 from collections import Counter
 import numpy as np
-from .spec import ADC_CHANNELS, ADC_MAX, FINGERS, IMU_AXES, IMU_LSB_DEG
+from .spec import IMU_LSB_DEG
 
 # %% auto #0
 __all__ = ['SYNC', 'PROTOCOL_VERSION', 'T_SAMPLE', 'T_IDENT', 'T_ACK', 'C_CUE', 'C_RATE', 'C_IDENTIFY', 'FLAG_CUE',

@@ -5,12 +5,11 @@ controller moves the grip fingers' flex targets until the current-based force es
 
 # %% ../nbs/stages/04f_grip_loop.ipynb #8c44c24a
 from __future__ import annotations
-import dataclasses
 from dataclasses import asdict
 from typing import Literal
 import numpy as np
 from .schemas import Name, Range, RangeAbove, record
-from .spec import CONTACT_N, CONTROL_HZ, FORCE_TARGET, FORCE_TARGET_FINGERS, N_FINGERS
+from .spec import CONTACT_N, CONTROL_HZ, FORCE_TARGET, FORCE_TARGET_FINGERS
 
 # %% auto #0
 __all__ = ['GRIP_LOOP_KINDS', 'GripLoop', 'GripController']

@@ -4,8 +4,7 @@
 
 # %% ../nbs/02_retarget_fit.ipynb #9f642939
 from __future__ import annotations
-import bisect, json, math
-from dataclasses import dataclass, field
+import bisect, json
 from pathlib import Path
 import numpy as np
 from .files import FileProblem, dataset_columns, read_json, write_output

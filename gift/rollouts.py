@@ -4,7 +4,7 @@
 
 # %% ../nbs/05_rollouts.ipynb #ce8a8f0b
 from __future__ import annotations
-import html, json, os, time
+import html, json, os
 from dataclasses import asdict
 from pathlib import Path
 import numpy as np
@@ -79,6 +79,7 @@ class RolloutSession:
                                                 normalisation=self.p.force_normalisation)
         self.trajectory = load_trajectory()
         self._runners, self.pending, self.paused, self.interrupted = dict(runners or {}), None, None, None
+        self._parsed, self._why = {}, {}                # each log as read, and its exclusion (`_log`, `_excluded`)
         # the hand could not be opened after a rollout: the rig is not safe until a resume opens it
         self.hand_may_be_closed = False
         self.results: list[RolloutResult] = []
@@ -95,6 +96,7 @@ class RolloutSession:
             raise FileProblem(self.folder, "no such log folder", "run the session first (gift rollout run)")
         self.pending = self.paused = self.interrupted = None
         self._runners, self.results = {}, []
+        self._parsed, self._why = {}, {}
         return self.scan()
 
     def __repr__(self):
@@ -110,16 +112,17 @@ class RolloutSession:
          "the folder's logs, which otherwise costs the square of their number.")
         st = q.stat()
         stamp = (st.st_size, st.st_mtime_ns, st.st_ino)
-        cache = self.__dict__.setdefault("_parsed", {})
-        if q.name not in cache or cache[q.name][0] != stamp: cache[q.name] = (stamp, read_rollout_log(q, key=self.key))
-        return cache[q.name][1]
+        if q.name not in self._parsed or self._parsed[q.name][0] != stamp:
+            self._parsed[q.name] = (stamp, read_rollout_log(q, key=self.key))
+        return self._parsed[q.name][1]
 
     def _excluded(self, q: Path, log) -> str | None:
         "Why `log` (the file `q`, as `_log` read it) is excluded by the protocol's rules, worked out once per version."
         from gift.stats import exclusion_reason
-        cache, stamp = self.__dict__.setdefault("_why", {}), self._parsed[q.name][0]
-        if q.name not in cache or cache[q.name][0] != stamp: cache[q.name] = (stamp, exclusion_reason(log, self.p))
-        return cache[q.name][1]
+        stamp = self._parsed[q.name][0]
+        if q.name not in self._why or self._why[q.name][0] != stamp:
+            self._why[q.name] = (stamp, exclusion_reason(log, self.p))
+        return self._why[q.name][1]
 
     def scan(self):
         "Read the folder: which slots are done, which rollout number and slot come next."

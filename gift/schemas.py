@@ -7,8 +7,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from .files import PRINTABLE, FileProblem
-from .spec import (ACTUATORS, FINGERS, NORMALISATIONS, PHASES, POLICY_KINDS, WORLD_NAMES, CONTROL_HZ, CAMERA_FPS,
-                       CONTACT_N)
+from .spec import ACTUATORS, FINGERS, PHASES, CAMERA_FPS
 
 # %% auto #0
 __all__ = ['Finite', 'NonNegative', 'Positive', 'Fraction', 'Text', 'Name', 'Sha256', 'PerFinger', 'PerActuator', 'Table', 'Pose',

@@ -5,7 +5,7 @@
 # %% ../nbs/stages/04i_train_config.ipynb #581a6a57
 from __future__ import annotations
 import dataclasses, functools, os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Annotated, Literal
 from pydantic import Field
 from .schemas import Range, bare_type, bounds, declared_types

@@ -4,7 +4,7 @@
 
 # %% ../nbs/04_train_act.ipynb #2f0c571a
 from __future__ import annotations
-import hashlib, json, time
+import hashlib, json
 from dataclasses import dataclass, field, asdict
 from pathlib import Path
 import numpy as np

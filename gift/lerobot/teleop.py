@@ -6,7 +6,6 @@
 from __future__ import annotations
 import threading, time
 from dataclasses import dataclass
-from pathlib import Path
 import numpy as np
 from ..spec import ACTION_NAMES, FINGERS, FORCE_NAMES
 from .gift_aero_so101 import FORCE_KEYS

@@ -4,8 +4,7 @@
 
 # %% ../../nbs/sim/16a_arm_emulator.ipynb #e1f6680c
 from __future__ import annotations
-import os, select, tempfile, threading, time
-from pathlib import Path
+import select, threading, time
 import numpy as np
 from .ptylink import PtyEmulator, read_available, write_some
 from .world import World

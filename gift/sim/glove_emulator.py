@@ -4,10 +4,9 @@
 
 # %% ../../nbs/sim/11_glove_emulator.ipynb #ce2bdde9
 from __future__ import annotations
-import math, os, select, tempfile, threading, time
+import math, os, select, threading, time
 from collections import deque
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 import numpy as np
 from .ptylink import PtyEmulator, close_pty_link
 from ..spec import ADC_MAX, N_FINGERS

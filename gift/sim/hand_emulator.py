@@ -4,8 +4,7 @@
 
 # %% ../../nbs/sim/14_hand_emulator.ipynb #946dc4e4
 from __future__ import annotations
-import os, select, struct, tempfile, threading, time
-from pathlib import Path
+import os, select, struct, threading, time
 import numpy as np
 from ..spec import ACT_HI, ACT_LO, N_ACTUATORS
 from .world import World

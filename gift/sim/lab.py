@@ -7,7 +7,7 @@ from __future__ import annotations
 import shutil, tempfile, threading, time
 from pathlib import Path
 import numpy as np
-from ..spec import ACT_HI, ACT_LO, CONTROL_HZ
+from ..spec import CONTROL_HZ
 from .world import World, WorldParams
 from .glove_emulator import GloveEmulator, PosedHand
 from .hand_emulator import HandEmulator

@@ -5,10 +5,9 @@
 # %% ../../nbs/sim/13_world.ipynb #66d6a346
 from __future__ import annotations
 import math
-from dataclasses import dataclass, field, asdict
+from dataclasses import dataclass
 import numpy as np
-from ..spec import (ACT_HI, ACT_LO, ACTUATORS, ARM_JOINTS, CURRENT_LSB_MA, FINGER_OF_ACTUATOR, N_ACTUATORS,
-                       N_ARM_JOINTS, N_FINGERS)
+from ..spec import ACT_HI, ACT_LO, CURRENT_LSB_MA, N_ACTUATORS, N_ARM_JOINTS, N_FINGERS
 from collections import deque
 
 # %% auto #0
